@@ -1,0 +1,392 @@
+//! [`MapSpec`] (what a map file says) and [`Map`] (a validated map with its grown obstacles
+//! and the collision queries of PATHWORLD.md).
+
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+use crate::error::{Error, ErrorKind};
+use crate::math::Point;
+use crate::ray_rect::{ray_exit_rect, ray_rect};
+use crate::rect::Rect;
+use crate::segment_rect::segment_hits_open_rect;
+
+/// Default world width and height (PATHWORLD.md).
+pub const DEFAULT_SIZE: f64 = 20.0;
+/// Default robot clearance r.
+pub const DEFAULT_ROBOT_RADIUS: f64 = 0.25;
+/// Default goal tolerance (Euclidean).
+pub const DEFAULT_GOAL_TOLERANCE: f64 = 0.5;
+
+/// One obstacle as written in a map file.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ObstacleSpec {
+    /// Lower-left corner `[x_min, y_min]`.
+    pub min: [f64; 2],
+    /// Upper-right corner `[x_max, y_max]`.
+    pub max: [f64; 2],
+}
+
+/// A map as written in a TOML file, before validation. Serialises back to the same format.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MapSpec {
+    /// A short name used in run directory names and plots.
+    pub name: String,
+    /// World width W: the world is `[0, W] x [0, H]`.
+    pub width: f64,
+    /// World height H.
+    pub height: f64,
+    /// Clearance r kept from every obstacle and from the border.
+    pub robot_radius: f64,
+    /// Start position `[x, y]`.
+    pub start: [f64; 2],
+    /// Goal position `[x, y]`.
+    pub goal: [f64; 2],
+    /// The goal is reached within this Euclidean distance.
+    pub goal_tolerance: f64,
+    /// Static axis-aligned rectangular obstacles.
+    #[serde(default)]
+    pub obstacles: Vec<ObstacleSpec>,
+}
+
+/// Which field of a [`MapSpec`] an error is about.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Field {
+    Width,
+    Height,
+    RobotRadius,
+    Start,
+    Goal,
+    GoalTolerance,
+    ObstacleMin(usize),
+    ObstacleMax(usize),
+    Obstacle(usize),
+}
+
+impl Field {
+    /// The field's path as a user writes it in the file.
+    pub fn path(self) -> String {
+        match self {
+            Field::Width => "width".into(),
+            Field::Height => "height".into(),
+            Field::RobotRadius => "robot_radius".into(),
+            Field::Start => "start".into(),
+            Field::Goal => "goal".into(),
+            Field::GoalTolerance => "goal_tolerance".into(),
+            Field::ObstacleMin(i) => format!("obstacles[{i}].min"),
+            Field::ObstacleMax(i) => format!("obstacles[{i}].max"),
+            Field::Obstacle(i) => format!("obstacles[{i}]"),
+        }
+    }
+}
+
+impl MapSpec {
+    /// Checks every rule of a valid map except reachability (which needs a planner: see
+    /// `rlpath_planners::validate_reachable`). Returns the first problem and its field.
+    pub fn check(&self) -> Result<(), (Field, ErrorKind)> {
+        let positive = |field, value: f64| -> Result<(), (Field, ErrorKind)> {
+            finite(field, value)?;
+            if value <= 0.0 {
+                return Err((
+                    field,
+                    ErrorKind::OutOfRange {
+                        value,
+                        expected: "a positive number",
+                    },
+                ));
+            }
+            Ok(())
+        };
+        positive(Field::Width, self.width)?;
+        positive(Field::Height, self.height)?;
+        finite(Field::RobotRadius, self.robot_radius)?;
+        non_negative(Field::RobotRadius, self.robot_radius)?;
+        let max_r = 0.5 * self.width.min(self.height);
+        if self.robot_radius >= max_r {
+            return Err((
+                Field::RobotRadius,
+                ErrorKind::OutOfRange {
+                    value: self.robot_radius,
+                    expected: "a clearance below half the world's smaller side",
+                },
+            ));
+        }
+        positive(Field::GoalTolerance, self.goal_tolerance)?;
+        point(Field::Start, self.start)?;
+        point(Field::Goal, self.goal)?;
+        for (i, o) in self.obstacles.iter().enumerate() {
+            point(Field::ObstacleMin(i), o.min)?;
+            point(Field::ObstacleMax(i), o.max)?;
+            if !(o.min[0] < o.max[0] && o.min[1] < o.max[1]) {
+                return Err((
+                    Field::Obstacle(i),
+                    ErrorKind::EmptyObstacle {
+                        min: o.min,
+                        max: o.max,
+                    },
+                ));
+            }
+            let world = Rect::new(0.0, 0.0, self.width, self.height);
+            if !world.overlaps_open(&rect_of(o)) {
+                return Err((
+                    Field::Obstacle(i),
+                    ErrorKind::ObstacleOutsideWorld {
+                        min: o.min,
+                        max: o.max,
+                    },
+                ));
+            }
+        }
+        let r = self.robot_radius;
+        let bounds = Rect::new(r, r, self.width - r, self.height - r);
+        for (field, p) in [(Field::Start, self.start), (Field::Goal, self.goal)] {
+            let pt = Point::from(p);
+            if !bounds.contains_closed(pt) {
+                return Err((
+                    field,
+                    ErrorKind::OutsideWorld {
+                        point: p,
+                        bounds: [bounds.min.x, bounds.min.y, bounds.max.x, bounds.max.y],
+                    },
+                ));
+            }
+            if let Some(i) = self
+                .obstacles
+                .iter()
+                .position(|o| rect_of(o).grown(r).contains_open(pt))
+            {
+                return Err((
+                    field,
+                    ErrorKind::InsideObstacle {
+                        point: p,
+                        obstacle: i,
+                    },
+                ));
+            }
+        }
+        let d = Point::from(self.start).dist(Point::from(self.goal));
+        if d <= self.goal_tolerance {
+            return Err((
+                Field::Start,
+                ErrorKind::StartAtGoal {
+                    distance: d,
+                    tolerance: self.goal_tolerance,
+                },
+            ));
+        }
+        Ok(())
+    }
+}
+
+fn finite(field: Field, value: f64) -> Result<(), (Field, ErrorKind)> {
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err((field, ErrorKind::NonFinite { value }))
+    }
+}
+
+fn non_negative(field: Field, value: f64) -> Result<(), (Field, ErrorKind)> {
+    if value < 0.0 {
+        Err((
+            field,
+            ErrorKind::OutOfRange {
+                value,
+                expected: "a non-negative number",
+            },
+        ))
+    } else {
+        Ok(())
+    }
+}
+
+fn point(field: Field, p: [f64; 2]) -> Result<(), (Field, ErrorKind)> {
+    for v in p {
+        finite(field, v)?;
+        non_negative(field, v)?;
+    }
+    Ok(())
+}
+
+fn rect_of(o: &ObstacleSpec) -> Rect {
+    Rect::new(o.min[0], o.min[1], o.max[0], o.max[1])
+}
+
+/// A validated map: the world, the robot's clearance, start and goal, the obstacles and
+/// the same obstacles grown by the clearance, which is what every query tests against.
+#[derive(Clone, Debug)]
+pub struct Map {
+    spec: MapSpec,
+    start: Point,
+    goal: Point,
+    obstacles: Vec<Rect>,
+    grown: Vec<Rect>,
+    bounds: Rect,
+    source: Option<PathBuf>,
+}
+
+impl Map {
+    /// Validates `spec` (all rules but reachability) and builds the map.
+    pub fn new(spec: MapSpec) -> Result<Self, Error> {
+        spec.check()
+            .map_err(|(field, kind)| Error::new(kind).with_field(field.path()))?;
+        let r = spec.robot_radius;
+        let obstacles: Vec<Rect> = spec.obstacles.iter().map(rect_of).collect();
+        let grown = obstacles.iter().map(|o| o.grown(r)).collect();
+        Ok(Self {
+            start: spec.start.into(),
+            goal: spec.goal.into(),
+            bounds: Rect::new(r, r, spec.width - r, spec.height - r),
+            obstacles,
+            grown,
+            spec,
+            source: None,
+        })
+    }
+
+    /// Records the file the map came from, so later errors can name it.
+    pub fn with_source(mut self, path: impl Into<PathBuf>) -> Self {
+        self.source = Some(path.into());
+        self
+    }
+
+    /// The file the map was read from, if any.
+    pub fn source(&self) -> Option<&Path> {
+        self.source.as_deref()
+    }
+
+    /// The specification this map was built from (serialisable back to a map file).
+    pub fn spec(&self) -> &MapSpec {
+        &self.spec
+    }
+
+    pub fn name(&self) -> &str {
+        &self.spec.name
+    }
+
+    pub fn width(&self) -> f64 {
+        self.spec.width
+    }
+
+    pub fn height(&self) -> f64 {
+        self.spec.height
+    }
+
+    pub fn robot_radius(&self) -> f64 {
+        self.spec.robot_radius
+    }
+
+    pub fn goal_tolerance(&self) -> f64 {
+        self.spec.goal_tolerance
+    }
+
+    pub fn start(&self) -> Point {
+        self.start
+    }
+
+    pub fn goal(&self) -> Point {
+        self.goal
+    }
+
+    /// The obstacles as given.
+    pub fn obstacles(&self) -> &[Rect] {
+        &self.obstacles
+    }
+
+    /// The obstacles grown by the robot's clearance.
+    pub fn grown_obstacles(&self) -> &[Rect] {
+        &self.grown
+    }
+
+    /// The world shrunk by the clearance: where the point robot may be.
+    pub fn bounds(&self) -> Rect {
+        self.bounds
+    }
+
+    /// Length of the straight line from start to goal (a lower bound on any path).
+    pub fn straight_line_length(&self) -> f64 {
+        self.start.dist(self.goal)
+    }
+
+    /// `p` is a place the robot may be: inside the shrunk world (boundary included) and not
+    /// strictly inside any grown obstacle.
+    pub fn point_free(&self, p: Point) -> bool {
+        self.bounds.contains_closed(p) && !self.grown.iter().any(|g| g.contains_open(p))
+    }
+
+    /// The index of the first grown obstacle whose interior the segment `p -> q` enters.
+    pub fn blocking_obstacle(&self, p: Point, q: Point) -> Option<usize> {
+        self.grown
+            .iter()
+            .position(|g| segment_hits_open_rect(p, q, g))
+    }
+
+    /// The move `p -> q` is collision-free: both ends inside the shrunk world (which is
+    /// convex, so the whole segment is) and no grown obstacle's interior touched.
+    pub fn segment_free(&self, p: Point, q: Point) -> bool {
+        self.bounds.contains_closed(p)
+            && self.bounds.contains_closed(q)
+            && self.blocking_obstacle(p, q).is_none()
+    }
+
+    /// Free distance from `p` along the unit vector `dir` to the first grown obstacle or
+    /// the shrunk world's border, capped at `max_range` (a range sensor's reading).
+    pub fn ray_distance(&self, p: Point, dir: Point, max_range: f64) -> f64 {
+        let mut best = ray_exit_rect(p, dir, &self.bounds).unwrap_or(0.0);
+        for g in &self.grown {
+            if let Some(t) = ray_rect(p, dir, g) {
+                // A ray that only touches the boundary from outside does not enter.
+                best = best.min(t);
+            }
+        }
+        best.clamp(0.0, max_range)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn spec() -> MapSpec {
+        MapSpec {
+            name: "t".into(),
+            width: 10.0,
+            height: 10.0,
+            robot_radius: 0.25,
+            start: [1.0, 1.0],
+            goal: [9.0, 9.0],
+            goal_tolerance: 0.5,
+            obstacles: vec![ObstacleSpec {
+                min: [4.0, 0.0],
+                max: [5.0, 6.0],
+            }],
+        }
+    }
+
+    #[test]
+    fn valid_spec_builds() {
+        let m = Map::new(spec()).unwrap();
+        assert_eq!(m.grown_obstacles()[0], Rect::new(3.75, -0.25, 5.25, 6.25));
+        assert!(!m.segment_free(Point::new(1.0, 1.0), Point::new(8.0, 1.0)));
+        assert!(m.segment_free(Point::new(1.0, 7.0), Point::new(8.0, 7.0)));
+    }
+
+    #[test]
+    fn border_blocks() {
+        let m = Map::new(spec()).unwrap();
+        assert!(!m.segment_free(Point::new(1.0, 1.0), Point::new(0.2, 1.0)));
+        assert!(m.segment_free(Point::new(1.0, 1.0), Point::new(0.25, 1.0)));
+    }
+
+    #[test]
+    fn ray_distance_sees_obstacle_and_border() {
+        let m = Map::new(spec()).unwrap();
+        let d = m.ray_distance(Point::new(1.0, 1.0), Point::new(1.0, 0.0), 100.0);
+        assert!((d - 2.75).abs() < 1e-12);
+        let d = m.ray_distance(Point::new(1.0, 1.0), Point::new(0.0, 1.0), 100.0);
+        assert!((d - 8.75).abs() < 1e-12);
+        let d = m.ray_distance(Point::new(1.0, 1.0), Point::new(0.0, 1.0), 3.0);
+        assert_eq!(d, 3.0);
+    }
+}
