@@ -72,7 +72,10 @@ impl RawMap {
     fn to_spec(&self, default_name: &str) -> MapSpec {
         let or = |s: &Option<Spanned<f64>>, d: f64| s.as_ref().map_or(d, |v| *v.get_ref());
         MapSpec {
-            name: self.name.clone().unwrap_or_else(|| default_name.to_string()),
+            name: self
+                .name
+                .clone()
+                .unwrap_or_else(|| default_name.to_string()),
             width: or(&self.width, DEFAULT_SIZE),
             height: or(&self.height, DEFAULT_SIZE),
             robot_radius: or(&self.robot_radius, DEFAULT_ROBOT_RADIUS),
@@ -123,8 +126,8 @@ pub fn parse_map(src: &str, origin: Option<&Path>) -> Result<Map, Error> {
 /// Reads, parses and validates a map file (all rules but reachability).
 pub fn load_map(path: impl AsRef<Path>) -> Result<Map, Error> {
     let path = path.as_ref();
-    let src = std::fs::read_to_string(path)
-        .map_err(|e| Error::new(ErrorKind::Io(e)).with_file(path))?;
+    let src =
+        std::fs::read_to_string(path).map_err(|e| Error::new(ErrorKind::Io(e)).with_file(path))?;
     parse_map(&src, Some(path))
 }
 
@@ -165,6 +168,8 @@ mod tests {
         let e = parse_map(&src, Some(Path::new("bad.toml"))).unwrap_err();
         assert_eq!(e.field(), Some("obstacles[0]"));
         assert_eq!(e.line(), Some(5));
-        assert!(e.to_string().starts_with("bad.toml, line 5, field `obstacles[0]`"));
+        assert!(e
+            .to_string()
+            .starts_with("bad.toml, line 5, field `obstacles[0]`"));
     }
 }

@@ -24,4 +24,4 @@ pub use file::{load_map, parse_map};
 pub use map::{Field, Map, MapSpec, ObstacleSpec};
 pub use math::{polyline_length, Point};
 pub use rect::Rect;
-pub use segment_rect::segment_hits_open_rect;
+pub use segment_rect::{segment_hits_open_rect, Segment, SegmentBatch};

@@ -8,7 +8,7 @@ use crate::error::{Error, ErrorKind};
 use crate::math::Point;
 use crate::ray_rect::{ray_exit_rect, ray_rect};
 use crate::rect::Rect;
-use crate::segment_rect::segment_hits_open_rect;
+use crate::segment_rect::Segment;
 
 /// Default world width and height (PATHWORLD.md).
 pub const DEFAULT_SIZE: f64 = 20.0;
@@ -317,9 +317,8 @@ impl Map {
 
     /// The index of the first grown obstacle whose interior the segment `p -> q` enters.
     pub fn blocking_obstacle(&self, p: Point, q: Point) -> Option<usize> {
-        self.grown
-            .iter()
-            .position(|g| segment_hits_open_rect(p, q, g))
+        let seg = Segment::new(p, q);
+        self.grown.iter().position(|g| seg.hits_open_rect(g))
     }
 
     /// The move `p -> q` is collision-free: both ends inside the shrunk world (which is

@@ -14,9 +14,12 @@ impl Point {
         Self { x, y }
     }
 
-    /// Euclidean norm of the point seen as a vector.
+    /// Euclidean norm of the point seen as a vector. A plain square root of the sum of
+    /// squares (not `hypot`, which is several times slower): world coordinates are far
+    /// from overflow.
+    #[inline]
     pub fn norm(self) -> f64 {
-        self.x.hypot(self.y)
+        (self.x * self.x + self.y * self.y).sqrt()
     }
 
     /// Euclidean distance to `other`.

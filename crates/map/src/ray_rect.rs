@@ -54,26 +54,44 @@ mod tests {
     #[test]
     fn hits_front_face() {
         let r = Rect::new(2.0, -1.0, 3.0, 1.0);
-        assert_eq!(ray_rect(Point::new(0.0, 0.0), Point::new(1.0, 0.0), &r), Some(2.0));
+        assert_eq!(
+            ray_rect(Point::new(0.0, 0.0), Point::new(1.0, 0.0), &r),
+            Some(2.0)
+        );
     }
 
     #[test]
     fn parallel_ray_outside_misses() {
         let r = Rect::new(2.0, 1.0, 3.0, 2.0);
-        assert_eq!(ray_rect(Point::new(0.0, 0.0), Point::new(1.0, 0.0), &r), None);
+        assert_eq!(
+            ray_rect(Point::new(0.0, 0.0), Point::new(1.0, 0.0), &r),
+            None
+        );
     }
 
     #[test]
     fn behind_misses_inside_is_zero() {
         let r = Rect::new(2.0, -1.0, 3.0, 1.0);
-        assert_eq!(ray_rect(Point::new(0.0, 0.0), Point::new(-1.0, 0.0), &r), None);
-        assert_eq!(ray_rect(Point::new(2.5, 0.0), Point::new(-1.0, 0.0), &r), Some(0.0));
+        assert_eq!(
+            ray_rect(Point::new(0.0, 0.0), Point::new(-1.0, 0.0), &r),
+            None
+        );
+        assert_eq!(
+            ray_rect(Point::new(2.5, 0.0), Point::new(-1.0, 0.0), &r),
+            Some(0.0)
+        );
     }
 
     #[test]
     fn exit_of_world() {
         let w = Rect::new(0.0, 0.0, 10.0, 10.0);
-        assert_eq!(ray_exit_rect(Point::new(1.0, 1.0), Point::new(0.0, 1.0), &w), Some(9.0));
-        assert_eq!(ray_exit_rect(Point::new(-1.0, 1.0), Point::new(0.0, 1.0), &w), None);
+        assert_eq!(
+            ray_exit_rect(Point::new(1.0, 1.0), Point::new(0.0, 1.0), &w),
+            Some(9.0)
+        );
+        assert_eq!(
+            ray_exit_rect(Point::new(-1.0, 1.0), Point::new(0.0, 1.0), &w),
+            None
+        );
     }
 }

@@ -24,7 +24,12 @@ impl Rect {
     /// The rectangle grown by `r` in x and in y (the Minkowski sum with the robot's square
     /// footprint of half-width `r`). A negative `r` shrinks it.
     pub fn grown(&self, r: f64) -> Rect {
-        Rect::new(self.min.x - r, self.min.y - r, self.max.x + r, self.max.y + r)
+        Rect::new(
+            self.min.x - r,
+            self.min.y - r,
+            self.max.x + r,
+            self.max.y + r,
+        )
     }
 
     pub fn width(&self) -> f64 {
@@ -35,14 +40,14 @@ impl Rect {
         self.max.y - self.min.y
     }
 
-    /// `p` lies strictly inside (the boundary is not inside).
+    /// `p` lies strictly inside (the boundary is not inside). Branch-free, so it vectorises.
     pub fn contains_open(&self, p: Point) -> bool {
-        p.x > self.min.x && p.x < self.max.x && p.y > self.min.y && p.y < self.max.y
+        (p.x > self.min.x) & (p.x < self.max.x) & (p.y > self.min.y) & (p.y < self.max.y)
     }
 
     /// `p` lies inside or on the boundary.
     pub fn contains_closed(&self, p: Point) -> bool {
-        p.x >= self.min.x && p.x <= self.max.x && p.y >= self.min.y && p.y <= self.max.y
+        (p.x >= self.min.x) & (p.x <= self.max.x) & (p.y >= self.min.y) & (p.y <= self.max.y)
     }
 
     /// The four corners, counter-clockwise from `min`.

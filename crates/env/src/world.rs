@@ -1,0 +1,232 @@
+//! [`PathWorld`]: one instance of the task of PATHWORLD.md.
+
+use std::sync::Arc;
+
+use rlpath_map::{Map, Point};
+
+use crate::config::EnvConfig;
+use crate::error::{Error, ErrorKind};
+use crate::obs::{ObservationBuilder, ObservationConfig};
+use crate::reward::RewardFn;
+use crate::traits::{Env, GoalEnv, Step};
+
+/// The point robot on a map: state, step, reward and episode statistics.
+#[derive(Clone, Debug)]
+pub struct PathWorld {
+    map: Arc<Map>,
+    config: EnvConfig,
+    reward: RewardFn,
+    obs: ObservationBuilder,
+    start: Point,
+    goal: Point,
+    pos: Point,
+    steps: u32,
+    collisions: u32,
+    path_length: f64,
+    done: bool,
+}
+
+impl PathWorld {
+    /// A world on `map` with `config` and the default observation `(x, y, gx, gy)`.
+    pub fn new(map: Arc<Map>, config: EnvConfig) -> Result<Self, Error> {
+        Self::with_observation(map, config, ObservationConfig::Position)
+    }
+
+    /// A world with a chosen observation.
+    pub fn with_observation(
+        map: Arc<Map>,
+        config: EnvConfig,
+        observation: ObservationConfig,
+    ) -> Result<Self, Error> {
+        config.validate()?;
+        let obs = ObservationBuilder::new(observation, &map)?;
+        let reward = reward_fn(&config, &map);
+        let (start, goal) = (map.start(), map.goal());
+        Ok(Self {
+            map,
+            config,
+            reward,
+            obs,
+            start,
+            goal,
+            pos: start,
+            steps: 0,
+            collisions: 0,
+            path_length: 0.0,
+            done: false,
+        })
+    }
+
+    pub fn map(&self) -> &Arc<Map> {
+        &self.map
+    }
+
+    pub fn config(&self) -> &EnvConfig {
+        &self.config
+    }
+
+    /// Starts a new episode from `start` towards `goal` (for random starts and goals);
+    /// both must be free positions of the map. Later [`Env::reset`] calls reuse them.
+    pub fn reset_to(&mut self, start: Point, goal: Point) -> Result<(), Error> {
+        for (what, p) in [("start", start), ("goal", goal)] {
+            if !(p.is_finite() && self.map.point_free(p)) {
+                return Err(Error::new(ErrorKind::InvalidPosition {
+                    what,
+                    x: p.x,
+                    y: p.y,
+                }));
+            }
+        }
+        self.start = start;
+        self.goal = goal;
+        self.reset();
+        Ok(())
+    }
+
+    /// The robot's position.
+    pub fn position(&self) -> Point {
+        self.pos
+    }
+
+    /// Steps taken in this episode.
+    pub fn steps(&self) -> u32 {
+        self.steps
+    }
+
+    /// Blocked moves in this episode.
+    pub fn collisions(&self) -> u32 {
+        self.collisions
+    }
+
+    /// Sum of the lengths of the accepted moves in this episode.
+    pub fn path_length(&self) -> f64 {
+        self.path_length
+    }
+
+    /// The episode has ended (terminated or truncated).
+    pub fn is_done(&self) -> bool {
+        self.done
+    }
+}
+
+/// The reward function a config and a map define.
+pub fn reward_fn(config: &EnvConfig, map: &Map) -> RewardFn {
+    RewardFn {
+        r_goal: config.r_goal,
+        r_collision: config.r_collision,
+        r_step: config.r_step,
+        tolerance: map.goal_tolerance(),
+    }
+}
+
+/// Checks an action and clips it to `[-max_action, max_action]`.
+pub(crate) fn clip_action(
+    action: &[f64],
+    max_action: f64,
+    instance: usize,
+) -> Result<Point, Error> {
+    if action.len() != 2 {
+        return Err(Error::new(ErrorKind::ActionShape {
+            expected: 2,
+            found: action.len(),
+        }));
+    }
+    for (component, &value) in action.iter().enumerate() {
+        if !value.is_finite() {
+            return Err(Error::new(ErrorKind::NonFiniteAction {
+                instance,
+                component,
+                value,
+            }));
+        }
+    }
+    Ok(Point::new(
+        action[0].clamp(-max_action, max_action),
+        action[1].clamp(-max_action, max_action),
+    ))
+}
+
+impl Env for PathWorld {
+    fn obs_dim(&self) -> usize {
+        self.obs.dim() + 2
+    }
+
+    fn action_dim(&self) -> usize {
+        2
+    }
+
+    fn max_action(&self) -> f64 {
+        self.config.max_action
+    }
+
+    fn reset(&mut self) {
+        self.pos = self.start;
+        self.steps = 0;
+        self.collisions = 0;
+        self.path_length = 0.0;
+        self.done = false;
+    }
+
+    fn step(&mut self, action: &[f64]) -> Result<Step, Error> {
+        if self.done {
+            return Err(Error::new(ErrorKind::EpisodeOver));
+        }
+        let a = clip_action(action, self.config.max_action, 0)?;
+        let q = self.pos + a;
+        let collided = !self.map.segment_free(self.pos, q);
+        let moved = if collided {
+            self.collisions += 1;
+            0.0
+        } else {
+            self.pos = q;
+            a.norm()
+        };
+        self.path_length += moved;
+        self.steps += 1;
+        let reward = self.reward.reward(self.pos, self.goal, collided);
+        let terminated = self.reward.reached(self.pos, self.goal);
+        let truncated = !terminated && self.steps >= self.config.max_steps;
+        self.done = terminated || truncated;
+        Ok(Step {
+            reward,
+            terminated,
+            truncated,
+            collided,
+            achieved: self.pos,
+            moved,
+        })
+    }
+
+    fn write_obs(&self, out: &mut [f32]) {
+        let n = self.obs.dim();
+        self.obs
+            .write_observation(&self.map, self.pos, &mut out[..n]);
+        self.obs.write_goal(self.goal, &mut out[n..n + 2]);
+    }
+}
+
+impl GoalEnv for PathWorld {
+    fn observation_dim(&self) -> usize {
+        self.obs.dim()
+    }
+
+    fn achieved_goal(&self) -> Point {
+        self.pos
+    }
+
+    fn desired_goal(&self) -> Point {
+        self.goal
+    }
+
+    fn reward_fn(&self) -> RewardFn {
+        self.reward
+    }
+
+    fn write_observation(&self, out: &mut [f32]) {
+        self.obs.write_observation(&self.map, self.pos, out);
+    }
+
+    fn write_goal(&self, goal: Point, out: &mut [f32]) {
+        self.obs.write_goal(goal, out);
+    }
+}
