@@ -99,8 +99,16 @@ impl RawMap {
 pub fn parse_map(src: &str, origin: Option<&Path>) -> Result<Map, Error> {
     let locate = |e: Error| e.or_file(origin);
     let raw: RawMap = toml::from_str(src).map_err(|e| {
-        let mut err = Error::new(ErrorKind::Parse(e.message().to_string()));
-        if let Some(span) = e.span() {
+        let msg = e.message();
+        let mut err = Error::new(ErrorKind::Parse(msg.trim().replace('\n', "; ")));
+        let missing = msg.strip_prefix("missing field `");
+        if let Some(name) = missing.or_else(|| msg.strip_prefix("unknown field `")) {
+            if let Some((name, _)) = name.split_once('`') {
+                err = err.with_field(name);
+            }
+        }
+        // A missing field has no place in the file: its span is the whole table.
+        if let (Some(span), None) = (e.span(), missing) {
             err = err.with_line(line_of(src, span.start));
         }
         locate(err)

@@ -1,0 +1,42 @@
+//! Maps shared by the unit tests.
+
+use rlpath_map::{load_map, Map, MapSpec, ObstacleSpec};
+
+/// A bundled map from the workspace's `maps/` folder.
+pub(crate) fn bundled(name: &str) -> Map {
+    let path = format!("{}/../../maps/{name}.toml", env!("CARGO_MANIFEST_DIR"));
+    load_map(path).expect("bundled maps are valid")
+}
+
+/// A wall across the whole height of a 10 x 10 world, cutting it in two.
+pub(crate) const WALL: [f64; 4] = [4.0, 0.0, 5.0, 10.0];
+
+/// A 10 x 10 world, clearance 0.25, with obstacles given as `[x_min, y_min, x_max, y_max]`.
+pub(crate) fn map10(obstacles: &[[f64; 4]], start: [f64; 2], goal: [f64; 2]) -> Map {
+    Map::new(MapSpec {
+        name: "test".into(),
+        width: 10.0,
+        height: 10.0,
+        robot_radius: 0.25,
+        start,
+        goal,
+        goal_tolerance: 0.5,
+        obstacles: obstacles
+            .iter()
+            .map(|o| ObstacleSpec {
+                min: [o[0], o[1]],
+                max: [o[2], o[3]],
+            })
+            .collect(),
+    })
+    .expect("test maps are valid")
+}
+
+/// Two obstacles whose grown forms (clearance 0.25) touch only at the corner (4.75, 4.75)
+/// when `overlap` is 0 and overlap by `overlap` in x and y otherwise. They close off the
+/// lower-left and upper-right of the world, so the upper-left and lower-right halves are
+/// joined only through that corner point.
+pub(crate) fn corner_gap(overlap: f64, start: [f64; 2], goal: [f64; 2]) -> Map {
+    let b = 5.0 - overlap;
+    map10(&[[0.0, 0.0, 4.5, 4.5], [b, b, 10.0, 10.0]], start, goal)
+}
