@@ -1,1 +1,21 @@
-fn main() {}
+//! `rlpath`: the command-line tool. Each subcommand lives in `commands/`; this file parses
+//! the arguments and maps errors to exit codes (0 success, 1 failure, 2 usage error).
+
+mod commands;
+
+use std::process::ExitCode;
+
+use clap::Parser;
+
+use commands::Cli;
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match commands::run(cli) {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::from(1)
+        }
+    }
+}

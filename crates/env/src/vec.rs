@@ -67,6 +67,8 @@ pub struct VecPathWorld {
     steps: Vec<u32>,
     path_length: Vec<f64>,
     // scratch
+    ax: Vec<f64>,
+    ay: Vec<f64>,
     qx: Vec<f64>,
     qy: Vec<f64>,
     blocked: Vec<bool>,
@@ -93,6 +95,8 @@ impl VecPathWorld {
             y: vec![s.y; n],
             steps: vec![0; n],
             path_length: vec![0.0; n],
+            ax: vec![0.0; n],
+            ay: vec![0.0; n],
             qx: vec![0.0; n],
             qy: vec![0.0; n],
             blocked: vec![false; n],
@@ -184,54 +188,115 @@ impl VecPathWorld {
         if out.reward.len() != n {
             *out = VecStep::new(n);
         }
-        let m = self.config.max_action;
-        for (i, a) in actions.chunks_exact(2).enumerate() {
-            self.qx[i] = self.x[i] + a[0].clamp(-m, m);
-            self.qy[i] = self.y[i] + a[1].clamp(-m, m);
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx512f")
+                && std::arch::is_x86_feature_detected!("avx512vl")
+                && std::arch::is_x86_feature_detected!("avx512bw")
+                && std::arch::is_x86_feature_detected!("avx512dq")
+            {
+                // SAFETY: the target features were detected on this processor.
+                unsafe { self.step_avx512(actions, out) };
+                return Ok(());
+            }
+            if std::arch::is_x86_feature_detected!("avx2") {
+                // SAFETY: as above.
+                unsafe { self.step_avx2(actions, out) };
+                return Ok(());
+            }
         }
+        self.step_kernel(actions, out);
+        Ok(())
+    }
+}
+
+impl VecPathWorld {
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f,avx512vl,avx512bw,avx512dq")]
+    fn step_avx512(&mut self, actions: &[f64], out: &mut VecStep) {
+        self.step_kernel(actions, out)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn step_avx2(&mut self, actions: &[f64], out: &mut VecStep) {
+        self.step_kernel(actions, out)
+    }
+
+    /// One step of every instance; `actions` are finite and `out` has the right size.
+    /// Each loop is branch-free so that it vectorises; the arithmetic is exactly that of
+    /// `PathWorld::step` (clip, `q = p + a`, swept test, `|a|`, the pure reward).
+    #[inline(always)]
+    fn step_kernel(&mut self, actions: &[f64], out: &mut VecStep) {
+        let n = self.len();
+        let m = self.config.max_action;
         let bounds = self.map.bounds();
+        {
+            let (ax, ay) = (&mut self.ax[..n], &mut self.ay[..n]);
+            let (qx, qy) = (&mut self.qx[..n], &mut self.qy[..n]);
+            let (x, y) = (&self.x[..n], &self.y[..n]);
+            let blocked = &mut self.blocked[..n];
+            for (i, a) in actions.chunks_exact(2).enumerate().take(n) {
+                ax[i] = a[0].clamp(-m, m);
+                ay[i] = a[1].clamp(-m, m);
+                qx[i] = x[i] + ax[i];
+                qy[i] = y[i] + ay[i];
+                blocked[i] = !bounds.contains_closed(Point::new(qx[i], qy[i]));
+            }
+        }
         for lo in (0..n).step_by(CHUNK) {
             let hi = (lo + CHUNK).min(n);
-            self.segs.clear();
-            for i in lo..hi {
-                let q = Point::new(self.qx[i], self.qy[i]);
-                self.segs.push(Point::new(self.x[i], self.y[i]), q);
-                self.blocked[i] = !bounds.contains_closed(q);
-            }
+            self.segs.set_from(
+                &self.x[lo..hi],
+                &self.y[lo..hi],
+                &self.qx[lo..hi],
+                &self.qy[lo..hi],
+            );
             for g in self.map.grown_obstacles() {
-                self.segs.or_hits_open_rect(g, &mut self.blocked[lo..hi]);
+                self.segs.or_hits_generic(g, &mut self.blocked[lo..hi]);
             }
         }
         let max_steps = self.config.max_steps;
+        let reward = self.reward;
+        // Local slices of one length, so the compiler sees no aliasing and no bounds checks.
+        let (x, y) = (&mut self.x[..n], &mut self.y[..n]);
+        let (qx, qy) = (&self.qx[..n], &self.qy[..n]);
+        let (ax, ay) = (&self.ax[..n], &self.ay[..n]);
+        let (gx, gy) = (&self.goal_x[..n], &self.goal_y[..n]);
+        let (steps, path) = (&mut self.steps[..n], &mut self.path_length[..n]);
+        let blocked = &self.blocked[..n];
+        let o_reward = &mut out.reward[..n];
+        let o_term = &mut out.terminated[..n];
+        let o_trunc = &mut out.truncated[..n];
+        let o_coll = &mut out.collided[..n];
+        let (o_x, o_y) = (&mut out.achieved_x[..n], &mut out.achieved_y[..n]);
+        let o_steps = &mut out.episode_steps[..n];
+        let o_path = &mut out.episode_path_length[..n];
         for i in 0..n {
-            let collided = self.blocked[i];
-            if !collided {
-                // The same arithmetic as PathWorld: q = p + a, path length += |a|.
-                let a = Point::new(actions[2 * i].clamp(-m, m), actions[2 * i + 1].clamp(-m, m));
-                self.x[i] = self.qx[i];
-                self.y[i] = self.qy[i];
-                self.path_length[i] += a.norm();
-            }
-            self.steps[i] += 1;
-            let pos = Point::new(self.x[i], self.y[i]);
-            let goal = Point::new(self.goal_x[i], self.goal_y[i]);
-            let terminated = self.reward.reached(pos, goal);
-            let truncated = !terminated && self.steps[i] >= max_steps;
-            out.reward[i] = self.reward.reward(pos, goal, collided);
-            out.terminated[i] = terminated;
-            out.truncated[i] = truncated;
-            out.collided[i] = collided;
-            out.achieved_x[i] = pos.x;
-            out.achieved_y[i] = pos.y;
-            if terminated || truncated {
-                out.episode_steps[i] = self.steps[i];
-                out.episode_path_length[i] = self.path_length[i];
+            let collided = blocked[i];
+            let moved = Point::new(ax[i], ay[i]).norm();
+            x[i] = if collided { x[i] } else { qx[i] };
+            y[i] = if collided { y[i] } else { qy[i] };
+            path[i] += if collided { 0.0 } else { moved };
+            steps[i] += 1;
+            let pos = Point::new(x[i], y[i]);
+            let goal = Point::new(gx[i], gy[i]);
+            let terminated = reward.reached(pos, goal);
+            let truncated = !terminated & (steps[i] >= max_steps);
+            let done = terminated | truncated;
+            o_reward[i] = reward.reward(pos, goal, collided);
+            o_term[i] = terminated;
+            o_trunc[i] = truncated;
+            o_coll[i] = collided;
+            o_x[i] = pos.x;
+            o_y[i] = pos.y;
+            o_steps[i] = if done { steps[i] } else { 0 };
+            o_path[i] = if done { path[i] } else { 0.0 };
+        }
+        for i in 0..n {
+            if out.terminated[i] | out.truncated[i] {
                 self.reset_instance(i);
-            } else {
-                out.episode_steps[i] = 0;
-                out.episode_path_length[i] = 0.0;
             }
         }
-        Ok(())
     }
 }

@@ -34,8 +34,14 @@ impl Segment {
     /// Written with selects instead of branches (`&`, `|` on `bool`s) so that loops over
     /// many segments vectorise; both end points are also tested directly, so rounding in
     /// the slab parameters can never accept a move whose end lies inside the rectangle.
+    /// A segment whose bounding box misses the rectangle's interior is rejected first
+    /// with comparisons alone (the same condition [`SegmentBatch`] applies without a
+    /// branch), so the slab arithmetic runs only for nearby rectangles.
     #[inline(always)]
     pub fn hits_open_rect(&self, r: &Rect) -> bool {
+        if !bbox_overlaps([self.p.x, self.p.y], [self.q.x, self.q.y], r) {
+            return false;
+        }
         hit(
             [self.p.x, self.p.y],
             [self.q.x, self.q.y],
@@ -46,16 +52,29 @@ impl Segment {
     }
 }
 
-/// The slab test on raw components: `p`, `q`, `d = q - p`, `inv = 1 / d`.
+/// The segment's bounding box meets the open interior of `r`: necessary for a hit, and
+/// exact (no arithmetic, so no rounding).
+#[inline(always)]
+fn bbox_overlaps(p: [f64; 2], q: [f64; 2], r: &Rect) -> bool {
+    (p[0].max(q[0]) > r.min.x)
+        & (p[0].min(q[0]) < r.max.x)
+        & (p[1].max(q[1]) > r.min.y)
+        & (p[1].min(q[1]) < r.max.y)
+}
+
+/// The slab test on raw components: `p`, `q`, `d = q - p`, `inv = 1 / d`, restricted to
+/// segments whose bounding box meets the interior (which also settles, without rounding,
+/// every segment that stays on the far side of an edge line).
 #[inline(always)]
 fn hit(p: [f64; 2], q: [f64; 2], d: [f64; 2], inv: [f64; 2], r: &Rect) -> bool {
+    let near = bbox_overlaps(p, q, r);
     let (tx0, tx1) = slab(p[0], q[0], d[0], inv[0], r.min.x, r.max.x);
     let (ty0, ty1) = slab(p[1], q[1], d[1], inv[1], r.min.y, r.max.y);
     let lo = tx0.max(ty0);
     let hi = tx1.min(ty1);
     let q_inside = (q[0] > r.min.x) & (q[0] < r.max.x) & (q[1] > r.min.y) & (q[1] < r.max.y);
     let p_inside = (p[0] > r.min.x) & (p[0] < r.max.x) & (p[1] > r.min.y) & (p[1] < r.max.y);
-    (lo < hi) & (lo < 1.0) & (hi > 0.0) | q_inside | p_inside
+    near & ((lo < hi) & (lo < 1.0) & (hi > 0.0) | q_inside | p_inside)
 }
 
 /// Many segments as a struct of arrays, tested together against one rectangle at a time:
@@ -93,6 +112,33 @@ impl SegmentBatch {
 
     pub fn is_empty(&self) -> bool {
         self.p[0].is_empty()
+    }
+
+    /// Replaces the batch with the segments `(px[i], py[i]) -> (qx[i], qy[i])`.
+    ///
+    /// # Panics
+    /// If the slices differ in length.
+    #[inline(always)]
+    pub fn set_from(&mut self, px: &[f64], py: &[f64], qx: &[f64], qy: &[f64]) {
+        let n = px.len();
+        assert!(py.len() == n && qx.len() == n && qy.len() == n);
+        for v in [&mut self.p, &mut self.q, &mut self.d, &mut self.inv] {
+            v[0].resize(n, 0.0);
+            v[1].resize(n, 0.0);
+        }
+        self.p[0].copy_from_slice(px);
+        self.p[1].copy_from_slice(py);
+        self.q[0].copy_from_slice(qx);
+        self.q[1].copy_from_slice(qy);
+        for k in 0..2 {
+            let (p, q) = (&self.p[k][..n], &self.q[k][..n]);
+            let (d, inv) = (&mut self.d[k][..n], &mut self.inv[k][..n]);
+            for i in 0..n {
+                // The same arithmetic as `Segment::new`.
+                d[i] = q[i] - p[i];
+                inv[i] = 1.0 / d[i];
+            }
+        }
     }
 
     /// Appends the segment `p -> q`.
@@ -148,8 +194,10 @@ impl SegmentBatch {
         self.or_hits_generic(r, hit_out)
     }
 
+    /// [`SegmentBatch::or_hits_open_rect`] without the run-time dispatch, inlined into the
+    /// caller: for callers that dispatch a larger kernel themselves.
     #[inline(always)]
-    fn or_hits_generic(&self, r: &Rect, hit_out: &mut [bool]) {
+    pub fn or_hits_generic(&self, r: &Rect, hit_out: &mut [bool]) {
         let n = self.len();
         let (px, py) = (&self.p[0][..n], &self.p[1][..n]);
         let (qx, qy) = (&self.q[0][..n], &self.q[1][..n]);

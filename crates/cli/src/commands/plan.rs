@@ -1,0 +1,101 @@
+//! `rlpath plan`: run a classical planner on a map.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::Instant;
+
+use anyhow::Context;
+use clap::ValueEnum;
+use rlpath::render::{render_map, PathOverlay};
+use rlpath_planners::{load_validated_map, ExactPlanner, GridAstar, Planner};
+use serde_json::json;
+
+use super::output::{fmt_point, map_json, print_json, waypoints_json};
+
+/// The classical planners.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum PlannerName {
+    /// Exact shortest path: visibility graph over the grown obstacles.
+    Exact,
+    /// A* on an 8-connected occupancy grid (cell size --resolution).
+    Astar,
+}
+
+impl PlannerName {
+    /// The planner, built from validated arguments.
+    pub fn build(self, resolution: f64) -> Box<dyn Planner> {
+        match self {
+            PlannerName::Exact => Box::new(ExactPlanner),
+            PlannerName::Astar => Box::new(GridAstar::new(resolution)),
+        }
+    }
+}
+
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// The map file (TOML).
+    #[arg(long)]
+    pub map: PathBuf,
+    /// Which planner to run.
+    #[arg(long, value_enum, default_value_t = PlannerName::Exact)]
+    pub planner: PlannerName,
+    /// Grid cell size in world units (astar only).
+    #[arg(long, default_value_t = 0.1, allow_negative_numbers = true)]
+    pub resolution: f64,
+    /// Also draw the map with the path to this file (.png or .svg).
+    #[arg(long, value_name = "OUT")]
+    pub plot: Option<PathBuf>,
+    /// Print one JSON object on stdout instead of the human table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+pub fn run(args: Args) -> anyhow::Result<ExitCode> {
+    let (map, optimal) = load_validated_map(&args.map)?;
+    let planner = args.planner.build(args.resolution);
+    let t0 = Instant::now();
+    let plan = planner
+        .plan(&map)
+        .with_context(|| format!("{} on {}", planner.name(), args.map.display()))?;
+    let seconds = t0.elapsed().as_secs_f64();
+    if let Some(out) = &args.plot {
+        let overlay = PathOverlay {
+            label: plan.planner.to_string(),
+            points: plan.waypoints.clone(),
+            color: plotters::style::RGBColor(31, 119, 180),
+            dashed: false,
+        };
+        render_map(&map, &[overlay], out)?;
+    }
+    if args.json {
+        print_json(&json!({
+            "planner": plan.planner,
+            "map": map_json(&map),
+            "length": plan.length,
+            "optimal_length": optimal.length,
+            "length_over_optimal": plan.length / optimal.length,
+            "waypoints": waypoints_json(&plan.waypoints),
+            "expanded": plan.expanded,
+            "seconds": seconds,
+            "plot": args.plot.as_ref().map(|p| p.display().to_string()),
+        }));
+    } else {
+        println!("planner     {}", plan.planner);
+        println!("map         {} ({})", map.name(), args.map.display());
+        println!(
+            "length      {:.3}  (optimal {:.3}, ratio {:.4})",
+            plan.length,
+            optimal.length,
+            plan.length / optimal.length
+        );
+        println!("time        {:.3} ms", seconds * 1e3);
+        println!("waypoints   {}", plan.waypoints.len());
+        for (i, p) in plan.waypoints.iter().enumerate() {
+            println!("  {i:>3}  {}", fmt_point(*p));
+        }
+        if let Some(out) = &args.plot {
+            println!("plot        {}", out.display());
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}
