@@ -15,7 +15,7 @@ use crate::config::EnvConfig;
 use crate::error::{Error, ErrorKind};
 use crate::obs::scale;
 use crate::reward::RewardFn;
-use crate::world::reward_fn;
+use crate::world::{check_free, reward_fn};
 
 /// Instances processed together in the collision loop (fits the L1 cache).
 const CHUNK: usize = 256;
@@ -124,16 +124,11 @@ impl VecPathWorld {
     }
 
     /// Sets instance `i`'s start and goal (both must be free) and resets it.
+    ///
+    /// # Panics
+    /// If `i >= self.len()`.
     pub fn reset_instance_to(&mut self, i: usize, start: Point, goal: Point) -> Result<(), Error> {
-        for (what, p) in [("start", start), ("goal", goal)] {
-            if !(p.is_finite() && self.map.point_free(p)) {
-                return Err(Error::new(ErrorKind::InvalidPosition {
-                    what,
-                    x: p.x,
-                    y: p.y,
-                }));
-            }
-        }
+        check_free(&self.map, start, goal)?;
         self.start_x[i] = start.x;
         self.start_y[i] = start.y;
         self.goal_x[i] = goal.x;

@@ -68,15 +68,7 @@ impl PathWorld {
     /// Starts a new episode from `start` towards `goal` (for random starts and goals);
     /// both must be free positions of the map. Later [`Env::reset`] calls reuse them.
     pub fn reset_to(&mut self, start: Point, goal: Point) -> Result<(), Error> {
-        for (what, p) in [("start", start), ("goal", goal)] {
-            if !(p.is_finite() && self.map.point_free(p)) {
-                return Err(Error::new(ErrorKind::InvalidPosition {
-                    what,
-                    x: p.x,
-                    y: p.y,
-                }));
-            }
-        }
+        check_free(&self.map, start, goal)?;
         self.start = start;
         self.goal = goal;
         self.reset();
@@ -117,6 +109,20 @@ pub fn reward_fn(config: &EnvConfig, map: &Map) -> RewardFn {
         r_step: config.r_step,
         tolerance: map.goal_tolerance(),
     }
+}
+
+/// Both `start` and `goal` are finite, free positions of `map`.
+pub(crate) fn check_free(map: &Map, start: Point, goal: Point) -> Result<(), Error> {
+    for (what, p) in [("start", start), ("goal", goal)] {
+        if !(p.is_finite() && map.point_free(p)) {
+            return Err(Error::new(ErrorKind::InvalidPosition {
+                what,
+                x: p.x,
+                y: p.y,
+            }));
+        }
+    }
+    Ok(())
 }
 
 /// Checks an action and clips it to `[-max_action, max_action]`.
