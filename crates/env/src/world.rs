@@ -65,6 +65,11 @@ impl PathWorld {
         &self.config
     }
 
+    /// The observation builder (pure: replay buffers scale relabelled goals with it).
+    pub fn observation_builder(&self) -> &ObservationBuilder {
+        &self.obs
+    }
+
     /// Starts a new episode from `start` towards `goal` (for random starts and goals);
     /// both must be free positions of the map. Later [`Env::reset`] calls reuse them.
     pub fn reset_to(&mut self, start: Point, goal: Point) -> Result<(), Error> {

@@ -1,0 +1,95 @@
+//! HER sampling throughput: a batch of 256 with `future`, k = 4, from a buffer of 1000
+//! episodes of 100 steps (observation_dim 2, so inputs of 4), the paper's setting.
+//! Also the uniform `ReplayBuffer` with the same 100,000 transitions, for comparison.
+//!
+//! Run: `cargo bench -p rlpath-replay --bench her_sample`. Criterion reports the
+//! throughput in elements (= sampled transitions) per second.
+
+use std::hint::black_box;
+
+use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rlpath_env::{ObservationBuilder, ObservationConfig, RewardFn};
+use rlpath_map::{parse_map, Point};
+use rlpath_replay::{
+    Batch, Capacity, Episode, GoalStrategy, HerBuffer, HerConfig, ReplayBuffer, Transition,
+};
+
+const EPISODES: usize = 1000;
+const STEPS: usize = 100;
+const BATCH: usize = 256;
+
+fn random_episode(rng: &mut ChaCha8Rng) -> Episode {
+    let mut p = Point::new(1.0, 1.0);
+    let obs = |p: Point| [(p.x / 10.0 - 1.0) as f32, (p.y / 10.0 - 1.0) as f32];
+    let mut ep = Episode::new(Point::new(11.0, 17.0), &obs(p), p);
+    for _ in 0..STEPS {
+        let a = [rng.random_range(-1.0..=1.0), rng.random_range(-1.0..=1.0)];
+        let q = Point::new(p.x + a[0], p.y + a[1]);
+        let collided = !(0.25..=19.75).contains(&q.x) || !(0.25..=19.75).contains(&q.y);
+        if !collided {
+            p = q;
+        }
+        ep.push_step(&[a[0] as f32, a[1] as f32], &obs(p), p, collided);
+    }
+    ep
+}
+
+fn her_sample(c: &mut Criterion) {
+    let map = parse_map(include_str!("../../../maps/map1.toml"), None).expect("map1");
+    let goals = ObservationBuilder::new(ObservationConfig::Position, &map).expect("builder");
+    let reward = RewardFn {
+        r_goal: 10.0,
+        r_collision: -10.0,
+        r_step: -1.0,
+        tolerance: map.goal_tolerance(),
+    };
+    let config = HerConfig {
+        strategy: GoalStrategy::Future,
+        k: 4,
+        capacity: Capacity::Episodes(10_000),
+    };
+    let mut buf = HerBuffer::new(config, 2, 2, reward, goals).expect("buffer");
+    let mut rng = ChaCha8Rng::seed_from_u64(0);
+    let mut uniform = ReplayBuffer::new(EPISODES * STEPS, 4, 2).expect("buffer");
+    for _ in 0..EPISODES {
+        let ep = random_episode(&mut rng);
+        for t in 0..STEPS {
+            let o = |t: usize| [ep.observations[2 * t], ep.observations[2 * t + 1], 0.1, 0.7];
+            uniform
+                .push(&Transition {
+                    obs: &o(t),
+                    action: &ep.actions[2 * t..2 * t + 2],
+                    reward: -1.0,
+                    next_obs: &o(t + 1),
+                    terminated: false,
+                    truncated: t + 1 == STEPS,
+                    collided: ep.collided[t],
+                })
+                .expect("push");
+        }
+        buf.push_episode(ep).expect("push");
+    }
+    assert_eq!(buf.num_transitions(), EPISODES * STEPS);
+
+    let mut batch = Batch::new(BATCH, buf.obs_dim(), buf.act_dim());
+    let mut g = c.benchmark_group("her_sample");
+    g.throughput(Throughput::Elements(BATCH as u64));
+    g.bench_function("future_k4_batch256_1000x100", |b| {
+        b.iter(|| {
+            buf.sample(&mut rng, &mut batch).expect("sample");
+            black_box(&batch);
+        })
+    });
+    g.bench_function("uniform_batch256_100000", |b| {
+        b.iter(|| {
+            uniform.sample(&mut rng, &mut batch).expect("sample");
+            black_box(&batch);
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, her_sample);
+criterion_main!(benches);

@@ -1,0 +1,296 @@
+//! [`Episode`]: one finished episode as the trainer records it, and [`StoredEpisode`], the
+//! validated form a [`HerBuffer`](crate::HerBuffer) keeps (achieved goals as `[f64; 2]`,
+//! never `f32`, so a recomputed reward matches the environment's bit for bit).
+
+use rlpath_map::Point;
+use serde::{Deserialize, Serialize};
+
+use crate::error::{check_finite_f32, check_len, Error, ErrorKind};
+
+/// One finished episode of `T` steps, as the trainer records it.
+///
+/// Index `t` of `observations` and `achieved` is the state *before* step `t`; index `t`
+/// of `actions` and `collided` is step `t` itself. So step `t` goes from
+/// `(o_t, ag_t)` to `(o_{t+1}, ag_{t+1})`.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct Episode {
+    /// The goal the episode was run towards.
+    pub desired_goal: Point,
+    /// `(T + 1) * observation_dim`: goal-free observations `o_0..o_T`
+    /// (as [`GoalEnv::write_observation`](rlpath_env::GoalEnv::write_observation) writes them).
+    pub observations: Vec<f32>,
+    /// `T + 1`: achieved goals `ag_0..ag_T` (the robot's positions).
+    pub achieved: Vec<Point>,
+    /// `T * act_dim`: actions `a_0..a_{T-1}`.
+    pub actions: Vec<f32>,
+    /// `T`: whether step `t` was a blocked move.
+    pub collided: Vec<bool>,
+}
+
+impl Episode {
+    /// An episode that starts with observation `o_0` at achieved goal `ag_0`; add steps
+    /// with [`Episode::push_step`].
+    pub fn new(desired_goal: Point, observation: &[f32], achieved: Point) -> Self {
+        Self {
+            desired_goal,
+            observations: observation.to_vec(),
+            achieved: vec![achieved],
+            actions: Vec::new(),
+            collided: Vec::new(),
+        }
+    }
+
+    /// Records one step: the action taken, then the observation and achieved goal after it.
+    pub fn push_step(
+        &mut self,
+        action: &[f32],
+        observation: &[f32],
+        achieved: Point,
+        collided: bool,
+    ) {
+        self.actions.extend_from_slice(action);
+        self.observations.extend_from_slice(observation);
+        self.achieved.push(achieved);
+        self.collided.push(collided);
+    }
+
+    /// Number of steps `T` recorded so far.
+    pub fn num_steps(&self) -> usize {
+        self.collided.len()
+    }
+}
+
+/// A validated episode inside a buffer. Fields are private so that the lengths always
+/// agree; read them through the accessors.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StoredEpisode {
+    id: u64,
+    desired_goal: [f64; 2],
+    observations: Vec<f32>,
+    achieved: Vec<[f64; 2]>,
+    actions: Vec<f32>,
+    collided: Vec<bool>,
+}
+
+impl StoredEpisode {
+    /// Validates `ep` for the given dimensions and takes over its vectors.
+    pub(crate) fn from_episode(
+        ep: Episode,
+        id: u64,
+        observation_dim: usize,
+        act_dim: usize,
+    ) -> Result<Self, Error> {
+        let stored = Self {
+            id,
+            desired_goal: ep.desired_goal.to_array(),
+            observations: ep.observations,
+            // Point and [f64; 2] have the same layout, so this collect reuses the allocation.
+            achieved: ep.achieved.into_iter().map(Point::to_array).collect(),
+            actions: ep.actions,
+            collided: ep.collided,
+        };
+        stored.validate(observation_dim, act_dim)?;
+        Ok(stored)
+    }
+
+    /// Checks lengths (`T >= 1`) and finiteness.
+    pub(crate) fn validate(&self, observation_dim: usize, act_dim: usize) -> Result<(), Error> {
+        let n_act = self.actions.len();
+        if n_act % act_dim != 0 {
+            let expected = n_act - n_act % act_dim;
+            return Err(Error::length("episode.actions", expected, n_act));
+        }
+        let steps = n_act / act_dim;
+        if steps == 0 {
+            return Err(Error::new(ErrorKind::EmptyEpisode));
+        }
+        check_len("episode.collided", steps, self.collided.len())?;
+        check_len("episode.achieved", steps + 1, self.achieved.len())?;
+        let n_obs = (steps + 1).checked_mul(observation_dim).ok_or_else(|| {
+            Error::length("episode.observations", usize::MAX, self.observations.len())
+        })?;
+        check_len("episode.observations", n_obs, self.observations.len())?;
+        check_finite_f32("episode.observations", &self.observations)?;
+        check_finite_f32("episode.actions", &self.actions)?;
+        check_finite_f64("episode.desired_goal", &self.desired_goal)?;
+        check_finite_f64("episode.achieved", self.achieved.as_flattened())?;
+        Ok(())
+    }
+
+    /// The episode's id: the number of episodes pushed into the buffer before it.
+    pub fn id(&self) -> u64 {
+        self.id
+    }
+
+    /// Number of steps `T`.
+    pub fn num_steps(&self) -> usize {
+        self.collided.len()
+    }
+
+    /// The goal the episode was run towards.
+    pub fn desired_goal(&self) -> Point {
+        Point::from(self.desired_goal)
+    }
+
+    /// Goal-free observation `o_t`, `t` in `0..=T`.
+    ///
+    /// # Panics
+    /// If `t > T`.
+    #[inline]
+    pub fn observation(&self, t: usize, observation_dim: usize) -> &[f32] {
+        &self.observations[t * observation_dim..(t + 1) * observation_dim]
+    }
+
+    /// Achieved goal `ag_t`, `t` in `0..=T`.
+    ///
+    /// # Panics
+    /// If `t > T`.
+    #[inline]
+    pub fn achieved(&self, t: usize) -> Point {
+        Point::from(self.achieved[t])
+    }
+
+    /// Action `a_t`, `t` in `0..T`.
+    ///
+    /// # Panics
+    /// If `t >= T`.
+    #[inline]
+    pub fn action(&self, t: usize, act_dim: usize) -> &[f32] {
+        &self.actions[t * act_dim..(t + 1) * act_dim]
+    }
+
+    /// Whether step `t` (`0..T`) was blocked.
+    ///
+    /// # Panics
+    /// If `t >= T`.
+    #[inline]
+    pub fn collided(&self, t: usize) -> bool {
+        self.collided[t]
+    }
+}
+
+fn check_finite_f64(what: &'static str, values: &[f64]) -> Result<(), Error> {
+    match values.iter().position(|v| !v.is_finite()) {
+        None => Ok(()),
+        Some(index) => Err(Error::new(ErrorKind::NonFinite {
+            what,
+            index,
+            value: values[index],
+        })),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn two_steps() -> Episode {
+        let mut ep = Episode::new(Point::new(5.0, 5.0), &[0.0, 0.0], Point::new(1.0, 1.0));
+        ep.push_step(&[1.0, 0.0], &[0.1, 0.0], Point::new(2.0, 1.0), false);
+        ep.push_step(&[-1.0, 0.0], &[0.1, 0.0], Point::new(2.0, 1.0), true);
+        ep
+    }
+
+    fn kind(ep: Episode) -> ErrorKind {
+        StoredEpisode::from_episode(ep, 0, 2, 2)
+            .unwrap_err()
+            .kind()
+            .clone()
+    }
+
+    #[test]
+    fn recorder_builds_a_valid_episode() {
+        let ep = two_steps();
+        assert_eq!(ep.num_steps(), 2);
+        let s = StoredEpisode::from_episode(ep, 7, 2, 2).unwrap();
+        assert_eq!((s.id(), s.num_steps()), (7, 2));
+        assert_eq!(s.achieved(1), Point::new(2.0, 1.0));
+        assert_eq!(s.observation(1, 2), &[0.1, 0.0]);
+        assert_eq!(s.action(1, 2), &[-1.0, 0.0]);
+        assert!(s.collided(1));
+    }
+
+    #[test]
+    fn inconsistent_episodes_are_errors() {
+        let empty = Episode::new(Point::new(5.0, 5.0), &[0.0, 0.0], Point::new(1.0, 1.0));
+        assert_eq!(kind(empty), ErrorKind::EmptyEpisode);
+        let mut ep = two_steps();
+        ep.actions.pop();
+        assert!(matches!(
+            kind(ep),
+            ErrorKind::Length {
+                what: "episode.actions",
+                ..
+            }
+        ));
+        let mut ep = two_steps();
+        ep.collided.pop();
+        assert!(matches!(
+            kind(ep),
+            ErrorKind::Length {
+                what: "episode.collided",
+                ..
+            }
+        ));
+        let mut ep = two_steps();
+        ep.achieved.pop();
+        assert!(matches!(
+            kind(ep),
+            ErrorKind::Length {
+                what: "episode.achieved",
+                ..
+            }
+        ));
+        let mut ep = two_steps();
+        ep.observations.push(0.0);
+        assert!(matches!(
+            kind(ep),
+            ErrorKind::Length {
+                what: "episode.observations",
+                ..
+            }
+        ));
+    }
+
+    #[test]
+    fn non_finite_values_are_errors() {
+        let mut ep = two_steps();
+        ep.achieved[2].y = f64::NAN;
+        assert!(matches!(
+            kind(ep),
+            ErrorKind::NonFinite {
+                what: "episode.achieved",
+                index: 5,
+                ..
+            }
+        ));
+        let mut ep = two_steps();
+        ep.desired_goal.x = f64::INFINITY;
+        assert!(matches!(
+            kind(ep),
+            ErrorKind::NonFinite {
+                what: "episode.desired_goal",
+                ..
+            }
+        ));
+        let mut ep = two_steps();
+        ep.observations[3] = f32::NEG_INFINITY;
+        assert!(matches!(
+            kind(ep),
+            ErrorKind::NonFinite {
+                what: "episode.observations",
+                ..
+            }
+        ));
+        let mut ep = two_steps();
+        ep.actions[0] = f32::NAN;
+        assert!(matches!(
+            kind(ep),
+            ErrorKind::NonFinite {
+                what: "episode.actions",
+                ..
+            }
+        ));
+    }
+}

@@ -1,0 +1,261 @@
+//! [`HerBuffer`]: hindsight experience replay over whole episodes, relabelling at sample
+//! time (Andrychowicz et al. 2017, "Hindsight Experience Replay", arXiv:1707.01495;
+//! sampling as Stable-Baselines3's `HerReplayBuffer`).
+//!
+//! One sample:
+//! 1. a transition `(e, t)` uniform over *all stored transitions* (so long episodes are
+//!    drawn in proportion to their length);
+//! 2. with probability `1 - 1/(k+1)` the goal `g` is replaced by an achieved goal chosen
+//!    by the [`GoalStrategy`], else `g` is the episode's desired goal;
+//! 3. `obs = [o_t, scaled(g)]`, `next_obs = [o_{t+1}, scaled(g)]`, `action = a_t`,
+//!    `reward = reward(ag_{t+1}, g, collided_t)` and `terminated = reached(ag_{t+1}, g)`,
+//!    both from the environment's pure [`RewardFn`], never a copy of its logic.
+//!
+//! Achieved goals are stored as `f64`, so with the real goal the recomputed reward is the
+//! one the environment gave, bit for bit.
+
+use rand::Rng;
+use rlpath_env::{ObservationBuilder, RewardFn};
+use rlpath_map::Point;
+
+use crate::batch::Batch;
+use crate::episode::{Episode, StoredEpisode};
+use crate::error::{Error, ErrorKind};
+pub use crate::her_config::{Capacity, GoalStrategy, HerConfig};
+use crate::store::EpisodeStore;
+
+/// Length of the scaled goal appended to each observation.
+pub const GOAL_DIM: usize = 2;
+
+/// Where the goal of one sampled transition came from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum GoalSource {
+    /// The episode's own desired goal (not relabelled).
+    Desired,
+    /// Achieved goal `ag_index` of the episode with id `episode_id` (relabelled).
+    Achieved { episode_id: u64, index: usize },
+}
+
+/// What one row of a sampled batch is made of (for tests, logging and debugging).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HerSample {
+    /// Id of the episode the transition comes from (see [`StoredEpisode::id`]).
+    pub episode_id: u64,
+    /// Step `t` of that episode (`0..T`).
+    pub step: usize,
+    /// The goal written into `obs` and `next_obs`.
+    pub goal: Point,
+    /// Where `goal` came from.
+    pub goal_source: GoalSource,
+    /// `reward(ag_{t+1}, goal, collided_t)` in full precision (the batch holds it as `f32`).
+    pub reward: f64,
+    /// `reached(ag_{t+1}, goal)`.
+    pub terminated: bool,
+}
+
+/// Hindsight experience replay buffer of whole episodes.
+#[derive(Clone, Debug)]
+pub struct HerBuffer {
+    config: HerConfig,
+    store: EpisodeStore,
+    reward: RewardFn,
+    goals: ObservationBuilder,
+}
+
+impl HerBuffer {
+    /// An empty buffer for episodes of `observation_dim` goal-free observations and
+    /// `act_dim` actions. `reward` is the environment's reward function and `goals`
+    /// scales goals as the agent sees them ([`ObservationBuilder::write_goal`]); sampled
+    /// inputs have `observation_dim + 2` components.
+    pub fn new(
+        config: HerConfig,
+        observation_dim: usize,
+        act_dim: usize,
+        reward: RewardFn,
+        goals: ObservationBuilder,
+    ) -> Result<Self, Error> {
+        config.validate()?;
+        let store = EpisodeStore::new(config.capacity, observation_dim, act_dim)?;
+        Self::from_store(config, store, reward, goals)
+    }
+
+    /// A buffer around a restored store (see [`HerBuffer::store`]: the store serializes,
+    /// the reward function and goal scaling come from the environment again).
+    /// `config.capacity` must equal the store's.
+    pub fn from_store(
+        config: HerConfig,
+        store: EpisodeStore,
+        reward: RewardFn,
+        goals: ObservationBuilder,
+    ) -> Result<Self, Error> {
+        config.validate()?;
+        if config.capacity != store.capacity() {
+            return Err(Error::config(
+                "capacity",
+                format!(
+                    "{:?} differs from the restored buffer's {:?}",
+                    config.capacity,
+                    store.capacity()
+                ),
+            ));
+        }
+        Ok(Self {
+            config,
+            store,
+            reward,
+            goals,
+        })
+    }
+
+    /// Stores a finished episode, evicting the oldest whole episodes when over capacity.
+    ///
+    /// Errors (and changes nothing) on inconsistent lengths, `T == 0`, non-finite values,
+    /// or an episode longer than a transition capacity.
+    pub fn push_episode(&mut self, ep: Episode) -> Result<(), Error> {
+        self.store.push(ep).map(|_| ())
+    }
+
+    /// Episodes stored.
+    pub fn num_episodes(&self) -> usize {
+        self.store.num_episodes()
+    }
+
+    /// Transitions stored (the sum of the stored episodes' `T`).
+    pub fn num_transitions(&self) -> usize {
+        self.store.num_transitions()
+    }
+
+    /// The settings.
+    pub fn config(&self) -> &HerConfig {
+        &self.config
+    }
+
+    /// The reward function relabelled rewards come from.
+    pub fn reward_fn(&self) -> &RewardFn {
+        &self.reward
+    }
+
+    /// Length of a goal-free observation.
+    pub fn observation_dim(&self) -> usize {
+        self.store.observation_dim()
+    }
+
+    /// Length of a sampled agent input, `observation_dim + 2` (the batch's `obs_dim`).
+    pub fn obs_dim(&self) -> usize {
+        self.store.observation_dim() + GOAL_DIM
+    }
+
+    /// Number of action components.
+    pub fn act_dim(&self) -> usize {
+        self.store.act_dim()
+    }
+
+    /// The stored episodes and counters; serialize this to resume a run, and rebuild with
+    /// [`HerBuffer::from_store`].
+    pub fn store(&self) -> &EpisodeStore {
+        &self.store
+    }
+
+    /// The `index`-th stored episode, oldest first.
+    pub fn episode(&self, index: usize) -> Option<&StoredEpisode> {
+        self.store.episode(index)
+    }
+
+    /// Fills `batch` with `batch.size` transitions, relabelled as the module docs say.
+    ///
+    /// Errors if the buffer is empty or `batch` is not `obs_dim() x act_dim()`.
+    pub fn sample<R: Rng + ?Sized>(&self, rng: &mut R, batch: &mut Batch) -> Result<(), Error> {
+        self.sample_into(rng, batch, |_| {})
+    }
+
+    /// As [`HerBuffer::sample`] (the same draws from `rng`, so the same batch), and also
+    /// describes each row in `info` (cleared first; it allocates only while growing).
+    pub fn sample_with_info<R: Rng + ?Sized>(
+        &self,
+        rng: &mut R,
+        batch: &mut Batch,
+        info: &mut Vec<HerSample>,
+    ) -> Result<(), Error> {
+        info.clear();
+        self.sample_into(rng, batch, |s| info.push(s))
+    }
+
+    fn sample_into<R: Rng + ?Sized>(
+        &self,
+        rng: &mut R,
+        batch: &mut Batch,
+        mut sink: impl FnMut(HerSample),
+    ) -> Result<(), Error> {
+        let (od, ad) = (self.observation_dim(), self.act_dim());
+        let obs_dim = od + GOAL_DIM;
+        batch.check_shape(obs_dim, ad)?;
+        if self.store.num_transitions() == 0 {
+            return Err(Error::new(ErrorKind::EmptyBuffer));
+        }
+        let k = self.config.k;
+        for i in 0..batch.size {
+            let Some((e, t)) = self.store.sample_transition(rng) else {
+                return Err(Error::new(ErrorKind::EmptyBuffer));
+            };
+            let ep = self.store.get(e);
+            let relabel = k > 0 && rng.random_range(0..=k) != 0;
+            let (goal, goal_source) = if relabel {
+                self.relabel(rng, ep, t)
+            } else {
+                (ep.desired_goal(), GoalSource::Desired)
+            };
+            let achieved = ep.achieved(t + 1);
+            let collided = ep.collided(t);
+            let reward = self.reward.reward(achieved, goal, collided);
+            let terminated = self.reward.reached(achieved, goal);
+
+            let row = i * obs_dim..(i + 1) * obs_dim;
+            let obs = &mut batch.obs[row.clone()];
+            obs[..od].copy_from_slice(ep.observation(t, od));
+            self.goals.write_goal(goal, &mut obs[od..]);
+            let next_obs = &mut batch.next_obs[row];
+            next_obs[..od].copy_from_slice(ep.observation(t + 1, od));
+            next_obs[od..].copy_from_slice(&batch.obs[i * obs_dim + od..(i + 1) * obs_dim]);
+            batch.action[i * ad..(i + 1) * ad].copy_from_slice(ep.action(t, ad));
+            batch.reward[i] = reward as f32;
+            batch.terminated[i] = if terminated { 1.0 } else { 0.0 };
+            sink(HerSample {
+                episode_id: ep.id(),
+                step: t,
+                goal,
+                goal_source,
+                reward,
+                terminated,
+            });
+        }
+        Ok(())
+    }
+
+    /// A substitute goal for step `t` of `ep`, chosen by the strategy.
+    #[inline]
+    fn relabel<R: Rng + ?Sized>(
+        &self,
+        rng: &mut R,
+        ep: &StoredEpisode,
+        t: usize,
+    ) -> (Point, GoalSource) {
+        let steps = ep.num_steps();
+        let (source, index) = match self.config.strategy {
+            GoalStrategy::Future => (ep, rng.random_range(t + 1..=steps)),
+            GoalStrategy::Final => (ep, steps),
+            GoalStrategy::Episode => (ep, rng.random_range(1..=steps)),
+            GoalStrategy::Random => match self.store.sample_transition(rng) {
+                Some((e2, t2)) => (self.store.get(e2), t2 + 1),
+                // Unreachable: the store holds at least the transition being relabelled.
+                None => (ep, steps),
+            },
+        };
+        (
+            source.achieved(index),
+            GoalSource::Achieved {
+                episode_id: source.id(),
+                index,
+            },
+        )
+    }
+}
