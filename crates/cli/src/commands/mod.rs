@@ -1,9 +1,13 @@
 //! Subcommands: argument structs (clap derive) and the code that runs them.
 
 mod check_map;
+mod eval;
 mod output;
+mod paths;
 mod plan;
+mod progress;
 mod render;
+mod train;
 
 use std::process::ExitCode;
 
@@ -30,7 +34,26 @@ pub enum Command {
     Plan(plan::Args),
     /// Draw a map (obstacles black, start yellow, goal red), optionally with a path.
     Render(render::Args),
+    /// Train an agent on a map; writes a run directory (configuration, episodes.csv,
+    /// evals.csv, summary.json, checkpoint, path.png).
+    Train(train::Args),
+    /// Run the greedy policy of a trained run and print (and draw) its path.
+    ///
+    /// Exit status 0 when it reaches the goal without collision, 1 otherwise.
+    Eval(eval::Args),
 }
+
+/// A usage error found after argument parsing (a bad configuration): exit status 2.
+#[derive(Debug)]
+pub struct UsageError(pub String);
+
+impl std::fmt::Display for UsageError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for UsageError {}
 
 /// Runs the parsed command line.
 pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
@@ -38,5 +61,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::CheckMap(a) => check_map::run(a),
         Command::Plan(a) => plan::run(a),
         Command::Render(a) => render::run(a),
+        Command::Train(a) => train::run(a),
+        Command::Eval(a) => eval::run(a),
     }
 }

@@ -1,0 +1,102 @@
+//! The [`Agent`] interface the trainer drives, and what an update reports.
+
+use std::collections::BTreeMap;
+use std::fmt;
+
+use rand_chacha::ChaCha8Rng;
+use rlpath_replay::Batch;
+
+use crate::nn::NnError;
+
+/// The random number generator agents draw from (explicitly seeded by the trainer).
+pub type AgentRng = ChaCha8Rng;
+
+/// Named tensors as saved in a checkpoint: name, shape, values.
+pub type Tensors = Vec<(String, Vec<usize>, Vec<f32>)>;
+
+/// Tensors as loaded from a checkpoint.
+pub type LoadedTensors = BTreeMap<String, (Vec<usize>, Vec<f32>)>;
+
+/// Losses and statistics of one gradient update (for logs and numerical guards).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct UpdateStats {
+    /// Critic loss (sum over the critics).
+    pub critic_loss: f64,
+    /// Actor loss, when the actor was updated in this step.
+    pub actor_loss: Option<f64>,
+    /// State-value loss (SAC in the paper's form).
+    pub value_loss: Option<f64>,
+    /// The entropy temperature used (SAC).
+    pub alpha: Option<f64>,
+    /// Mean Q of the batch's actions.
+    pub q_mean: f64,
+}
+
+/// A training failure that stops the run.
+#[derive(Debug, Clone, PartialEq)]
+pub enum AgentError {
+    /// A loss or a network's output became NaN or infinite.
+    NonFinite {
+        network: &'static str,
+        what: &'static str,
+        update: u64,
+    },
+}
+
+impl fmt::Display for AgentError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            AgentError::NonFinite {
+                network,
+                what,
+                update,
+            } => write!(
+                f,
+                "non-finite {what} in network `{network}` at update {update}: training \
+                 diverged (try a smaller learning rate)"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for AgentError {}
+
+/// An off-policy agent with actions in `[-1, 1]^act_dim` (the trainer scales them to the
+/// environment's range).
+pub trait Agent: Send {
+    /// The algorithm's name as the command line spells it.
+    fn name(&self) -> &'static str;
+    /// Input length.
+    fn obs_dim(&self) -> usize;
+    /// Action length.
+    fn act_dim(&self) -> usize;
+    /// The action for one input: exploring (stochastic policy or exploration noise) or
+    /// greedy (the deterministic policy of evaluations).
+    fn act(&mut self, obs: &[f32], explore: bool, rng: &mut AgentRng, out: &mut [f32]);
+    /// One gradient update on `batch`.
+    fn update(&mut self, batch: &Batch, rng: &mut AgentRng) -> Result<UpdateStats, AgentError>;
+    /// Gradient updates done so far.
+    fn updates(&self) -> u64;
+    /// Every parameter and optimiser state, named (the actor's first, as `actor.*`).
+    fn tensors(&self) -> Tensors;
+    /// Restores what [`Agent::tensors`] saved; a missing or misshapen tensor is an error.
+    fn load_tensors(&mut self, tensors: &LoadedTensors) -> Result<(), NnError>;
+}
+
+/// Returns an error when `v` is not finite.
+pub(crate) fn finite(
+    v: f64,
+    network: &'static str,
+    what: &'static str,
+    update: u64,
+) -> Result<f64, AgentError> {
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(AgentError::NonFinite {
+            network,
+            what,
+            update,
+        })
+    }
+}

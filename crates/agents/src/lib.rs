@@ -1,0 +1,26 @@
+//! rlpath-agents: the learners.
+//!
+//! - [`nn`]: hand-written dense networks over `gemm` ([`nn::Mlp`], [`nn::Adam`],
+//!   [`nn::polyak`], safetensors checkpoints), finite-difference checked.
+//! - [`Sac`] with [`SacForm::Paper`] (value network, the HER-SAC paper's equations) and
+//!   [`SacForm::Modern`] (twin target critics); [`Td3`], with DDPG as [`Td3Config::ddpg`].
+//! - [`Agent`]: the interface the trainer drives; [`UpdateStats`], [`AgentError`].
+//! - [`squash`]: the tanh-squashed Gaussian head; [`Critics`]: one or two Q networks.
+
+// Numeric loops index several same-length buffers in lockstep; iterator chains over five
+// zipped slices would read worse.
+#![allow(clippy::needless_range_loop)]
+
+pub mod agent;
+pub mod checkpoint;
+pub mod critics;
+pub mod net;
+pub mod nn;
+pub mod sac;
+pub mod squash;
+pub mod td3;
+
+pub use agent::{Agent, AgentError, AgentRng, LoadedTensors, Tensors, UpdateStats};
+pub use critics::Critics;
+pub use sac::{Sac, SacConfig, SacForm};
+pub use td3::{Td3, Td3Config};

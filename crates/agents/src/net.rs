@@ -1,0 +1,153 @@
+//! Networks as the algorithms use them: an [`Mlp`] with its preallocated workspace and
+//! input buffer ([`Net`]), plus gradients and an Adam optimiser when it is trained
+//! ([`Trained`]). Critics take `[obs, action]` rows; [`Net::forward_pair`] builds them.
+
+use rand::Rng;
+
+use crate::nn::{polyak, Activation, Adam, AdamConfig, Mlp, MlpSpec, MlpWork};
+
+/// An MLP with everything one forward/backward pass over a batch needs.
+pub struct Net {
+    pub mlp: Mlp<f32>,
+    work: MlpWork<f32>,
+    /// Output of the last forward pass (`[batch, out]`).
+    pub out: Vec<f32>,
+    /// Concatenated `[obs, action]` rows for critics.
+    input: Vec<f32>,
+    /// `dL/d input` of the last [`Net::input_grad`] (`[batch, in]`).
+    pub grad_in: Vec<f32>,
+}
+
+impl Net {
+    /// A network of `sizes` (ReLU between layers, `output` last) for batches up to
+    /// `max_batch`, initialised from `rng`.
+    pub fn new(
+        sizes: Vec<usize>,
+        output: Activation,
+        max_batch: usize,
+        rng: &mut impl Rng,
+    ) -> Self {
+        let spec = MlpSpec {
+            sizes,
+            hidden: Activation::Relu,
+            output,
+        };
+        let mlp = Mlp::new(spec.clone(), rng);
+        Self::from_mlp(mlp, max_batch)
+    }
+
+    /// Wraps an existing network (a copy for a target network, say).
+    pub fn from_mlp(mlp: Mlp<f32>, max_batch: usize) -> Self {
+        let (i, o) = (mlp.in_dim(), mlp.out_dim());
+        Self {
+            work: MlpWork::new(mlp.spec(), max_batch),
+            out: vec![0.0; max_batch * o],
+            input: vec![0.0; max_batch * i],
+            grad_in: vec![0.0; max_batch * i],
+            mlp,
+        }
+    }
+
+    /// A copy of the parameters with its own workspace (target networks).
+    pub fn duplicate(&self, max_batch: usize) -> Self {
+        Self::from_mlp(self.mlp.clone(), max_batch)
+    }
+
+    /// Forward pass over `batch` rows of `x`; the result is in `self.out[..batch * out]`.
+    pub fn forward(&mut self, x: &[f32], batch: usize) -> &[f32] {
+        let o = self.mlp.out_dim();
+        let y = self.mlp.forward(x, batch, &mut self.work);
+        self.out[..batch * o].copy_from_slice(&y[..batch * o]);
+        &self.out[..batch * o]
+    }
+
+    /// Forward pass over rows `[a_i, b_i]` (a critic's `[obs, action]`).
+    pub fn forward_pair(
+        &mut self,
+        a: &[f32],
+        a_dim: usize,
+        b: &[f32],
+        b_dim: usize,
+        batch: usize,
+    ) -> &[f32] {
+        let w = a_dim + b_dim;
+        debug_assert_eq!(w, self.mlp.in_dim());
+        for r in 0..batch {
+            self.input[r * w..r * w + a_dim].copy_from_slice(&a[r * a_dim..(r + 1) * a_dim]);
+            self.input[r * w + a_dim..(r + 1) * w].copy_from_slice(&b[r * b_dim..(r + 1) * b_dim]);
+        }
+        let o = self.mlp.out_dim();
+        let y = self
+            .mlp
+            .forward(&self.input[..batch * w], batch, &mut self.work);
+        self.out[..batch * o].copy_from_slice(&y[..batch * o]);
+        &self.out[..batch * o]
+    }
+
+    /// `dL/d input` for `dL/d output = grad_out` of the last forward pass, without the
+    /// weight gradients; the result is in `self.grad_in[..batch * in]`.
+    pub fn input_grad(&mut self, grad_out: &[f32], batch: usize) -> &[f32] {
+        let i = self.mlp.in_dim();
+        self.mlp.backward(
+            &mut self.work,
+            grad_out,
+            None,
+            Some(&mut self.grad_in[..batch * i]),
+        );
+        &self.grad_in[..batch * i]
+    }
+
+    /// Accumulates the weight gradients of the last forward pass into `grads`.
+    pub fn param_grad(&mut self, grad_out: &[f32], grads: &mut [f32]) {
+        self.mlp
+            .backward(&mut self.work, grad_out, Some(grads), None);
+    }
+
+    /// Both: weight gradients into `grads` and `dL/d input` into `self.grad_in`.
+    pub fn param_and_input_grad(&mut self, grad_out: &[f32], batch: usize, grads: &mut [f32]) {
+        let i = self.mlp.in_dim();
+        self.mlp.backward(
+            &mut self.work,
+            grad_out,
+            Some(grads),
+            Some(&mut self.grad_in[..batch * i]),
+        );
+    }
+
+    /// Polyak-averages this (target) network towards `online`.
+    pub fn track(&mut self, online: &Net, tau: f32) {
+        polyak(self.mlp.params_mut(), online.mlp.params(), tau);
+    }
+}
+
+/// A network that is trained: its gradients and its optimiser.
+pub struct Trained {
+    pub net: Net,
+    pub grads: Vec<f32>,
+    pub adam: Adam<f32>,
+}
+
+impl Trained {
+    pub fn new(net: Net, lr: f64) -> Self {
+        let n = net.mlp.num_params();
+        Self {
+            net,
+            grads: vec![0.0; n],
+            adam: Adam::new(
+                AdamConfig {
+                    lr,
+                    ..AdamConfig::default()
+                },
+                n,
+            ),
+        }
+    }
+
+    /// Zeroes the gradients, back-propagates `grad_out` from the last forward pass and
+    /// takes one Adam step.
+    pub fn step(&mut self, grad_out: &[f32]) {
+        self.grads.fill(0.0);
+        self.net.param_grad(grad_out, &mut self.grads);
+        self.adam.step(self.net.mlp.params_mut(), &self.grads);
+    }
+}

@@ -1,0 +1,426 @@
+//! Checkpoints: named `f32` tensors and string metadata in a safetensors file.
+//!
+//! The format is Hugging Face's safetensors (`safetensors.torch.load_file` opens it; with
+//! [`super::Mlp::named_tensors`] names the state dict loads into an `nn.Sequential`). On top
+//! of it, [`save_tensors`]
+//! * writes atomically: a temporary file in the same directory, `fsync`, rename, `fsync` of
+//!   the directory, so a crash leaves the old checkpoint or the new one, never half of one;
+//! * stores a checksum of every name, shape, value and metadata entry under the reserved
+//!   metadata key [`CHECKSUM_KEY`], which [`load_tensors`] verifies (files without it, as
+//!   written by PyTorch, load unverified), so a flipped bit is an error, not a silently
+//!   different network.
+
+use super::error::NnError;
+use safetensors::tensor::TensorView;
+use safetensors::{Dtype, SafeTensors};
+use std::collections::{BTreeMap, HashMap};
+use std::fs::{self, File};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// Metadata key holding the checksum (64-bit FNV-1a, hex) of a checkpoint's contents.
+/// Reserved: a caller's entry under this key is replaced on save and dropped on load.
+pub const CHECKSUM_KEY: &str = "rlpath.checksum.fnv1a64";
+
+/// Loaded tensors by name: shape and row-major `f32` values.
+pub type TensorMap = BTreeMap<String, (Vec<usize>, Vec<f32>)>;
+
+/// Writes `tensors` (name, shape, row-major values) and `metadata` to `path` as a
+/// safetensors file of little-endian `f32`, atomically (see the module docs).
+///
+/// # Errors
+/// A tensor whose value count does not match its shape, a repeated name, or an I/O error
+/// (naming the file). On error an existing file at `path` is untouched.
+pub fn save_tensors(
+    path: &Path,
+    tensors: &[(String, Vec<usize>, Vec<f32>)],
+    metadata: &BTreeMap<String, String>,
+) -> Result<(), NnError> {
+    let mut by_name: BTreeMap<&str, (&[usize], &[f32])> = BTreeMap::new();
+    for (name, shape, data) in tensors {
+        let count = shape.iter().try_fold(1usize, |acc, &d| acc.checked_mul(d));
+        if count != Some(data.len()) {
+            return Err(NnError::shape(
+                name.clone(),
+                shape.clone(),
+                vec![data.len()],
+            ));
+        }
+        if by_name.insert(name, (shape, data)).is_some() {
+            return Err(super::NnErrorKind::DuplicateTensor { name: name.clone() }.into());
+        }
+    }
+    let mut meta: BTreeMap<String, String> = metadata.clone();
+    meta.remove(CHECKSUM_KEY);
+    let sum = checksum(by_name.iter().map(|(n, (s, d))| (*n, *s, *d)), &meta);
+    meta.insert(CHECKSUM_KEY.to_owned(), format!("{sum:016x}"));
+
+    let bytes: Vec<(&str, Vec<usize>, Vec<u8>)> = by_name
+        .iter()
+        .map(|(n, (s, d))| {
+            (
+                *n,
+                s.to_vec(),
+                d.iter().flat_map(|x| x.to_le_bytes()).collect(),
+            )
+        })
+        .collect();
+    let mut views = Vec::with_capacity(bytes.len());
+    for (name, shape, data) in &bytes {
+        let view = TensorView::new(Dtype::F32, shape.clone(), data)
+            .map_err(|e| NnError::format(path, format!("tensor '{name}': {e:?}")))?;
+        views.push((*name, view));
+    }
+    let header_meta: HashMap<String, String> = meta.into_iter().collect();
+    let buffer = safetensors::serialize(views, &Some(header_meta))
+        .map_err(|e| NnError::format(path, format!("cannot serialise: {e:?}")))?;
+    write_atomic(path, &buffer)
+}
+
+/// Reads a file written by [`save_tensors`] (or any safetensors file of `f32` tensors).
+/// Returns the tensors by name and the metadata (without [`CHECKSUM_KEY`]).
+///
+/// # Errors
+/// An unreadable file; a truncated or corrupted one; a tensor of another dtype than `f32`;
+/// a checksum mismatch. Every error names the path and what is wrong; none panics.
+pub fn load_tensors(path: &Path) -> Result<(TensorMap, BTreeMap<String, String>), NnError> {
+    let buffer = fs::read(path).map_err(|e| NnError::io(path, e))?;
+    let st = SafeTensors::deserialize(&buffer)
+        .map_err(|e| NnError::format(path, describe(&e, buffer.len())))?;
+    let (_, header) = SafeTensors::read_metadata(&buffer)
+        .map_err(|e| NnError::format(path, describe(&e, buffer.len())))?;
+    let mut meta: BTreeMap<String, String> = header
+        .metadata()
+        .clone()
+        .unwrap_or_default()
+        .into_iter()
+        .collect();
+    let stored_sum = meta.remove(CHECKSUM_KEY);
+
+    let mut tensors = TensorMap::new();
+    for (name, view) in st.tensors() {
+        if view.dtype() != Dtype::F32 {
+            return Err(NnError::format(
+                path,
+                format!("tensor '{name}' has dtype {:?}, expected F32", view.dtype()),
+            ));
+        }
+        let values: Vec<f32> = view
+            .data()
+            .chunks_exact(4)
+            .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+            .collect();
+        let shape = view.shape().to_vec();
+        if shape.iter().product::<usize>() != values.len() {
+            return Err(NnError::format(
+                path,
+                format!("tensor '{name}': data does not match shape {shape:?}"),
+            ));
+        }
+        tensors.insert(name, (shape, values));
+    }
+    if let Some(stored) = stored_sum {
+        let sum = checksum(
+            tensors
+                .iter()
+                .map(|(n, (s, d))| (n.as_str(), s.as_slice(), d.as_slice())),
+            &meta,
+        );
+        if stored != format!("{sum:016x}") {
+            return Err(NnError::format(
+                path,
+                format!("checksum mismatch (stored {stored}, computed {sum:016x}): the file is corrupted"),
+            ));
+        }
+    }
+    Ok((tensors, meta))
+}
+
+/// A readable reason for a safetensors parse error.
+fn describe(e: &safetensors::SafeTensorError, len: usize) -> String {
+    use safetensors::SafeTensorError as E;
+    match e {
+        E::HeaderTooSmall => format!("file of {len} bytes is too short for a header (truncated?)"),
+        E::InvalidHeaderLength => {
+            format!("header length runs past the end of the {len}-byte file (truncated?)")
+        }
+        E::MetadataIncompleteBuffer => {
+            format!(
+                "tensor data does not fill the {len}-byte file exactly (truncated or extended?)"
+            )
+        }
+        E::HeaderTooLarge => "header length is implausibly large (corrupted?)".to_owned(),
+        E::InvalidHeader => "header is not valid UTF-8 (corrupted?)".to_owned(),
+        E::InvalidHeaderStart | E::InvalidHeaderDeserialization => {
+            "header is not valid safetensors JSON (corrupted?)".to_owned()
+        }
+        E::InvalidOffset(name) => format!("tensor '{name}' has invalid data offsets (corrupted?)"),
+        other => format!("{other:?}"),
+    }
+}
+
+/// 64-bit FNV-1a over names, shapes, values and metadata, in name order.
+fn checksum<'a>(
+    tensors: impl Iterator<Item = (&'a str, &'a [usize], &'a [f32])>,
+    meta: &BTreeMap<String, String>,
+) -> u64 {
+    let mut h = Fnv1a::new();
+    for (name, shape, data) in tensors {
+        h.write(name.as_bytes());
+        h.write(&[0]);
+        h.write(&(shape.len() as u64).to_le_bytes());
+        for &d in shape {
+            h.write(&(d as u64).to_le_bytes());
+        }
+        for x in data {
+            h.write(&x.to_le_bytes());
+        }
+    }
+    for (k, v) in meta {
+        h.write(k.as_bytes());
+        h.write(&[0]);
+        h.write(v.as_bytes());
+        h.write(&[0]);
+    }
+    h.0
+}
+
+struct Fnv1a(u64);
+
+impl Fnv1a {
+    fn new() -> Self {
+        Fnv1a(0xcbf2_9ce4_8422_2325)
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.0 ^= u64::from(b);
+            self.0 = self.0.wrapping_mul(0x0100_0000_01b3);
+        }
+    }
+}
+
+/// Writes `bytes` to a fresh temporary file beside `path`, syncs it, renames it over
+/// `path` and syncs the directory.
+fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), NnError> {
+    static COUNTER: AtomicU64 = AtomicU64::new(0);
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let Some(file_name) = path.file_name() else {
+        return Err(NnError::format(path, "not a file path"));
+    };
+    let tmp = dir.join(format!(
+        ".{}.tmp.{}.{}",
+        file_name.to_string_lossy(),
+        std::process::id(),
+        COUNTER.fetch_add(1, Ordering::Relaxed)
+    ));
+    let result = (|| {
+        let mut f = File::create(&tmp).map_err(|e| NnError::io(&tmp, e))?;
+        f.write_all(bytes).map_err(|e| NnError::io(&tmp, e))?;
+        f.sync_all().map_err(|e| NnError::io(&tmp, e))?;
+        drop(f);
+        fs::rename(&tmp, path).map_err(|e| NnError::io(path, e))?;
+        // Persist the rename itself; not every platform can open a directory, so this is
+        // best effort.
+        if let Ok(d) = File::open(&dir) {
+            let _ = d.sync_all();
+        }
+        Ok(())
+    })();
+    if result.is_err() {
+        let _ = fs::remove_file(&tmp);
+    }
+    result
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::nn::NnErrorKind;
+
+    type Sample = (
+        Vec<(String, Vec<usize>, Vec<f32>)>,
+        BTreeMap<String, String>,
+    );
+
+    fn sample() -> Sample {
+        let tensors = vec![
+            (
+                "actor.0.weight".to_owned(),
+                vec![3, 2],
+                vec![1.0, -2.5, f32::MIN_POSITIVE, 1e-45, -0.0, 7.0],
+            ),
+            ("actor.0.bias".to_owned(), vec![3], vec![0.1, 0.2, f32::MAX]),
+            ("scalar".to_owned(), vec![], vec![42.0]),
+        ];
+        let meta = BTreeMap::from([
+            ("step".to_owned(), "1234".to_owned()),
+            ("algo".to_owned(), "sac".to_owned()),
+        ]);
+        (tensors, meta)
+    }
+
+    fn saved() -> (tempfile::TempDir, PathBuf, Vec<u8>) {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let path = dir.path().join("ckpt.safetensors");
+        let (t, m) = sample();
+        save_tensors(&path, &t, &m).expect("save");
+        let bytes = fs::read(&path).expect("read back");
+        (dir, path, bytes)
+    }
+
+    fn format_reason<T: std::fmt::Debug>(r: Result<T, NnError>, path: &Path) -> String {
+        let e = r.expect_err("must be an error");
+        let text = e.to_string();
+        assert!(
+            text.contains(&path.display().to_string()),
+            "error names the path: {text}"
+        );
+        text
+    }
+
+    #[test]
+    fn checkpoint_roundtrip_is_bit_exact() {
+        let (_dir, path, _) = saved();
+        let (t, m) = sample();
+        let (loaded, meta) = load_tensors(&path).expect("load");
+        assert_eq!(meta, m);
+        assert_eq!(loaded.len(), t.len());
+        for (name, shape, data) in &t {
+            let (s, d) = &loaded[name];
+            assert_eq!(s, shape);
+            let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(d), bits(data), "{name}");
+        }
+        // No temporary file is left behind.
+        let names: Vec<_> = fs::read_dir(path.parent().expect("dir"))
+            .expect("ls")
+            .collect();
+        assert_eq!(names.len(), 1);
+    }
+
+    #[test]
+    fn checkpoint_overwrite_replaces() {
+        let (_dir, path, _) = saved();
+        let t = vec![("x".to_owned(), vec![1], vec![5.0f32])];
+        save_tensors(&path, &t, &BTreeMap::new()).expect("overwrite");
+        let (loaded, meta) = load_tensors(&path).expect("load");
+        assert_eq!(loaded["x"], (vec![1], vec![5.0]));
+        assert!(meta.is_empty());
+    }
+
+    #[test]
+    fn checkpoint_truncated_is_error() {
+        let (_dir, path, bytes) = saved();
+        for cut in [
+            0,
+            4,
+            7,
+            8,
+            20,
+            bytes.len() / 2,
+            bytes.len() - 4,
+            bytes.len() - 1,
+        ] {
+            fs::write(&path, &bytes[..cut]).expect("write");
+            let text = format_reason(load_tensors(&path), &path);
+            assert!(text.contains("not a valid checkpoint"), "cut {cut}: {text}");
+        }
+    }
+
+    #[test]
+    fn checkpoint_bit_flips_are_errors() {
+        let (_dir, path, bytes) = saved();
+        let header_len = u64::from_le_bytes(bytes[..8].try_into().expect("8 bytes")) as usize;
+        let header = std::str::from_utf8(&bytes[8..8 + header_len]).expect("utf8");
+        // Flip a bit in: a tensor name, a dtype, a shape digit, an offset digit, a metadata
+        // value, the checksum, the header length, and the data section.
+        let at = |pat: &str| {
+            8 + header
+                .find(pat)
+                .unwrap_or_else(|| panic!("{pat} in {header}"))
+        };
+        let targets = [
+            (at("actor.0.bias") + 6, 0x01),
+            (at("F32") + 2, 0x01),
+            (at("[3,2]") + 1, 0x02),
+            (at("data_offsets") + 16, 0x01),
+            (at("1234"), 0x04),
+            (at(CHECKSUM_KEY) + CHECKSUM_KEY.len() + 5, 0x01),
+            (0, 0x10),
+            (bytes.len() - 3, 0x20),
+            (8 + header_len + 1, 0x01),
+        ];
+        for (pos, bit) in targets {
+            let mut b = bytes.clone();
+            b[pos] ^= bit;
+            fs::write(&path, &b).expect("write");
+            let r = load_tensors(&path);
+            assert!(
+                r.is_err(),
+                "flip at byte {pos} (of {}) went unnoticed",
+                bytes.len()
+            );
+            format_reason(r, &path);
+        }
+    }
+
+    #[test]
+    fn checkpoint_wrong_dtype_is_error() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let path = dir.path().join("f64.safetensors");
+        let data: Vec<u8> = [1.0f64, 2.0].iter().flat_map(|x| x.to_le_bytes()).collect();
+        let view = TensorView::new(Dtype::F64, vec![2], &data).expect("view");
+        let buf = safetensors::serialize([("w", view)], &None).expect("serialise");
+        fs::write(&path, buf).expect("write");
+        let text = format_reason(load_tensors(&path), &path);
+        assert!(text.contains("'w' has dtype F64, expected F32"), "{text}");
+    }
+
+    #[test]
+    fn checkpoint_without_checksum_loads() {
+        // As written by safetensors.torch.save_file.
+        let dir = tempfile::tempdir().expect("tempdir");
+        let path = dir.path().join("torch.safetensors");
+        let data: Vec<u8> = [1.5f32, -2.0]
+            .iter()
+            .flat_map(|x| x.to_le_bytes())
+            .collect();
+        let view = TensorView::new(Dtype::F32, vec![1, 2], &data).expect("view");
+        fs::write(
+            &path,
+            safetensors::serialize([("w", view)], &None).expect("ser"),
+        )
+        .expect("write");
+        let (t, m) = load_tensors(&path).expect("load");
+        assert_eq!(t["w"], (vec![1, 2], vec![1.5, -2.0]));
+        assert!(m.is_empty());
+    }
+
+    #[test]
+    fn checkpoint_save_rejects_bad_input() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let path = dir.path().join("x.safetensors");
+        let bad = vec![("w".to_owned(), vec![2, 2], vec![1.0f32; 3])];
+        let e = save_tensors(&path, &bad, &BTreeMap::new()).expect_err("shape");
+        assert!(matches!(e.kind(), NnErrorKind::Shape { .. }), "{e}");
+        let dup = vec![
+            ("w".to_owned(), vec![1], vec![1.0f32]),
+            ("w".to_owned(), vec![1], vec![2.0]),
+        ];
+        let e = save_tensors(&path, &dup, &BTreeMap::new()).expect_err("dup");
+        assert!(
+            matches!(e.kind(), NnErrorKind::DuplicateTensor { .. }),
+            "{e}"
+        );
+        assert!(!path.exists());
+        let missing = dir.path().join("no/such/dir/x.safetensors");
+        let e = save_tensors(&missing, &[], &BTreeMap::new()).expect_err("io");
+        assert!(matches!(e.kind(), NnErrorKind::Io { .. }), "{e}");
+        let e = load_tensors(&missing).expect_err("io");
+        assert!(e.to_string().contains("no/such/dir"), "{e}");
+    }
+}

@@ -1,0 +1,1089 @@
+//! Matrix products for the dense layers.
+//!
+//! Two small register-tiled kernels written here, plus the `gemm` crate for the shapes they
+//! do not suit:
+//!
+//! * [`bcast`]: `C (+)= A B` with the rows of `B` contiguous. Each step broadcasts one
+//!   element of `A` and multiplies it into a row segment of `B`; an `MR x NW` tile of `C` stays
+//!   in registers for the whole `k` loop. No packing, so it wins when `k` is small (the input
+//!   layer, `k` = observation size) or `m` is small (a weight gradient of a narrow layer).
+//! * [`dot`]: `C (+)= A B^T` with the rows of `A` and of `B` contiguous (`k` runs along
+//!   memory in both): dot products of rows, for a narrow `n` (a 1-wide critic head, the
+//!   actor's `2 |A|` outputs).
+//! * [`gemm_general`]: the `gemm` crate (one thread), for everything of size 128 and up.
+//!
+//! Both kernels are generic over [`Scalar`] and compiled three times: for AVX-512, for
+//! AVX2 + FMA and portably, chosen at run time ([`Isa::detect`]). The `f64` finite-difference
+//! tests therefore run the same source as `f32` training. They never allocate.
+//!
+//! `gemm` 0.19 allocates a little scratch on each general-path call (a packing buffer and a
+//! `Vec<bool>`, about a microsecond per update in all). Calls into it are marked in a
+//! thread-local ([`alloc_audit`]) so the allocation test can tell those from ours.
+
+use super::scalar::Scalar;
+
+/// Marks calls into the `gemm` crate, so that an allocation-counting test can exclude the
+/// scratch allocations `gemm` makes internally. Not part of the stable API.
+#[doc(hidden)]
+pub mod alloc_audit {
+    use std::cell::Cell;
+
+    thread_local! {
+        static DEPTH: Cell<u32> = const { Cell::new(0) };
+        static CALLS: Cell<u64> = const { Cell::new(0) };
+    }
+
+    /// True while this thread is inside a call into the `gemm` crate.
+    pub fn inside_gemm_crate() -> bool {
+        DEPTH.try_with(|d| d.get() > 0).unwrap_or(false)
+    }
+
+    /// How many calls this thread has made into the `gemm` crate.
+    pub fn gemm_crate_calls() -> u64 {
+        CALLS.try_with(|c| c.get()).unwrap_or(0)
+    }
+
+    pub(super) fn enter() {
+        let _ = DEPTH.try_with(|d| d.set(d.get() + 1));
+        let _ = CALLS.try_with(|c| c.set(c.get() + 1));
+    }
+
+    pub(super) fn leave() {
+        let _ = DEPTH.try_with(|d| d.set(d.get().saturating_sub(1)));
+    }
+}
+
+/// Problem size: `C` is `m x n`, the inner dimension is `k`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct Dims {
+    pub m: usize,
+    pub n: usize,
+    pub k: usize,
+}
+
+/// A read-only strided matrix: element `(i, j)` is `data[i * rs + j * cs]`.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct View<'a, T> {
+    pub data: &'a [T],
+    pub rs: usize,
+    pub cs: usize,
+}
+
+/// A writable strided matrix: element `(i, j)` is `data[i * rs + j * cs]`.
+#[derive(Debug)]
+pub(crate) struct ViewMut<'a, T> {
+    pub data: &'a mut [T],
+    pub rs: usize,
+    pub cs: usize,
+}
+
+impl<'a, T> View<'a, T> {
+    /// Row-major `rows x cols` matrix with leading dimension `ld`.
+    pub fn rows(data: &'a [T], ld: usize) -> Self {
+        Self {
+            data,
+            rs: ld,
+            cs: 1,
+        }
+    }
+    /// The transpose of a row-major matrix with leading dimension `ld`.
+    pub fn cols(data: &'a [T], ld: usize) -> Self {
+        Self {
+            data,
+            rs: 1,
+            cs: ld,
+        }
+    }
+}
+
+impl<'a, T> ViewMut<'a, T> {
+    /// Row-major matrix with leading dimension `ld`.
+    pub fn rows(data: &'a mut [T], ld: usize) -> Self {
+        Self {
+            data,
+            rs: ld,
+            cs: 1,
+        }
+    }
+    /// The transpose of a row-major matrix with leading dimension `ld`.
+    pub fn cols(data: &'a mut [T], ld: usize) -> Self {
+        Self {
+            data,
+            rs: 1,
+            cs: ld,
+        }
+    }
+}
+
+/// Panics unless every element of a `rows x cols` matrix with strides `(rs, cs)` lies inside
+/// a buffer of `len` elements. This is what makes the pointer arithmetic below sound.
+fn check_bounds(what: &str, len: usize, rows: usize, cols: usize, rs: usize, cs: usize) {
+    if rows == 0 || cols == 0 {
+        return;
+    }
+    let last = (rows - 1)
+        .checked_mul(rs)
+        .and_then(|r| (cols - 1).checked_mul(cs).and_then(|c| r.checked_add(c)));
+    match last {
+        Some(last) if last < len => {}
+        _ => panic!(
+            "nn kernel: {what} ({rows} x {cols}, strides {rs}, {cs}) does not fit in {len} elements"
+        ),
+    }
+}
+
+/// Instruction set the hand-written kernels were compiled for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Isa {
+    /// AVX-512F (with AVX2 and FMA): 16 `f32` lanes.
+    Avx512,
+    /// AVX2 with FMA: 8 `f32` lanes.
+    Avx2,
+    /// Whatever the build target guarantees (SSE2 on x86-64), no fused multiply-add.
+    Portable,
+}
+
+impl Isa {
+    /// The best instruction set this CPU supports (cached by `std`).
+    #[inline]
+    pub fn detect() -> Self {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx512f")
+                && std::arch::is_x86_feature_detected!("fma")
+            {
+                return Isa::Avx512;
+            }
+            if std::arch::is_x86_feature_detected!("avx2")
+                && std::arch::is_x86_feature_detected!("fma")
+            {
+                return Isa::Avx2;
+            }
+        }
+        Isa::Portable
+    }
+
+    /// Every instruction set this CPU can run (for tests comparing them).
+    #[cfg(test)]
+    pub fn available() -> Vec<Isa> {
+        match Isa::detect() {
+            Isa::Avx512 => vec![Isa::Avx512, Isa::Avx2, Isa::Portable],
+            Isa::Avx2 => vec![Isa::Avx2, Isa::Portable],
+            Isa::Portable => vec![Isa::Portable],
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// SIMD vocabulary.
+// ---------------------------------------------------------------------------------------
+
+/// One SIMD register type and the handful of operations the kernels need. Implemented for
+/// AVX-512 and AVX2 registers of `f32` and `f64`, and for a plain scalar (one lane).
+///
+/// All methods are `unsafe`: the pointer ones read or write `LANES` elements, and the vector
+/// ones may be called only inside a function compiled for the instruction set.
+trait Simd {
+    type T: Scalar;
+    type V: Copy;
+    const LANES: usize;
+    /// `a * b + c` on scalars (fused where the instruction set has FMA).
+    unsafe fn fma1(a: Self::T, b: Self::T, c: Self::T) -> Self::T;
+    unsafe fn zero() -> Self::V;
+    unsafe fn splat(x: Self::T) -> Self::V;
+    unsafe fn load(p: *const Self::T) -> Self::V;
+    unsafe fn store(p: *mut Self::T, v: Self::V);
+    /// `a * b + c`.
+    unsafe fn fma(a: Self::V, b: Self::V, c: Self::V) -> Self::V;
+    unsafe fn add(a: Self::V, b: Self::V) -> Self::V;
+    unsafe fn sum(v: Self::V) -> Self::T;
+}
+
+/// One lane: plain scalar arithmetic, fused when `F` (only inside FMA-enabled functions).
+struct Lane1<T, const F: bool>(std::marker::PhantomData<T>);
+
+impl<T: Scalar, const F: bool> Simd for Lane1<T, F> {
+    type T = T;
+    type V = T;
+    const LANES: usize = 1;
+    #[inline(always)]
+    unsafe fn fma1(a: T, b: T, c: T) -> T {
+        a.mul_add_fast::<F>(b, c)
+    }
+    #[inline(always)]
+    unsafe fn zero() -> T {
+        T::ZERO
+    }
+    #[inline(always)]
+    unsafe fn splat(x: T) -> T {
+        x
+    }
+    #[inline(always)]
+    unsafe fn load(p: *const T) -> T {
+        // SAFETY: the caller guarantees `p` is valid for one read.
+        unsafe { *p }
+    }
+    #[inline(always)]
+    unsafe fn store(p: *mut T, v: T) {
+        // SAFETY: the caller guarantees `p` is valid for one write.
+        unsafe { *p = v }
+    }
+    #[inline(always)]
+    unsafe fn fma(a: T, b: T, c: T) -> T {
+        a.mul_add_fast::<F>(b, c)
+    }
+    #[inline(always)]
+    unsafe fn add(a: T, b: T) -> T {
+        a + b
+    }
+    #[inline(always)]
+    unsafe fn sum(v: T) -> T {
+        v
+    }
+}
+
+// AVX-512 intrinsics are stable since Rust 1.89. The workspace still declares 1.85, but
+// gemm's `x86-v4` feature (AVX-512, twice the speed) needs 1.89 as well, so 1.89 is the
+// real minimum of this crate; `rust-version` should be raised to match.
+#[cfg(target_arch = "x86_64")]
+#[allow(clippy::incompatible_msrv)]
+mod x86 {
+    use super::Simd;
+    use std::arch::x86_64::*;
+
+    /// Sums `N` lanes stored in `buf` pairwise (a fixed order, independent of `k`).
+    #[inline(always)]
+    fn tree_sum<T: super::Scalar, const N: usize>(mut buf: [T; N]) -> T {
+        let mut h = N / 2;
+        while h > 0 {
+            for l in 0..h {
+                let x = buf[l + h];
+                buf[l] += x;
+            }
+            h /= 2;
+        }
+        buf[0]
+    }
+
+    macro_rules! simd_impl {
+        ($name:ident, $t:ty, $v:ty, $lanes:expr, $zero:ident, $set1:ident, $loadu:ident,
+         $storeu:ident, $fmadd:ident, $add:ident) => {
+            /// SIMD register type (see [`Simd`]).
+            pub(super) struct $name;
+            impl Simd for $name {
+                type T = $t;
+                type V = $v;
+                const LANES: usize = $lanes;
+                #[inline(always)]
+                unsafe fn fma1(a: $t, b: $t, c: $t) -> $t {
+                    a.mul_add(b, c)
+                }
+                #[inline(always)]
+                unsafe fn zero() -> $v {
+                    // SAFETY: the caller runs inside a function compiled for this ISA.
+                    unsafe { $zero() }
+                }
+                #[inline(always)]
+                unsafe fn splat(x: $t) -> $v {
+                    // SAFETY: as above.
+                    unsafe { $set1(x) }
+                }
+                #[inline(always)]
+                unsafe fn load(p: *const $t) -> $v {
+                    // SAFETY: the caller guarantees `LANES` readable elements at `p`.
+                    unsafe { $loadu(p) }
+                }
+                #[inline(always)]
+                unsafe fn store(p: *mut $t, v: $v) {
+                    // SAFETY: the caller guarantees `LANES` writable elements at `p`.
+                    unsafe { $storeu(p, v) }
+                }
+                #[inline(always)]
+                unsafe fn fma(a: $v, b: $v, c: $v) -> $v {
+                    // SAFETY: as for `zero`.
+                    unsafe { $fmadd(a, b, c) }
+                }
+                #[inline(always)]
+                unsafe fn add(a: $v, b: $v) -> $v {
+                    // SAFETY: as for `zero`.
+                    unsafe { $add(a, b) }
+                }
+                #[inline(always)]
+                unsafe fn sum(v: $v) -> $t {
+                    let mut buf = [0.0 as $t; $lanes];
+                    // SAFETY: `buf` holds exactly `LANES` elements.
+                    unsafe { $storeu(buf.as_mut_ptr(), v) };
+                    tree_sum(buf)
+                }
+            }
+        };
+    }
+
+    simd_impl!(
+        Avx512F32,
+        f32,
+        __m512,
+        16,
+        _mm512_setzero_ps,
+        _mm512_set1_ps,
+        _mm512_loadu_ps,
+        _mm512_storeu_ps,
+        _mm512_fmadd_ps,
+        _mm512_add_ps
+    );
+    simd_impl!(
+        Avx512F64,
+        f64,
+        __m512d,
+        8,
+        _mm512_setzero_pd,
+        _mm512_set1_pd,
+        _mm512_loadu_pd,
+        _mm512_storeu_pd,
+        _mm512_fmadd_pd,
+        _mm512_add_pd
+    );
+    simd_impl!(
+        Avx2F32,
+        f32,
+        __m256,
+        8,
+        _mm256_setzero_ps,
+        _mm256_set1_ps,
+        _mm256_loadu_ps,
+        _mm256_storeu_ps,
+        _mm256_fmadd_ps,
+        _mm256_add_ps
+    );
+    simd_impl!(
+        Avx2F64,
+        f64,
+        __m256d,
+        4,
+        _mm256_setzero_pd,
+        _mm256_set1_pd,
+        _mm256_loadu_pd,
+        _mm256_storeu_pd,
+        _mm256_fmadd_pd,
+        _mm256_add_pd
+    );
+}
+
+/// Raw pointers of a validated kernel call, cast between `T` and the concrete `f32`/`f64`.
+#[derive(Clone, Copy)]
+struct Args<T> {
+    m: usize,
+    n: usize,
+    k: usize,
+    a: *const T,
+    a_rs: usize,
+    a_cs: usize,
+    b: *const T,
+    b_rs: usize,
+    c: *mut T,
+    c_rs: usize,
+    c_cs: usize,
+    accumulate: bool,
+}
+
+impl<T> Args<T> {
+    /// The same call on another element type of the same size (`T` is that type, see callers).
+    fn cast<U>(self) -> Args<U> {
+        Args {
+            m: self.m,
+            n: self.n,
+            k: self.k,
+            a: self.a.cast(),
+            a_rs: self.a_rs,
+            a_cs: self.a_cs,
+            b: self.b.cast(),
+            b_rs: self.b_rs,
+            c: self.c.cast(),
+            c_rs: self.c_rs,
+            c_cs: self.c_cs,
+            accumulate: self.accumulate,
+        }
+    }
+}
+
+/// Writes (or adds) an `MR x NV` block of registers to `C` at `c` (row stride `c_rs`,
+/// column stride `c_cs`; register `j` of a row starts at column `j * LANES`).
+// Index loops on purpose: with constant bounds they unroll into constant indices, which
+// keeps the accumulators in registers (iterator chains here made LLVM spill them).
+#[allow(clippy::needless_range_loop)]
+#[inline(always)]
+unsafe fn store_tile<S: Simd, const MR: usize, const NV: usize>(
+    acc: &[[S::V; NV]; MR],
+    c: *mut S::T,
+    c_rs: usize,
+    c_cs: usize,
+    accumulate: bool,
+) {
+    // SAFETY: the caller guarantees that C holds the whole block at these strides.
+    unsafe {
+        if c_cs == 1 {
+            if accumulate {
+                for r in 0..MR {
+                    for j in 0..NV {
+                        let dst = c.add(r * c_rs + j * S::LANES);
+                        S::store(dst, S::add(S::load(dst), acc[r][j]));
+                    }
+                }
+            } else {
+                for r in 0..MR {
+                    for j in 0..NV {
+                        S::store(c.add(r * c_rs + j * S::LANES), acc[r][j]);
+                    }
+                }
+            }
+        } else {
+            // Spill the registers with constant indices first, so that the accumulators
+            // themselves never live in memory, then scatter.
+            let mut buf = [[[S::T::ZERO; 16]; NV]; MR];
+            for r in 0..MR {
+                for j in 0..NV {
+                    S::store(buf[r][j].as_mut_ptr(), acc[r][j]);
+                }
+            }
+            for (r, row) in buf.iter().enumerate() {
+                for (j, regs) in row.iter().enumerate() {
+                    for (l, &x) in regs[..S::LANES].iter().enumerate() {
+                        let d = c.add(r * c_rs + (j * S::LANES + l) * c_cs);
+                        *d = if accumulate { *d + x } else { x };
+                    }
+                }
+            }
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// bcast: C (+)= A B, B rows contiguous.
+// ---------------------------------------------------------------------------------------
+
+/// Rows per register tile of [`bcast`] (6 rows x 4 registers = 24 accumulators on AVX-512).
+const BCAST_MR: usize = 6;
+
+/// One `MR x (NV * LANES)` tile of `C` at `(i0, j0)`.
+#[inline(always)]
+unsafe fn bcast_tile<S: Simd, const MR: usize, const NV: usize>(
+    p: &Args<S::T>,
+    i0: usize,
+    j0: usize,
+) {
+    // SAFETY (whole function): `bcast_with` checked that A (m x k), B (k x n) and C (m x n)
+    // lie inside their slices, and the drivers pass only tiles inside m x n.
+    unsafe {
+        let mut acc = [[S::zero(); NV]; MR];
+        let a = p.a.add(i0 * p.a_rs);
+        let b = p.b.add(j0);
+        for kk in 0..p.k {
+            let brow = b.add(kk * p.b_rs);
+            let mut bv = [S::zero(); NV];
+            for (j, v) in bv.iter_mut().enumerate() {
+                *v = S::load(brow.add(j * S::LANES));
+            }
+            let acol = a.add(kk * p.a_cs);
+            for (r, acc_r) in acc.iter_mut().enumerate() {
+                let av = S::splat(*acol.add(r * p.a_rs));
+                for (x, &bj) in acc_r.iter_mut().zip(bv.iter()) {
+                    *x = S::fma(av, bj, *x);
+                }
+            }
+        }
+        let c = p.c.add(i0 * p.c_rs + j0 * p.c_cs);
+        store_tile::<S, MR, NV>(&acc, c, p.c_rs, p.c_cs, p.accumulate);
+    }
+}
+
+/// All rows of the column block `[j0, j0 + NV * LANES)`.
+#[inline(always)]
+unsafe fn bcast_rows<S: Simd, const NV: usize>(p: &Args<S::T>, j0: usize) {
+    let mut i0 = 0;
+    // SAFETY: tiles stay inside m x n (see `bcast_tile`).
+    unsafe {
+        while i0 + BCAST_MR <= p.m {
+            bcast_tile::<S, BCAST_MR, NV>(p, i0, j0);
+            i0 += BCAST_MR;
+        }
+        match p.m - i0 {
+            0 => {}
+            1 => bcast_tile::<S, 1, NV>(p, i0, j0),
+            2 => bcast_tile::<S, 2, NV>(p, i0, j0),
+            3 => bcast_tile::<S, 3, NV>(p, i0, j0),
+            4 => bcast_tile::<S, 4, NV>(p, i0, j0),
+            _ => bcast_tile::<S, 5, NV>(p, i0, j0),
+        }
+    }
+}
+
+/// Column blocks of `NV` registers, then of one register, then single columns (`S1`).
+#[inline(always)]
+unsafe fn bcast_all<S: Simd, S1: Simd<T = S::T>, const NV: usize>(p: &Args<S::T>) {
+    let mut j0 = 0;
+    // SAFETY: blocks stay inside m x n.
+    unsafe {
+        while j0 + NV * S::LANES <= p.n {
+            bcast_rows::<S, NV>(p, j0);
+            j0 += NV * S::LANES;
+        }
+        while j0 + S::LANES <= p.n {
+            bcast_rows::<S, 1>(p, j0);
+            j0 += S::LANES;
+        }
+        while j0 < p.n {
+            bcast_rows::<S1, 1>(p, j0);
+            j0 += 1;
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// dot: C (+)= A B^T, rows of A and B contiguous.
+// ---------------------------------------------------------------------------------------
+
+/// Rows of `A` per register tile of [`dot`].
+const DOT_MR: usize = 4;
+
+/// One `MR x NR` tile of dot products at `(i0, j0)`, `LANES` lanes along `k`.
+#[inline(always)]
+unsafe fn dot_tile<S: Simd, const MR: usize, const NR: usize>(
+    p: &Args<S::T>,
+    i0: usize,
+    j0: usize,
+) {
+    // SAFETY (whole function): `dot_with` checked that A (m x k), B (n x k, rows along
+    // `b_rs`) and C (m x n) lie inside their slices; tiles stay inside m x n and every
+    // vector load ends at or before `kv <= k`.
+    unsafe {
+        let mut acc = [[S::zero(); NR]; MR];
+        let kv = p.k - p.k % S::LANES;
+        let a = p.a.add(i0 * p.a_rs);
+        let b = p.b.add(j0 * p.b_rs);
+        let mut kk = 0;
+        while kk < kv {
+            let mut av = [S::zero(); MR];
+            for (r, v) in av.iter_mut().enumerate() {
+                *v = S::load(a.add(r * p.a_rs + kk));
+            }
+            let mut bv = [S::zero(); NR];
+            for (cidx, v) in bv.iter_mut().enumerate() {
+                *v = S::load(b.add(cidx * p.b_rs + kk));
+            }
+            for (acc_r, &ar) in acc.iter_mut().zip(av.iter()) {
+                for (x, &bc) in acc_r.iter_mut().zip(bv.iter()) {
+                    *x = S::fma(ar, bc, *x);
+                }
+            }
+            kk += S::LANES;
+        }
+        for (r, acc_r) in acc.iter().enumerate() {
+            let arow = a.add(r * p.a_rs);
+            for (cidx, &v) in acc_r.iter().enumerate() {
+                let brow = b.add(cidx * p.b_rs);
+                let mut s = S::sum(v);
+                for t in kv..p.k {
+                    s = S::fma1(*arow.add(t), *brow.add(t), s);
+                }
+                let dst = p.c.add((i0 + r) * p.c_rs + (j0 + cidx) * p.c_cs);
+                *dst = if p.accumulate { *dst + s } else { s };
+            }
+        }
+    }
+}
+
+/// All rows of the column block `[j0, j0 + NR)`.
+#[inline(always)]
+unsafe fn dot_rows<S: Simd, const NR: usize>(p: &Args<S::T>, j0: usize) {
+    let mut i0 = 0;
+    // SAFETY: tiles stay inside m x n.
+    unsafe {
+        while i0 + DOT_MR <= p.m {
+            dot_tile::<S, DOT_MR, NR>(p, i0, j0);
+            i0 += DOT_MR;
+        }
+        match p.m - i0 {
+            0 => {}
+            1 => dot_tile::<S, 1, NR>(p, i0, j0),
+            2 => dot_tile::<S, 2, NR>(p, i0, j0),
+            _ => dot_tile::<S, 3, NR>(p, i0, j0),
+        }
+    }
+}
+
+/// Column blocks of 4, then one block of 3, 2 or 1.
+#[inline(always)]
+unsafe fn dot_all<S: Simd>(p: &Args<S::T>) {
+    let mut j0 = 0;
+    // SAFETY: blocks stay inside m x n.
+    unsafe {
+        while j0 + 4 <= p.n {
+            dot_rows::<S, 4>(p, j0);
+            j0 += 4;
+        }
+        match p.n - j0 {
+            0 => {}
+            1 => dot_rows::<S, 1>(p, j0),
+            2 => dot_rows::<S, 2>(p, j0),
+            _ => dot_rows::<S, 3>(p, j0),
+        }
+    }
+}
+
+/// Entry points compiled for one instruction set each.
+macro_rules! isa_entry {
+    ($name:ident, $features:literal, $t:ty, $($driver:tt)*) => {
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = $features)]
+        unsafe fn $name(p: &Args<$t>) {
+            // SAFETY: the caller checked the CPU features and the bounds.
+            unsafe { $($driver)*(p) }
+        }
+    };
+}
+
+isa_entry!(
+    bcast_avx512_f32,
+    "avx512f,avx2,fma",
+    f32,
+    bcast_all::<x86::Avx512F32, Lane1<f32, true>, 4>
+);
+isa_entry!(
+    bcast_avx512_f64,
+    "avx512f,avx2,fma",
+    f64,
+    bcast_all::<x86::Avx512F64, Lane1<f64, true>, 4>
+);
+isa_entry!(
+    bcast_avx2_f32,
+    "avx2,fma",
+    f32,
+    bcast_all::<x86::Avx2F32, Lane1<f32, true>, 2>
+);
+isa_entry!(
+    bcast_avx2_f64,
+    "avx2,fma",
+    f64,
+    bcast_all::<x86::Avx2F64, Lane1<f64, true>, 2>
+);
+isa_entry!(
+    dot_avx512_f32,
+    "avx512f,avx2,fma",
+    f32,
+    dot_all::<x86::Avx512F32>
+);
+isa_entry!(
+    dot_avx512_f64,
+    "avx512f,avx2,fma",
+    f64,
+    dot_all::<x86::Avx512F64>
+);
+isa_entry!(dot_avx2_f32, "avx2,fma", f32, dot_all::<x86::Avx2F32>);
+isa_entry!(dot_avx2_f64, "avx2,fma", f64, dot_all::<x86::Avx2F64>);
+
+/// Which kernel to run.
+#[derive(Clone, Copy)]
+enum Kernel {
+    Bcast,
+    Dot,
+}
+
+/// Runs a validated call on `isa` (downgraded to what the CPU has).
+fn run<T: Scalar>(kernel: Kernel, isa: Isa, p: Args<T>) {
+    let cpu = Isa::detect();
+    let isa = match (isa, cpu) {
+        (_, Isa::Portable) | (Isa::Portable, _) => Isa::Portable,
+        (Isa::Avx512, Isa::Avx512) => Isa::Avx512,
+        _ => Isa::Avx2,
+    };
+    let is_f32 = std::any::TypeId::of::<T>() == std::any::TypeId::of::<f32>();
+    // SAFETY: bounds were checked by the public entry points; every ISA path runs only if
+    // the CPU supports it (`isa` is capped by `cpu`); `T` is f32 or f64 (sealed `Scalar`),
+    // so the casts are identities.
+    unsafe {
+        match (kernel, isa) {
+            #[cfg(target_arch = "x86_64")]
+            (Kernel::Bcast, Isa::Avx512) if is_f32 => bcast_avx512_f32(&p.cast()),
+            #[cfg(target_arch = "x86_64")]
+            (Kernel::Bcast, Isa::Avx512) => bcast_avx512_f64(&p.cast()),
+            #[cfg(target_arch = "x86_64")]
+            (Kernel::Bcast, Isa::Avx2) if is_f32 => bcast_avx2_f32(&p.cast()),
+            #[cfg(target_arch = "x86_64")]
+            (Kernel::Bcast, Isa::Avx2) => bcast_avx2_f64(&p.cast()),
+            #[cfg(target_arch = "x86_64")]
+            (Kernel::Dot, Isa::Avx512) if is_f32 => dot_avx512_f32(&p.cast()),
+            #[cfg(target_arch = "x86_64")]
+            (Kernel::Dot, Isa::Avx512) => dot_avx512_f64(&p.cast()),
+            #[cfg(target_arch = "x86_64")]
+            (Kernel::Dot, Isa::Avx2) if is_f32 => dot_avx2_f32(&p.cast()),
+            #[cfg(target_arch = "x86_64")]
+            (Kernel::Dot, Isa::Avx2) => dot_avx2_f64(&p.cast()),
+            (Kernel::Bcast, _) => bcast_all::<Lane1<T, false>, Lane1<T, false>, 2>(&p),
+            (Kernel::Dot, _) => dot_all::<Lane1<T, false>>(&p),
+        }
+    }
+}
+
+/// `C (+)= A B` for an `m x k` matrix `A` (any strides), a `k x n` matrix `B` whose rows
+/// are contiguous (`b.cs == 1`) and an `m x n` matrix `C` (any strides). With `accumulate`
+/// false `C` is overwritten, else added to.
+///
+/// # Panics
+/// If a matrix does not fit in its slice, or `b.cs != 1`.
+pub(crate) fn bcast<T: Scalar>(
+    d: Dims,
+    a: View<'_, T>,
+    b: View<'_, T>,
+    c: ViewMut<'_, T>,
+    accumulate: bool,
+) {
+    bcast_with(Isa::detect(), d, a, b, c, accumulate)
+}
+
+/// [`bcast`] on a given instruction set (capped at what the CPU has).
+pub(crate) fn bcast_with<T: Scalar>(
+    isa: Isa,
+    d: Dims,
+    a: View<'_, T>,
+    b: View<'_, T>,
+    c: ViewMut<'_, T>,
+    accumulate: bool,
+) {
+    assert_eq!(b.cs, 1, "nn kernel bcast: rows of B must be contiguous");
+    check_bounds("bcast A", a.data.len(), d.m, d.k, a.rs, a.cs);
+    check_bounds("bcast B", b.data.len(), d.k, d.n, b.rs, 1);
+    check_bounds("bcast C", c.data.len(), d.m, d.n, c.rs, c.cs);
+    if d.m == 0 || d.n == 0 {
+        return;
+    }
+    let p = Args {
+        m: d.m,
+        n: d.n,
+        k: d.k,
+        a: a.data.as_ptr(),
+        a_rs: a.rs,
+        a_cs: a.cs,
+        b: b.data.as_ptr(),
+        b_rs: b.rs,
+        c: c.data.as_mut_ptr(),
+        c_rs: c.rs,
+        c_cs: c.cs,
+        accumulate,
+    };
+    run(Kernel::Bcast, isa, p)
+}
+
+/// `C (+)= A B^T` for a row-major `m x k` matrix `A` (`a.cs == 1`), a row-major `n x k`
+/// matrix `B` (`b.cs == 1`, passed untransposed) and an `m x n` matrix `C` (any strides).
+///
+/// # Panics
+/// If a matrix does not fit in its slice, or a row of `A` or `B` is not contiguous.
+pub(crate) fn dot<T: Scalar>(
+    d: Dims,
+    a: View<'_, T>,
+    b: View<'_, T>,
+    c: ViewMut<'_, T>,
+    accumulate: bool,
+) {
+    dot_with(Isa::detect(), d, a, b, c, accumulate)
+}
+
+/// [`dot`] on a given instruction set (capped at what the CPU has).
+pub(crate) fn dot_with<T: Scalar>(
+    isa: Isa,
+    d: Dims,
+    a: View<'_, T>,
+    b: View<'_, T>,
+    c: ViewMut<'_, T>,
+    accumulate: bool,
+) {
+    assert!(
+        a.cs == 1 && b.cs == 1,
+        "nn kernel dot: rows of A and B must be contiguous"
+    );
+    check_bounds("dot A", a.data.len(), d.m, d.k, a.rs, 1);
+    check_bounds("dot B", b.data.len(), d.n, d.k, b.rs, 1);
+    check_bounds("dot C", c.data.len(), d.m, d.n, c.rs, c.cs);
+    if d.m == 0 || d.n == 0 {
+        return;
+    }
+    let p = Args {
+        m: d.m,
+        n: d.n,
+        k: d.k,
+        a: a.data.as_ptr(),
+        a_rs: a.rs,
+        a_cs: 1,
+        b: b.data.as_ptr(),
+        b_rs: b.rs,
+        c: c.data.as_mut_ptr(),
+        c_rs: c.rs,
+        c_cs: c.cs,
+        accumulate,
+    };
+    run(Kernel::Dot, isa, p)
+}
+
+// ---------------------------------------------------------------------------------------
+// Element-wise loops compiled per instruction set.
+// ---------------------------------------------------------------------------------------
+
+/// Defines a safe generic function whose body is compiled three times (AVX-512, AVX2 + FMA,
+/// portable) and picked at run time, so that plain element-wise loops are auto-vectorised
+/// with the widest registers the CPU has. The body must be safe code.
+macro_rules! multiversion {
+    ($(#[$meta:meta])* $vis:vis fn $name:ident<$t:ident: Scalar>($($arg:ident: $ty:ty),* $(,)?) $body:block) => {
+        $(#[$meta])*
+        $vis fn $name<$t: Scalar>($($arg: $ty),*) {
+            #[inline(always)]
+            fn imp<$t: Scalar>($($arg: $ty),*) $body
+            #[cfg(target_arch = "x86_64")]
+            #[target_feature(enable = "avx512f,avx2,fma")]
+            unsafe fn v4<$t: Scalar>($($arg: $ty),*) {
+                imp::<$t>($($arg),*)
+            }
+            #[cfg(target_arch = "x86_64")]
+            #[target_feature(enable = "avx2,fma")]
+            unsafe fn v3<$t: Scalar>($($arg: $ty),*) {
+                imp::<$t>($($arg),*)
+            }
+            match $crate::nn::kernels::Isa::detect() {
+                // SAFETY: the CPU supports the features these versions were compiled for.
+                #[cfg(target_arch = "x86_64")]
+                $crate::nn::kernels::Isa::Avx512 => unsafe { v4::<$t>($($arg),*) },
+                // SAFETY: as above.
+                #[cfg(target_arch = "x86_64")]
+                $crate::nn::kernels::Isa::Avx2 => unsafe { v3::<$t>($($arg),*) },
+                _ => imp::<$t>($($arg),*),
+            }
+        }
+    };
+}
+pub(crate) use multiversion;
+
+// ---------------------------------------------------------------------------------------
+// The gemm crate.
+// ---------------------------------------------------------------------------------------
+
+/// `C (+)= A B` for strided `A` (`m x k`), `B` (`k x n`) and `C` (`m x n`) through the
+/// `gemm` crate on this thread only (`Parallelism::None`).
+///
+/// # Panics
+/// If a matrix does not fit in its slice.
+pub(crate) fn gemm_general<T: Scalar>(
+    d: Dims,
+    a: View<'_, T>,
+    b: View<'_, T>,
+    c: ViewMut<'_, T>,
+    accumulate: bool,
+) {
+    check_bounds("gemm A", a.data.len(), d.m, d.k, a.rs, a.cs);
+    check_bounds("gemm B", b.data.len(), d.k, d.n, b.rs, b.cs);
+    check_bounds("gemm C", c.data.len(), d.m, d.n, c.rs, c.cs);
+    if d.m == 0 || d.n == 0 {
+        return;
+    }
+    if d.k == 0 {
+        if !accumulate {
+            c.data.iter_mut().for_each(|x| *x = T::ZERO);
+        }
+        return;
+    }
+    let as_isize = |s: usize| isize::try_from(s).expect("nn kernel: stride overflows isize");
+    alloc_audit::enter();
+    // SAFETY: every element addressed lies inside its slice (checked above); `T` is f32 or
+    // f64 (sealed `Scalar`), which gemm supports; C does not alias A or B (&mut vs &).
+    unsafe {
+        gemm::gemm(
+            d.m,
+            d.n,
+            d.k,
+            c.data.as_mut_ptr(),
+            as_isize(c.cs),
+            as_isize(c.rs),
+            accumulate,
+            a.data.as_ptr(),
+            as_isize(a.cs),
+            as_isize(a.rs),
+            b.data.as_ptr(),
+            as_isize(b.cs),
+            as_isize(b.rs),
+            T::ONE,
+            T::ONE,
+            false,
+            false,
+            false,
+            gemm::Parallelism::None,
+        );
+    }
+    alloc_audit::leave();
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    fn random(len: usize, rng: &mut ChaCha8Rng) -> Vec<f64> {
+        (0..len).map(|_| rng.random_range(-1.0..1.0)).collect()
+    }
+
+    /// Naive `C (+)= A B` on strided views.
+    #[allow(clippy::too_many_arguments)]
+    fn naive(
+        d: Dims,
+        a: &[f64],
+        (ars, acs): (usize, usize),
+        b: &[f64],
+        (brs, bcs): (usize, usize),
+        c: &mut [f64],
+        (crs, ccs): (usize, usize),
+        acc: bool,
+    ) {
+        for i in 0..d.m {
+            for j in 0..d.n {
+                let mut s = 0.0;
+                for p in 0..d.k {
+                    s += a[i * ars + p * acs] * b[p * brs + j * bcs];
+                }
+                let dst = &mut c[i * crs + j * ccs];
+                *dst = if acc { *dst + s } else { s };
+            }
+        }
+    }
+
+    fn to<T: Scalar>(v: &[f64]) -> Vec<T> {
+        v.iter().map(|&x| T::from_f64(x)).collect()
+    }
+
+    fn close<T: Scalar>(got: &[T], want: &[f64], tol: f64, what: &str) {
+        assert_eq!(got.len(), want.len());
+        for (i, (g, w)) in got.iter().zip(want).enumerate() {
+            let g = g.to_f64();
+            assert!(
+                (g - w).abs() <= tol * (1.0 + w.abs()),
+                "{what}: element {i}: got {g}, want {w}"
+            );
+        }
+    }
+
+    const SHAPES: &[(usize, usize, usize)] = &[
+        (1, 1, 1),
+        (1, 7, 3),
+        (5, 1, 9),
+        (6, 64, 6),
+        (7, 65, 5),
+        (13, 17, 33),
+        (256, 128, 6),
+        (3, 100, 256),
+        (128, 6, 256),
+        (37, 130, 1),
+        (256, 4, 128),
+        (9, 3, 0),
+    ];
+
+    fn check_kernels<T: Scalar>(tol: f64) {
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        for &(m, n, k) in SHAPES {
+            let d = Dims { m, n, k };
+            for isa in Isa::available() {
+                for acc in [false, true] {
+                    // bcast, A column-major-ish (strided both ways), B row-major with padding,
+                    // C transposed.
+                    let a = random((m * k).max(1) * 2, &mut rng);
+                    let b = random(k * (n + 3) + 1, &mut rng);
+                    let c0 = random(m * n, &mut rng);
+                    let mut want = c0.clone();
+                    naive(d, &a, (1, m.max(1)), &b, (n + 3, 1), &mut want, (1, m), acc);
+                    let mut got = to::<T>(&c0);
+                    let (at, bt) = (to::<T>(&a), to::<T>(&b));
+                    bcast_with(
+                        isa,
+                        d,
+                        View {
+                            data: &at,
+                            rs: 1,
+                            cs: m.max(1),
+                        },
+                        View::rows(&bt, n + 3),
+                        ViewMut {
+                            data: &mut got,
+                            rs: 1,
+                            cs: m,
+                        },
+                        acc,
+                    );
+                    close(
+                        &got,
+                        &want,
+                        tol,
+                        &format!("bcast {isa:?} {m}x{n}x{k} acc={acc}"),
+                    );
+
+                    // dot: A row-major, B row-major n x k, C row-major.
+                    let b2 = random(n * (k + 2), &mut rng);
+                    let a2 = random(m * (k + 1), &mut rng);
+                    let mut want = c0.clone();
+                    naive(d, &a2, (k + 1, 1), &b2, (1, k + 2), &mut want, (n, 1), acc);
+                    let mut got = to::<T>(&c0);
+                    let (at, bt) = (to::<T>(&a2), to::<T>(&b2));
+                    dot_with(
+                        isa,
+                        d,
+                        View::rows(&at, k + 1),
+                        View::rows(&bt, k + 2),
+                        ViewMut::rows(&mut got, n),
+                        acc,
+                    );
+                    close(
+                        &got,
+                        &want,
+                        tol,
+                        &format!("dot {isa:?} {m}x{n}x{k} acc={acc}"),
+                    );
+                }
+            }
+            // gemm on the same problem as dot.
+            let a2 = random(m * k, &mut rng);
+            let b2 = random(n * k, &mut rng);
+            let mut want = vec![0.0; m * n];
+            naive(d, &a2, (k, 1), &b2, (1, k), &mut want, (n, 1), false);
+            let mut got = vec![T::ONE; m * n];
+            let (at, bt) = (to::<T>(&a2), to::<T>(&b2));
+            gemm_general(
+                d,
+                View::rows(&at, k),
+                View::cols(&bt, k),
+                ViewMut::rows(&mut got, n),
+                false,
+            );
+            close(&got, &want, tol, &format!("gemm {m}x{n}x{k}"));
+        }
+    }
+
+    #[test]
+    fn kernels_match_naive_f64() {
+        check_kernels::<f64>(1e-12);
+    }
+
+    #[test]
+    fn kernels_match_naive_f32() {
+        check_kernels::<f32>(1e-4);
+    }
+
+    #[test]
+    #[should_panic(expected = "does not fit")]
+    fn kernel_bounds_are_checked() {
+        let a = [0.0f32; 5];
+        let b = [0.0f32; 6];
+        let mut c = [0.0f32; 4];
+        bcast(
+            Dims { m: 2, n: 2, k: 3 },
+            View::rows(&a, 3),
+            View::rows(&b, 2),
+            ViewMut::rows(&mut c, 2),
+            false,
+        );
+    }
+}

@@ -1,0 +1,516 @@
+//! Soft actor-critic in two forms.
+//!
+//! - [`SacForm::Paper`] (`sac-v1`): Haarnoja et al. 2018, "Soft Actor-Critic: Off-Policy
+//!   Maximum Entropy Deep Reinforcement Learning with a Stochastic Actor" (arXiv:1801.01290),
+//!   as the HER-SAC paper writes it (its eqs. 13-20): a state-value network `V_psi` regressed
+//!   on `min_i Q_i(s, a~) - alpha log pi(a~|s)` (eq. 5), two soft Q networks regressed on
+//!   `r + gamma (1 - terminated) V_target(s')` (eqs. 7-8), the policy by the reparameterised
+//!   objective `alpha log pi(a~|s) - min_i Q_i(s, a~)` (eqs. 12-13, the paper's eq. 20), and a
+//!   Polyak-averaged target `V`. All three gradients are taken at the same parameters, as in
+//!   the paper's Algorithm 1.
+//! - [`SacForm::Modern`] (`sac`): Haarnoja et al. 2018b, "Soft Actor-Critic Algorithms and
+//!   Applications" (arXiv:1812.05905), as Stable-Baselines3 and CleanRL implement it: no `V`
+//!   network, twin target Q networks,
+//!   `y = r + gamma (1 - terminated) (min_i Q_target_i(s', a') - alpha log pi(a'|s'))`,
+//!   and the SB3 update order (temperature, critics, then actor against the updated
+//!   critics).
+//!
+//! In both, the temperature is fixed or learned by `J(alpha) = E[-alpha (log pi + H_target)]`
+//! (arXiv:1812.05905 eq. 18) over `log alpha`, with `H_target = -|A|` by default.
+//! Time-outs are bootstrapped: only `terminated` cuts the target.
+
+use rand::Rng;
+use rand_distr::StandardNormal;
+use serde::{Deserialize, Serialize};
+
+use crate::agent::{finite, Agent, AgentError, AgentRng, LoadedTensors, Tensors, UpdateStats};
+use crate::checkpoint::{load_trained, save_net, save_trained, tensor};
+use crate::critics::Critics;
+use crate::net::{Net, Trained};
+use crate::nn::{Activation, Adam, AdamConfig, NnError};
+use crate::squash::{self, LogStdBounds};
+use rlpath_replay::Batch;
+
+/// Which SAC.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SacForm {
+    /// With a state-value network, as in the 2018 paper and the HER-SAC paper.
+    Paper,
+    /// Twin target Q networks, no value network (SB3, CleanRL).
+    Modern,
+}
+
+/// SAC hyperparameters. Defaults are the HER-SAC paper's protocol (PATHWORLD.md).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SacConfig {
+    /// Hidden layer sizes of every network.
+    pub hidden: Vec<usize>,
+    /// Adam learning rate of the policy.
+    pub actor_lr: f64,
+    /// Adam learning rate of the Q (and V) networks.
+    pub critic_lr: f64,
+    /// Adam learning rate of `log alpha` (when learned).
+    pub alpha_lr: f64,
+    /// Discount factor.
+    pub gamma: f64,
+    /// Polyak coefficient of the target networks.
+    pub tau: f64,
+    /// Initial (or fixed) entropy temperature.
+    pub alpha: f64,
+    /// Learn the temperature towards `target_entropy`.
+    pub learn_alpha: bool,
+    /// Target entropy; `None` means `-|A|`.
+    pub target_entropy: Option<f64>,
+    /// Lower clamp of the policy's log standard deviation.
+    pub log_std_min: f64,
+    /// Upper clamp of the policy's log standard deviation.
+    pub log_std_max: f64,
+}
+
+impl Default for SacConfig {
+    fn default() -> Self {
+        Self {
+            hidden: vec![128, 128],
+            actor_lr: 1e-3,
+            critic_lr: 1e-3,
+            alpha_lr: 1e-3,
+            gamma: 0.98,
+            tau: 0.005,
+            alpha: 1.0,
+            learn_alpha: true,
+            target_entropy: None,
+            log_std_min: -20.0,
+            log_std_max: 2.0,
+        }
+    }
+}
+
+impl SacConfig {
+    /// Checks every field; the error names the first bad one.
+    pub fn validate(&self) -> Result<(), String> {
+        check_common(&self.hidden, self.gamma, self.tau)?;
+        for (name, v) in [
+            ("actor_lr", self.actor_lr),
+            ("critic_lr", self.critic_lr),
+            ("alpha_lr", self.alpha_lr),
+            ("alpha", self.alpha),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(format!(
+                    "`{name}` must be a positive finite number, found {v}"
+                ));
+            }
+        }
+        if let Some(h) = self.target_entropy {
+            if !h.is_finite() {
+                return Err(format!("`target_entropy` must be finite, found {h}"));
+            }
+        }
+        if !(self.log_std_min.is_finite()
+            && self.log_std_max.is_finite()
+            && self.log_std_min < self.log_std_max)
+        {
+            return Err(format!(
+                "`log_std_min` ({}) must be below `log_std_max` ({}), both finite",
+                self.log_std_min, self.log_std_max
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// Checks the fields every algorithm has.
+pub(crate) fn check_common(hidden: &[usize], gamma: f64, tau: f64) -> Result<(), String> {
+    if hidden.is_empty() || hidden.iter().any(|&h| h == 0 || h > 4096) {
+        return Err(format!(
+            "`hidden` must list 1 or more layer sizes in 1..=4096, found {hidden:?}"
+        ));
+    }
+    if !(gamma.is_finite() && (0.0..=1.0).contains(&gamma)) {
+        return Err(format!("`gamma` must be in [0, 1], found {gamma}"));
+    }
+    if !(tau.is_finite() && tau > 0.0 && tau <= 1.0) {
+        return Err(format!("`tau` must be in (0, 1], found {tau}"));
+    }
+    Ok(())
+}
+
+/// The value networks of the paper's form.
+struct ValueNets {
+    v: Trained,
+    v_target: Net,
+}
+
+/// A SAC agent.
+pub struct Sac {
+    form: SacForm,
+    config: SacConfig,
+    obs_dim: usize,
+    act_dim: usize,
+    bounds: LogStdBounds,
+    target_entropy: f64,
+    actor: Trained,
+    critics: Critics,
+    value: Option<ValueNets>,
+    log_alpha: f32,
+    alpha_adam: Adam<f32>,
+    updates: u64,
+    // Preallocated buffers, `max_batch` rows each.
+    head: Vec<f32>,
+    eps: Vec<f32>,
+    act: Vec<f32>,
+    logp: Vec<f32>,
+    next_act: Vec<f32>,
+    next_logp: Vec<f32>,
+    y: Vec<f32>,
+    min_q: Vec<f32>,
+    grad_act: Vec<f32>,
+    grad_logp: Vec<f32>,
+    grad_head: Vec<f32>,
+    grad_v: Vec<f32>,
+}
+
+impl Sac {
+    /// A new agent for inputs of `obs_dim` and actions of `act_dim`, trained on batches of
+    /// at most `max_batch`.
+    pub fn new(
+        form: SacForm,
+        config: SacConfig,
+        obs_dim: usize,
+        act_dim: usize,
+        max_batch: usize,
+        rng: &mut impl Rng,
+    ) -> Self {
+        let mut actor_sizes = vec![obs_dim];
+        actor_sizes.extend_from_slice(&config.hidden);
+        actor_sizes.push(2 * act_dim);
+        let actor = Trained::new(
+            Net::new(actor_sizes, Activation::Identity, max_batch, rng),
+            config.actor_lr,
+        );
+        let modern = form == SacForm::Modern;
+        let critics = Critics::new(
+            2,
+            obs_dim,
+            act_dim,
+            &config.hidden,
+            config.critic_lr,
+            modern,
+            max_batch,
+            rng,
+        );
+        let value = (!modern).then(|| {
+            let mut sizes = vec![obs_dim];
+            sizes.extend_from_slice(&config.hidden);
+            sizes.push(1);
+            let v = Trained::new(
+                Net::new(sizes, Activation::Identity, max_batch, rng),
+                config.critic_lr,
+            );
+            let v_target = v.net.duplicate(max_batch);
+            ValueNets { v, v_target }
+        });
+        let b = max_batch;
+        Self {
+            form,
+            bounds: LogStdBounds {
+                min: config.log_std_min,
+                max: config.log_std_max,
+            },
+            target_entropy: config.target_entropy.unwrap_or(-(act_dim as f64)),
+            log_alpha: config.alpha.ln() as f32,
+            alpha_adam: Adam::new(
+                AdamConfig {
+                    lr: config.alpha_lr,
+                    ..AdamConfig::default()
+                },
+                1,
+            ),
+            config,
+            obs_dim,
+            act_dim,
+            actor,
+            critics,
+            value,
+            updates: 0,
+            head: vec![0.0; b * 2 * act_dim],
+            eps: vec![0.0; b * act_dim],
+            act: vec![0.0; b * act_dim],
+            logp: vec![0.0; b],
+            next_act: vec![0.0; b * act_dim],
+            next_logp: vec![0.0; b],
+            y: vec![0.0; b],
+            min_q: vec![0.0; b],
+            grad_act: vec![0.0; b * act_dim],
+            grad_logp: vec![0.0; b],
+            grad_head: vec![0.0; b * 2 * act_dim],
+            grad_v: vec![0.0; b],
+        }
+    }
+
+    pub fn config(&self) -> &SacConfig {
+        &self.config
+    }
+
+    /// The current temperature.
+    pub fn alpha(&self) -> f64 {
+        f64::from(self.log_alpha.exp())
+    }
+
+    /// Samples `a ~ pi(.|obs)` for `batch` rows into `act`/`logp`, with fresh noise in
+    /// `self.eps`, keeping the actor's forward cache (and `self.head`) for a backward pass.
+    fn sample_policy(&mut self, obs: &[f32], batch: usize, rng: &mut AgentRng, next: bool) {
+        let a = self.act_dim;
+        let head = self.actor.net.forward(obs, batch);
+        self.head[..batch * 2 * a].copy_from_slice(head);
+        for e in &mut self.eps[..batch * a] {
+            *e = rng.sample(StandardNormal);
+        }
+        let (act, logp) = if next {
+            (&mut self.next_act, &mut self.next_logp)
+        } else {
+            (&mut self.act, &mut self.logp)
+        };
+        squash::sample(
+            &self.head[..batch * 2 * a],
+            &self.eps[..batch * a],
+            a,
+            self.bounds,
+            &mut act[..batch * a],
+            &mut logp[..batch],
+        );
+    }
+
+    /// One Adam step of `log alpha` on `J = -mean(log alpha (logp + H_target))`.
+    fn step_alpha(&mut self, batch: usize) {
+        if !self.config.learn_alpha {
+            return;
+        }
+        let mean: f64 = self.logp[..batch]
+            .iter()
+            .map(|&l| f64::from(l))
+            .sum::<f64>()
+            / batch as f64;
+        let grad = -(mean + self.target_entropy) as f32;
+        let mut p = [self.log_alpha];
+        self.alpha_adam.step(&mut p, &[grad]);
+        self.log_alpha = p[0];
+    }
+
+    /// Actor step from `self.grad_act` (already `dL/da`) and `dL/dlogp = alpha / B`, using the
+    /// actor's forward cache of the last `sample_policy(obs)`. Returns the loss.
+    fn step_actor(&mut self, batch: usize, alpha: f32) -> f64 {
+        let a = self.act_dim;
+        let inv_b = 1.0 / batch as f32;
+        let mut loss = 0.0f64;
+        for b in 0..batch {
+            loss += f64::from((alpha * self.logp[b] - self.min_q[b]) * inv_b);
+            self.grad_logp[b] = alpha * inv_b;
+        }
+        squash::backward(
+            &self.head[..batch * 2 * a],
+            &self.eps[..batch * a],
+            &self.act[..batch * a],
+            a,
+            self.bounds,
+            &self.grad_act[..batch * a],
+            &self.grad_logp[..batch],
+            &mut self.grad_head[..batch * 2 * a],
+        );
+        self.actor.step(&self.grad_head[..batch * 2 * a]);
+        loss
+    }
+
+    fn update_modern(
+        &mut self,
+        batch: &Batch,
+        rng: &mut AgentRng,
+    ) -> Result<UpdateStats, AgentError> {
+        let n = batch.size;
+        let gamma = self.config.gamma as f32;
+        let alpha = self.log_alpha.exp();
+        // Target: y = r + gamma (1 - terminated) (min Q_target(s', a') - alpha log pi(a'|s')).
+        self.sample_policy(&batch.next_obs, n, rng, true);
+        self.critics
+            .target_min(&batch.next_obs, &self.next_act, n, &mut self.y);
+        for b in 0..n {
+            let soft = self.y[b] - alpha * self.next_logp[b];
+            self.y[b] = batch.reward[b] + gamma * (1.0 - batch.terminated[b]) * soft;
+        }
+        // Policy sample at s (kept for the actor step), then the temperature.
+        self.sample_policy(&batch.obs, n, rng, false);
+        self.step_alpha(n);
+        let (critic_loss, q_mean) =
+            self.critics
+                .regress(&batch.obs, &batch.action, &self.y, n, 0.5);
+        finite(critic_loss, "critic", "loss", self.updates)?;
+        // Actor against the updated critics: d(-mean min Q)/da.
+        self.critics.min_q_and_action_grad(
+            &batch.obs,
+            &self.act,
+            n,
+            -1.0 / n as f32,
+            &mut self.min_q,
+            &mut self.grad_act,
+        );
+        let actor_loss = finite(self.step_actor(n, alpha), "actor", "loss", self.updates)?;
+        self.critics.track(self.config.tau as f32);
+        Ok(UpdateStats {
+            critic_loss,
+            actor_loss: Some(actor_loss),
+            value_loss: None,
+            alpha: Some(f64::from(alpha)),
+            q_mean,
+        })
+    }
+
+    fn update_paper(
+        &mut self,
+        batch: &Batch,
+        rng: &mut AgentRng,
+    ) -> Result<UpdateStats, AgentError> {
+        let n = batch.size;
+        let gamma = self.config.gamma as f32;
+        let alpha = self.log_alpha.exp();
+        let inv_b = 1.0 / n as f32;
+        // a~ ~ pi(.|s); min Q(s, a~) and its action gradient at the current critics.
+        self.sample_policy(&batch.obs, n, rng, false);
+        self.critics.min_q_and_action_grad(
+            &batch.obs,
+            &self.act,
+            n,
+            -inv_b,
+            &mut self.min_q,
+            &mut self.grad_act,
+        );
+        let Some(value) = self.value.as_mut() else {
+            unreachable!("the paper's form always has value networks")
+        };
+        // V(s) towards min Q(s, a~) - alpha log pi(a~|s) (eq. 5).
+        let v = value.v.net.forward(&batch.obs, n);
+        let mut value_loss = 0.0f64;
+        for b in 0..n {
+            let d = v[b] - (self.min_q[b] - alpha * self.logp[b]);
+            value_loss += f64::from(0.5 * d * d * inv_b);
+            self.grad_v[b] = d * inv_b;
+        }
+        finite(value_loss, "v", "loss", self.updates)?;
+        value.v.step(&self.grad_v[..n]);
+        // Q towards r + gamma (1 - terminated) V_target(s') (eqs. 7-8).
+        let vt = value.v_target.forward(&batch.next_obs, n);
+        for b in 0..n {
+            self.y[b] = batch.reward[b] + gamma * (1.0 - batch.terminated[b]) * vt[b];
+        }
+        let (critic_loss, q_mean) =
+            self.critics
+                .regress(&batch.obs, &batch.action, &self.y, n, 0.5);
+        finite(critic_loss, "critic", "loss", self.updates)?;
+        // Policy (eq. 20), with the gradient taken before the critic step above.
+        let actor_loss = finite(self.step_actor(n, alpha), "actor", "loss", self.updates)?;
+        self.step_alpha(n);
+        let Some(value) = self.value.as_mut() else {
+            unreachable!("the paper's form always has value networks")
+        };
+        value.v_target.track(&value.v.net, self.config.tau as f32);
+        Ok(UpdateStats {
+            critic_loss,
+            actor_loss: Some(actor_loss),
+            value_loss: Some(value_loss),
+            alpha: Some(f64::from(alpha)),
+            q_mean,
+        })
+    }
+}
+
+impl Agent for Sac {
+    fn name(&self) -> &'static str {
+        match self.form {
+            SacForm::Paper => "sac-v1",
+            SacForm::Modern => "sac",
+        }
+    }
+
+    fn obs_dim(&self) -> usize {
+        self.obs_dim
+    }
+
+    fn act_dim(&self) -> usize {
+        self.act_dim
+    }
+
+    fn act(&mut self, obs: &[f32], explore: bool, rng: &mut AgentRng, out: &mut [f32]) {
+        let a = self.act_dim;
+        let head = self.actor.net.forward(obs, 1);
+        self.head[..2 * a].copy_from_slice(head);
+        if explore {
+            for e in &mut self.eps[..a] {
+                *e = rng.sample(StandardNormal);
+            }
+            squash::sample(
+                &self.head[..2 * a],
+                &self.eps[..a],
+                a,
+                self.bounds,
+                &mut out[..a],
+                &mut self.logp[..1],
+            );
+        } else {
+            squash::mode(&self.head[..2 * a], a, &mut out[..a]);
+        }
+    }
+
+    fn update(&mut self, batch: &Batch, rng: &mut AgentRng) -> Result<UpdateStats, AgentError> {
+        let stats = match self.form {
+            SacForm::Modern => self.update_modern(batch, rng),
+            SacForm::Paper => self.update_paper(batch, rng),
+        }?;
+        self.updates += 1;
+        if !self.log_alpha.is_finite() {
+            return Err(AgentError::NonFinite {
+                network: "log_alpha",
+                what: "parameter",
+                update: self.updates,
+            });
+        }
+        Ok(stats)
+    }
+
+    fn updates(&self) -> u64 {
+        self.updates
+    }
+
+    fn tensors(&self) -> Tensors {
+        let mut out = Vec::new();
+        save_trained("actor", &self.actor, &mut out);
+        self.critics.save(&mut out);
+        if let Some(v) = &self.value {
+            save_trained("v", &v.v, &mut out);
+            save_net("v_target", &v.v_target, &mut out);
+        }
+        out.push(("log_alpha".into(), vec![1], vec![self.log_alpha]));
+        let (m, v, t) = self.alpha_adam.state();
+        out.push(("optim.log_alpha.m".into(), vec![1], m.to_vec()));
+        out.push(("optim.log_alpha.v".into(), vec![1], v.to_vec()));
+        out.push(("optim.log_alpha.t".into(), vec![1], vec![t as f32]));
+        out.push(("updates".into(), vec![1], vec![self.updates as f32]));
+        out
+    }
+
+    fn load_tensors(&mut self, t: &LoadedTensors) -> Result<(), NnError> {
+        load_trained("actor", &mut self.actor, t)?;
+        self.critics.load(t)?;
+        if let Some(v) = &mut self.value {
+            load_trained("v", &mut v.v, t)?;
+            v.v_target.mlp.load_from(t, "v_target")?;
+        }
+        self.log_alpha = tensor(t, "log_alpha", 1)?[0];
+        let m = tensor(t, "optim.log_alpha.m", 1)?;
+        let v = tensor(t, "optim.log_alpha.v", 1)?;
+        let step = tensor(t, "optim.log_alpha.t", 1)?[0];
+        self.alpha_adam.set_state(m, v, step.max(0.0) as u64)?;
+        self.updates = tensor(t, "updates", 1)?[0].max(0.0) as u64;
+        Ok(())
+    }
+}

@@ -1,0 +1,100 @@
+//! `rlpath eval RUN_DIR`: load a run's checkpoint and run its greedy policy.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::sync::Arc;
+
+use anyhow::Context;
+use rlpath_env::PathWorld;
+use rlpath_planners::{load_validated_map, validate_reachable};
+use rlpath_train::{greedy_rollout, SavedRun, Streams};
+use serde_json::json;
+
+use super::output::{fmt_point, print_json, waypoints_json};
+use super::paths::{draw_paths, PathKind};
+
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// A run directory written by `rlpath train`.
+    pub run_dir: PathBuf,
+    /// Evaluate on this map instead of the run's own (`map.toml` in the run directory).
+    #[arg(long)]
+    pub map: Option<PathBuf>,
+    /// Draw the greedy path (and the exact shortest path, dashed) to this .png or .svg.
+    #[arg(long, value_name = "OUT")]
+    pub plot: Option<PathBuf>,
+    /// Print one JSON object on stdout instead of the human table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+pub fn run(args: Args) -> anyhow::Result<ExitCode> {
+    let other = match &args.map {
+        Some(p) => Some(load_validated_map(p)?.0),
+        None => None,
+    };
+    let saved = SavedRun::load(&args.run_dir, other)
+        .with_context(|| format!("loading the run {}", args.run_dir.display()))?;
+    let optimal = validate_reachable(&saved.map)?;
+    let map = Arc::new(saved.map.clone());
+    let mut env = PathWorld::with_observation(
+        map.clone(),
+        saved.config.env.clone(),
+        saved.config.observation.clone(),
+    )?;
+    let mut agent = saved.agent()?;
+    let mut rng = Streams::new(saved.config.seed).act;
+    let r = greedy_rollout(agent.as_mut(), &mut env, &mut rng)?;
+    if let Some(out) = &args.plot {
+        draw_paths(
+            &map,
+            &[(PathKind::Learned(saved.algo.name()), r.waypoints.clone())],
+            Some(&optimal.waypoints),
+            out,
+        )?;
+    }
+    if args.json {
+        print_json(&json!({
+            "run_dir": args.run_dir.display().to_string(),
+            "algo": saved.algo.name(),
+            "map": map.name(),
+            "episode": saved.checkpoint.episode,
+            "success": r.success(),
+            "reached": r.reached,
+            "collisions": r.collisions,
+            "steps": r.steps,
+            "return": r.ret,
+            "path_length": r.path_length,
+            "optimal_length": optimal.length,
+            "waypoints": waypoints_json(&r.waypoints),
+            "plot": args.plot.as_ref().map(|p| p.display().to_string()),
+        }));
+    } else {
+        println!(
+            "{} on {} (checkpoint after episode {})",
+            saved.algo,
+            map.name(),
+            saved.checkpoint.episode
+        );
+        println!("  success      {}", if r.success() { "yes" } else { "no" });
+        println!("  reached      {}", r.reached);
+        println!("  collisions   {}", r.collisions);
+        println!("  steps        {}", r.steps);
+        println!(
+            "  path length  {:.3} (optimal {:.3})",
+            r.path_length, optimal.length
+        );
+        println!("  waypoints    {}", r.waypoints.len());
+        for (i, p) in r.waypoints.iter().enumerate() {
+            println!("    {i:>3}  {}", fmt_point(*p));
+        }
+        if let Some(out) = &args.plot {
+            println!("  plot         {}", out.display());
+        }
+    }
+    Ok(if r.success() {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}

@@ -1,0 +1,76 @@
+//! The training progress bar (indicatif): episode, recent return, success of recent
+//! evaluations, updates per second. Drawn on stderr, and only when it is a terminal.
+
+use std::collections::VecDeque;
+use std::ops::ControlFlow;
+
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use rlpath_train::{Callback, EpisodeRecord, EvalRecord, RunStart, Summary, UpdateInfo};
+
+/// A [`Callback`] that draws one progress bar for a run.
+pub struct Progress {
+    bar: ProgressBar,
+    returns: VecDeque<f64>,
+    evals: VecDeque<bool>,
+}
+
+impl Progress {
+    /// A bar, hidden when `hidden` (for `--json` or `--quiet`).
+    pub fn new(hidden: bool) -> Self {
+        let target = if hidden {
+            ProgressDrawTarget::hidden()
+        } else {
+            ProgressDrawTarget::stderr()
+        };
+        let bar = ProgressBar::with_draw_target(Some(0), target);
+        let style = ProgressStyle::with_template(
+            "{prefix} [{elapsed_precise}] {wide_bar} {pos}/{len} episodes  {msg}",
+        )
+        .unwrap_or_else(|_| ProgressStyle::default_bar());
+        bar.set_style(style);
+        Self {
+            bar,
+            returns: VecDeque::new(),
+            evals: VecDeque::new(),
+        }
+    }
+}
+
+impl Callback for Progress {
+    fn on_start(&mut self, start: &RunStart<'_>) {
+        self.bar.set_length(start.episodes as u64);
+        self.bar
+            .set_prefix(format!("{} {} seed {}", start.algo, start.map, start.seed));
+    }
+
+    fn on_episode(&mut self, r: &EpisodeRecord, u: &UpdateInfo) -> ControlFlow<()> {
+        self.returns.push_back(r.ret);
+        if self.returns.len() > 20 {
+            self.returns.pop_front();
+        }
+        let mean = self.returns.iter().sum::<f64>() / self.returns.len() as f64;
+        let success = if self.evals.is_empty() {
+            "-".to_string()
+        } else {
+            let ok = self.evals.iter().filter(|&&s| s).count();
+            format!("{ok}/{}", self.evals.len())
+        };
+        self.bar.set_position(r.episode as u64);
+        self.bar.set_message(format!(
+            "return(20) {mean:7.1}  eval ok {success}  {:.0} upd/s",
+            u.updates_per_second
+        ));
+        ControlFlow::Continue(())
+    }
+
+    fn on_eval(&mut self, r: &EvalRecord) {
+        self.evals.push_back(r.success);
+        if self.evals.len() > 10 {
+            self.evals.pop_front();
+        }
+    }
+
+    fn on_end(&mut self, _summary: &Summary) {
+        self.bar.finish_and_clear();
+    }
+}

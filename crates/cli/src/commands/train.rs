@@ -1,0 +1,138 @@
+//! `rlpath train`: train an agent on a map and save the run.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::sync::Arc;
+
+use anyhow::Context;
+use rlpath_env::{Env, PathWorld};
+use rlpath_planners::load_validated_map;
+use rlpath_train::{Algo, Callback, RunConfig, RunDir, Summary, Trainer};
+use serde_json::json;
+
+use super::output::print_json;
+use super::paths::{draw_paths, PathKind};
+use super::progress::Progress;
+use super::UsageError;
+
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// Algorithm: ddpg, td3, sac, sac-v1, her-ddpg, her-td3, her-sac, her-sac-v1
+    /// (sac-v1: the paper's SAC with a value network; sac: twin target critics).
+    #[arg(long, value_parser = |s: &str| s.parse::<Algo>())]
+    pub algo: Algo,
+    /// The map file (TOML).
+    #[arg(long)]
+    pub map: PathBuf,
+    /// A run configuration (TOML); see configs/. Defaults in code apply to what it omits.
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// Override one configuration key, after the file: `--set train.batch_size=128`.
+    /// Repeatable.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub sets: Vec<String>,
+    /// Master seed (same as `--set seed=N`).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Training episodes (same as `--set episodes=N`).
+    #[arg(long)]
+    pub episodes: Option<usize>,
+    /// Directory under which the run directory is made.
+    #[arg(long, default_value = "runs")]
+    pub out: PathBuf,
+    /// Print summary.json on stdout at the end instead of the table (no progress bar).
+    #[arg(long)]
+    pub json: bool,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+pub fn run(args: Args) -> anyhow::Result<ExitCode> {
+    let mut sets = args.sets.clone();
+    if let Some(s) = args.seed {
+        sets.push(format!("seed={s}"));
+    }
+    if let Some(e) = args.episodes {
+        sets.push(format!("episodes={e}"));
+    }
+    let config =
+        RunConfig::resolve(args.config.as_deref(), &sets).map_err(|e| UsageError(e.to_string()))?;
+    let (map, optimal) = load_validated_map(&args.map)?;
+    let map = Arc::new(map);
+    let obs_dim =
+        PathWorld::with_observation(map.clone(), config.env.clone(), config.observation.clone())?
+            .obs_dim();
+    let mut rundir = RunDir::create(&args.out, args.algo, &config, &map, obs_dim)
+        .with_context(|| format!("cannot create a run directory under {}", args.out.display()))?;
+    let trainer = Trainer::new(args.algo, config, map.clone(), optimal.length)?;
+    let mut progress = Progress::new(args.json || args.quiet);
+    let outcome = {
+        let mut callbacks: [&mut dyn Callback; 2] = [&mut progress, &mut rundir];
+        trainer.run(&mut callbacks)?
+    };
+    if let Some(e) = rundir.take_error() {
+        return Err(e).context(format!(
+            "writing the run directory {}",
+            rundir.path().display()
+        ));
+    }
+    let plot = rundir.path().join("path.png");
+    draw_paths(
+        &map,
+        &[(
+            PathKind::Learned(args.algo.name()),
+            outcome.final_rollout.waypoints.clone(),
+        )],
+        Some(&optimal.waypoints),
+        &plot,
+    )?;
+    if args.json {
+        let mut v = serde_json::to_value(&outcome.summary)?;
+        v["run_dir"] = json!(rundir.path().display().to_string());
+        print_json(&v);
+    } else {
+        print_summary(&outcome.summary, rundir.path());
+        println!("  path plot          {}", plot.display());
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn opt(v: Option<usize>) -> String {
+    v.map_or_else(|| "never".into(), |e| e.to_string())
+}
+
+/// The human summary of a run.
+pub fn print_summary(s: &Summary, dir: &std::path::Path) {
+    println!(
+        "{} on {} (seed {}): {}",
+        s.algo,
+        s.map,
+        s.seed,
+        if s.complete { "done" } else { "stopped" }
+    );
+    println!("  run directory      {}", dir.display());
+    println!(
+        "  episodes           {} ({} env steps, {} updates)",
+        s.episodes, s.env_steps, s.updates
+    );
+    println!(
+        "  wall time          {:.1} s ({:.0} updates/s)",
+        s.wall_seconds, s.updates_per_second
+    );
+    println!("  solved at          {}", opt(s.solved_at));
+    println!("  convergence start  {}", opt(s.convergence_start));
+    println!("  eventual conv.     {}", opt(s.eventual_convergence));
+    println!(
+        "  final policy       {}, path length {:.3} (optimal {:.3}{})",
+        if s.final_success {
+            "reaches the goal"
+        } else {
+            "fails"
+        },
+        s.final_path_length,
+        s.optimal_path_length,
+        s.path_length_over_optimal
+            .map_or(String::new(), |r| format!(", ratio {r:.4}"))
+    );
+}

@@ -1,0 +1,70 @@
+//! The trainer hands its records to [`Callback`]s (ripgrep's `Sink` pattern): progress
+//! bars, file writers and tests consume them; the trainer knows none of them.
+
+use std::ops::ControlFlow;
+
+use rlpath_agents::Agent;
+
+use crate::records::{EpisodeRecord, EvalRecord, Summary};
+
+/// Facts about a run, given once at its start.
+#[derive(Clone, Debug)]
+pub struct RunStart<'a> {
+    pub algo: &'a str,
+    pub map: &'a str,
+    pub seed: u64,
+    pub episodes: usize,
+    pub optimal_path_length: f64,
+}
+
+/// Statistics of the updates since the last episode, for progress displays and logs.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct UpdateInfo {
+    /// Updates done so far in the run.
+    pub updates: u64,
+    /// Updates per second of wall time so far.
+    pub updates_per_second: f64,
+    /// Mean critic loss of this episode's updates (NaN when there were none).
+    pub critic_loss: f64,
+    /// The SAC temperature, when there is one.
+    pub alpha: Option<f64>,
+}
+
+/// Receives what the trainer produces. Every method has a default that does nothing.
+pub trait Callback {
+    fn on_start(&mut self, _start: &RunStart<'_>) {}
+    /// After each training episode; `Break` stops the run cleanly (the summary is then
+    /// marked incomplete).
+    fn on_episode(&mut self, _record: &EpisodeRecord, _updates: &UpdateInfo) -> ControlFlow<()> {
+        ControlFlow::Continue(())
+    }
+    /// After each evaluation.
+    fn on_eval(&mut self, _record: &EvalRecord) {}
+    /// After each evaluation and at the end: a moment to save the agent.
+    fn on_checkpoint(&mut self, _agent: &dyn Agent, _episode: usize) {}
+    /// At the end, finished or not.
+    fn on_end(&mut self, _summary: &Summary) {}
+}
+
+/// Keeps every record in memory (tests, and writers that rewrite whole files).
+#[derive(Clone, Debug, Default)]
+pub struct Recorder {
+    pub episodes: Vec<EpisodeRecord>,
+    pub evals: Vec<EvalRecord>,
+    pub summary: Option<Summary>,
+}
+
+impl Callback for Recorder {
+    fn on_episode(&mut self, record: &EpisodeRecord, _updates: &UpdateInfo) -> ControlFlow<()> {
+        self.episodes.push(record.clone());
+        ControlFlow::Continue(())
+    }
+
+    fn on_eval(&mut self, record: &EvalRecord) {
+        self.evals.push(record.clone());
+    }
+
+    fn on_end(&mut self, summary: &Summary) {
+        self.summary = Some(summary.clone());
+    }
+}

@@ -1,0 +1,370 @@
+//! [`RunConfig`]: everything a run needs besides the map, as one TOML document.
+//!
+//! Sources, each overriding the one before: the defaults in code, a config file
+//! (`--config`), then `--set section.key=value` pairs. The resolved configuration is saved
+//! in full with every run (`config.toml`), enough to rerun it exactly.
+
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use rlpath_agents::{SacConfig, Td3Config};
+use rlpath_env::{EnvConfig, ObservationConfig};
+use rlpath_replay::HerConfig;
+
+/// When gradient updates happen.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Schedule {
+    /// After each episode, `n_train` updates once `minimal_episodes` episodes are stored
+    /// (the paper's, from "Hands-on RL").
+    PerEpisode,
+    /// After each environment step, `utd_ratio` updates on average once
+    /// `minimal_episodes` episodes are stored (Stable-Baselines3's `train_freq = 1`).
+    PerStep,
+}
+
+/// How actions are chosen before updates begin.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Warmup {
+    /// The (untrained) policy explores, as in the paper.
+    Policy,
+    /// Uniformly random actions (Stable-Baselines3's `learning_starts`).
+    Uniform,
+}
+
+/// The training loop's settings.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TrainConfig {
+    /// When updates happen.
+    pub schedule: Schedule,
+    /// Updates begin once this many episodes are stored.
+    pub minimal_episodes: usize,
+    /// Updates after each episode (`per_episode`).
+    pub n_train: usize,
+    /// Updates per environment step (`per_step`); fractions accumulate.
+    pub utd_ratio: f64,
+    /// Minibatch size.
+    pub batch_size: usize,
+    /// A greedy evaluation every this many episodes.
+    pub eval_every: usize,
+    /// Actions before updates begin.
+    pub warmup: Warmup,
+}
+
+impl Default for TrainConfig {
+    fn default() -> Self {
+        Self {
+            schedule: Schedule::PerEpisode,
+            minimal_episodes: 200,
+            n_train: 20,
+            utd_ratio: 1.0,
+            batch_size: 256,
+            eval_every: 10,
+            warmup: Warmup::Policy,
+        }
+    }
+}
+
+/// A whole run's configuration. Every section has defaults; a file need only name what
+/// it changes.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RunConfig {
+    /// Training episodes.
+    pub episodes: usize,
+    /// Master seed: every random stream of the run derives from it.
+    pub seed: u64,
+    /// Step, reward and time-limit settings.
+    pub env: EnvConfig,
+    /// What the agent observes.
+    pub observation: ObservationConfig,
+    /// The training loop.
+    pub train: TrainConfig,
+    /// Replay: capacity, and the hindsight strategy and `k` (HER algorithms only; the
+    /// others replay real goals, `k = 0`).
+    pub replay: HerConfig,
+    /// SAC (`sac`, `sac-v1`, `her-sac`, `her-sac-v1`).
+    pub sac: SacConfig,
+    /// TD3 (`td3`, `her-td3`).
+    pub td3: Td3Config,
+    /// DDPG (`ddpg`, `her-ddpg`): TD3 with one critic, policy delay 1, no smoothing.
+    pub ddpg: Td3Config,
+}
+
+impl Default for RunConfig {
+    fn default() -> Self {
+        Self {
+            episodes: 1000,
+            seed: 0,
+            env: EnvConfig::default(),
+            observation: ObservationConfig::default(),
+            train: TrainConfig::default(),
+            replay: HerConfig::default(),
+            sac: SacConfig::default(),
+            td3: Td3Config::default(),
+            ddpg: Td3Config::ddpg(),
+        }
+    }
+}
+
+/// A configuration that cannot be used: a usage error (exit status 2 on the command line).
+#[derive(Debug)]
+pub struct ConfigError {
+    /// The file, when the problem is in one.
+    pub file: Option<PathBuf>,
+    /// The line in the file, when known.
+    pub line: Option<usize>,
+    /// The key (`train.batch_size`), when known.
+    pub key: Option<String>,
+    pub message: String,
+}
+
+impl fmt::Display for ConfigError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let mut parts = Vec::new();
+        if let Some(p) = &self.file {
+            parts.push(p.display().to_string());
+        }
+        if let Some(l) = self.line {
+            parts.push(format!("line {l}"));
+        }
+        if let Some(k) = &self.key {
+            parts.push(format!("key `{k}`"));
+        }
+        if parts.is_empty() {
+            write!(f, "invalid configuration: {}", self.message)
+        } else {
+            write!(f, "{}: {}", parts.join(", "), self.message)
+        }
+    }
+}
+
+impl std::error::Error for ConfigError {}
+
+fn invalid(key: &str, message: impl Into<String>) -> ConfigError {
+    ConfigError {
+        file: None,
+        line: None,
+        key: Some(key.to_string()),
+        message: message.into(),
+    }
+}
+
+impl RunConfig {
+    /// Parses a config file's text (`origin` names it in errors).
+    pub fn from_toml(src: &str, origin: Option<&Path>) -> Result<Self, ConfigError> {
+        toml::from_str(src).map_err(|e| ConfigError {
+            file: origin.map(Path::to_path_buf),
+            line: e.span().map(|s| {
+                src.as_bytes()[..s.start.min(src.len())]
+                    .iter()
+                    .filter(|&&b| b == b'\n')
+                    .count()
+                    + 1
+            }),
+            key: None,
+            message: e.message().trim().replace('\n', "; "),
+        })
+    }
+
+    /// The configuration as TOML (what `config.toml` holds).
+    pub fn to_toml(&self) -> String {
+        toml::to_string(self).unwrap_or_default()
+    }
+
+    /// Defaults, overridden by `file`, overridden by `sets` (`key=value`, the value in TOML
+    /// syntax, or a bare string), then validated.
+    pub fn resolve(file: Option<&Path>, sets: &[String]) -> Result<Self, ConfigError> {
+        let mut config = match file {
+            None => RunConfig::default(),
+            Some(path) => {
+                let src = std::fs::read_to_string(path).map_err(|e| ConfigError {
+                    file: Some(path.to_path_buf()),
+                    line: None,
+                    key: None,
+                    message: format!("cannot read the config file: {e}"),
+                })?;
+                RunConfig::from_toml(&src, Some(path))?
+            }
+        };
+        for set in sets {
+            config = config.with_set(set)?;
+        }
+        config.validate()?;
+        Ok(config)
+    }
+
+    /// Applies one `key=value` override.
+    pub fn with_set(&self, set: &str) -> Result<Self, ConfigError> {
+        let Some((key, raw)) = set.split_once('=') else {
+            return Err(invalid(
+                set,
+                "expected `key=value`, e.g. `train.batch_size=128`",
+            ));
+        };
+        let key = key.trim();
+        let raw = raw.trim();
+        let value = toml::from_str::<toml::Table>(&format!("v = {raw}"))
+            .ok()
+            .and_then(|mut t| t.remove("v"))
+            .unwrap_or_else(|| toml::Value::String(raw.to_string()));
+        let mut doc = toml::Value::try_from(self).map_err(|e| invalid(key, e.to_string()))?;
+        let parts: Vec<&str> = key.split('.').collect();
+        if parts.iter().any(|p| p.is_empty()) {
+            return Err(invalid(key, "empty key part"));
+        }
+        let mut node = &mut doc;
+        for (i, part) in parts.iter().enumerate() {
+            let Some(table) = node.as_table_mut() else {
+                return Err(invalid(
+                    key,
+                    format!("`{}` is not a section", parts[..i].join(".")),
+                ));
+            };
+            if i + 1 == parts.len() {
+                table.insert((*part).to_string(), value.clone());
+                break;
+            }
+            node = table
+                .entry((*part).to_string())
+                .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+        }
+        doc.try_into().map_err(|e: toml::de::Error| {
+            let msg = e.message().trim().replace('\n', "; ");
+            let msg = if msg.starts_with("unknown field") {
+                format!("unknown config key: {msg}")
+            } else {
+                format!("bad value `{raw}`: {msg}")
+            };
+            invalid(key, msg)
+        })
+    }
+
+    /// Checks every field; the error names the first bad key.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        if self.episodes == 0 {
+            return Err(invalid("episodes", "must be at least 1"));
+        }
+        let t = &self.train;
+        if !(1..=65_536).contains(&t.batch_size) {
+            return Err(invalid(
+                "train.batch_size",
+                format!("must be in 1..=65536, found {}", t.batch_size),
+            ));
+        }
+        if t.eval_every == 0 {
+            return Err(invalid("train.eval_every", "must be at least 1"));
+        }
+        if t.n_train > 100_000 {
+            return Err(invalid(
+                "train.n_train",
+                format!("must be at most 100000, found {}", t.n_train),
+            ));
+        }
+        if !(t.utd_ratio.is_finite() && t.utd_ratio > 0.0 && t.utd_ratio <= 1000.0) {
+            return Err(invalid(
+                "train.utd_ratio",
+                format!("must be in (0, 1000], found {}", t.utd_ratio),
+            ));
+        }
+        self.env
+            .validate()
+            .map_err(|e| invalid("env", e.to_string()))?;
+        self.observation
+            .validate()
+            .map_err(|e| invalid("observation", e.to_string()))?;
+        self.replay
+            .validate()
+            .map_err(|e| invalid("replay", e.to_string()))?;
+        for (name, r) in [
+            ("sac", self.sac.validate()),
+            ("td3", self.td3.validate()),
+            ("ddpg", self.ddpg.validate()),
+        ] {
+            r.map_err(|e| invalid(name, e))?;
+        }
+        Ok(())
+    }
+
+    /// A short stable hash of the resolved configuration (FNV-1a over its TOML).
+    pub fn hash(&self) -> String {
+        let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+        for b in self.to_toml().bytes() {
+            h ^= u64::from(b);
+            h = h.wrapping_mul(0x0100_0000_01b3);
+        }
+        format!("{h:016x}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_round_trip_through_toml() {
+        let c = RunConfig::default();
+        let back = RunConfig::from_toml(&c.to_toml(), None).unwrap();
+        assert_eq!(c, back);
+        c.validate().unwrap();
+    }
+
+    #[test]
+    fn set_overrides_nested_keys_and_parses_values() {
+        let c = RunConfig::default()
+            .with_set("train.batch_size=64")
+            .unwrap()
+            .with_set("replay.strategy=final")
+            .unwrap()
+            .with_set("sac.hidden=[64, 64]")
+            .unwrap()
+            .with_set("sac.target_entropy=-1.5")
+            .unwrap();
+        assert_eq!(c.train.batch_size, 64);
+        assert_eq!(c.replay.strategy, rlpath_replay::GoalStrategy::Final);
+        assert_eq!(c.sac.hidden, vec![64, 64]);
+        assert_eq!(c.sac.target_entropy, Some(-1.5));
+    }
+
+    #[test]
+    fn unknown_keys_and_bad_values_are_named() {
+        let e = RunConfig::default()
+            .with_set("train.batch_sise=64")
+            .unwrap_err();
+        assert_eq!(e.key.as_deref(), Some("train.batch_sise"));
+        assert!(e.message.contains("unknown config key"), "{e}");
+        let e = RunConfig::default()
+            .with_set("train.batch_size=lots")
+            .unwrap_err();
+        assert!(e.message.contains("bad value `lots`"), "{e}");
+        let e = RunConfig::default().with_set("nonsense").unwrap_err();
+        assert!(e.message.contains("key=value"));
+    }
+
+    #[test]
+    fn file_errors_have_file_and_line() {
+        let e = RunConfig::from_toml(
+            "episodes = 10\n[train]\nbatchsize = 3\n",
+            Some(Path::new("c.toml")),
+        )
+        .unwrap_err();
+        assert_eq!(e.line, Some(3));
+        assert!(e.to_string().starts_with("c.toml, line 3"), "{e}");
+    }
+
+    #[test]
+    fn validation_names_the_key() {
+        let c = RunConfig::default().with_set("train.batch_size=0").unwrap();
+        assert_eq!(
+            c.validate().unwrap_err().key.as_deref(),
+            Some("train.batch_size")
+        );
+        let c = RunConfig::default().with_set("sac.actor_lr=nan").unwrap();
+        let e = c.validate().unwrap_err();
+        assert!(e.to_string().contains("actor_lr"), "{e}");
+    }
+}

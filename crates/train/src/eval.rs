@@ -1,0 +1,66 @@
+//! Greedy evaluation (PATHWORLD.md, "What is measured"): the deterministic policy from the
+//! start, at most `max_steps` steps; it succeeds when it reaches the goal with zero
+//! collisions.
+
+use rlpath_agents::{Agent, AgentRng};
+use rlpath_env::{Env, PathWorld};
+use rlpath_map::Point;
+
+use crate::error::TrainError;
+
+/// One greedy episode.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Rollout {
+    pub reached: bool,
+    pub collisions: u32,
+    pub steps: u32,
+    #[doc(alias = "return")]
+    pub ret: f64,
+    pub path_length: f64,
+    /// Every position, from the start.
+    pub waypoints: Vec<Point>,
+}
+
+impl Rollout {
+    /// Reached the goal with zero collisions.
+    pub fn success(&self) -> bool {
+        self.reached && self.collisions == 0
+    }
+}
+
+/// Runs the agent's deterministic policy for one episode from the env's start.
+pub fn greedy_rollout(
+    agent: &mut dyn Agent,
+    env: &mut PathWorld,
+    rng: &mut AgentRng,
+) -> Result<Rollout, TrainError> {
+    env.reset();
+    let mut obs = vec![0.0f32; env.obs_dim()];
+    let mut a = vec![0.0f32; env.action_dim()];
+    let mut action = vec![0.0f64; env.action_dim()];
+    let m = env.max_action();
+    let mut waypoints = vec![env.position()];
+    let mut ret = 0.0;
+    loop {
+        env.write_obs(&mut obs);
+        agent.act(&obs, false, rng, &mut a);
+        for (o, &v) in action.iter_mut().zip(&a) {
+            *o = f64::from(v) * m;
+        }
+        let s = env.step(&action)?;
+        ret += s.reward;
+        if !s.collided {
+            waypoints.push(s.achieved);
+        }
+        if s.done() {
+            return Ok(Rollout {
+                reached: s.terminated,
+                collisions: env.collisions(),
+                steps: env.steps(),
+                ret,
+                path_length: env.path_length(),
+                waypoints,
+            });
+        }
+    }
+}

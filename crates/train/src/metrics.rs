@@ -1,0 +1,155 @@
+//! Convergence metrics of PATHWORLD.md ("What is measured"), computed from the per-episode
+//! and per-evaluation records alone, so reports can recompute them from run directories.
+//!
+//! Episodes are numbered from 1, as in `episodes.csv`.
+
+/// Window of the moving average of returns.
+pub const MOVING_AVERAGE_WINDOW: usize = 20;
+/// Episodes averaged for the start level `s`.
+pub const START_EPISODES: usize = 20;
+/// Episodes averaged for the final level `f`.
+pub const FINAL_EPISODES: usize = 100;
+
+/// Trailing moving average: `m[i]` is the mean of `values[i+1-window ..= i]`, over fewer
+/// values while fewer than `window` exist.
+pub fn moving_average(values: &[f64], window: usize) -> Vec<f64> {
+    let window = window.max(1);
+    let mut out = Vec::with_capacity(values.len());
+    let mut sum = 0.0;
+    for (i, v) in values.iter().enumerate() {
+        sum += v;
+        if i >= window {
+            sum -= values[i - window];
+        }
+        out.push(sum / (i + 1).min(window) as f64);
+    }
+    out
+}
+
+fn mean(v: &[f64]) -> f64 {
+    v.iter().sum::<f64>() / v.len() as f64
+}
+
+/// The two episodes the paper's Table 4 reports, from a return-per-episode curve.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Convergence {
+    /// First episode where the moving average rises above `s + 0.1 (f - s)`.
+    pub convergence_start: Option<usize>,
+    /// First episode from which the moving average stays within `0.05 |f - s|` of `f`.
+    pub eventual_convergence: Option<usize>,
+    /// Mean return of the first 20 episodes.
+    pub start_level: f64,
+    /// Mean return of the last 100 episodes.
+    pub final_level: f64,
+}
+
+/// Convergence of a return curve (`returns[0]` is episode 1).
+///
+/// Both episodes are `None` when the curve is empty or does not rise (`f <= s`): a run
+/// that did not improve has not converged in the paper's sense.
+pub fn convergence(returns: &[f64]) -> Convergence {
+    if returns.is_empty() {
+        return Convergence {
+            convergence_start: None,
+            eventual_convergence: None,
+            start_level: f64::NAN,
+            final_level: f64::NAN,
+        };
+    }
+    let n = returns.len();
+    let s = mean(&returns[..START_EPISODES.min(n)]);
+    let f = mean(&returns[n - FINAL_EPISODES.min(n)..]);
+    let m = moving_average(returns, MOVING_AVERAGE_WINDOW);
+    if f <= s || f.is_nan() || s.is_nan() {
+        return Convergence {
+            convergence_start: None,
+            eventual_convergence: None,
+            start_level: s,
+            final_level: f,
+        };
+    }
+    let rise = s + 0.1 * (f - s);
+    let convergence_start = m.iter().position(|&v| v > rise).map(|i| i + 1);
+    let band = 0.05 * (f - s).abs();
+    let eventual_convergence = match m.iter().rposition(|&v| (v - f).abs() > band) {
+        None => Some(1),
+        Some(i) if i + 1 < n => Some(i + 2),
+        Some(_) => None,
+    };
+    Convergence {
+        convergence_start,
+        eventual_convergence,
+        start_level: s,
+        final_level: f,
+    }
+}
+
+/// The first evaluation episode from which every later evaluation succeeds; `None` when
+/// the last evaluation failed or there were none. `evals` are `(episode, success)` in
+/// episode order.
+pub fn solved_at(evals: &[(usize, bool)]) -> Option<usize> {
+    let last_failure = evals.iter().rposition(|&(_, ok)| !ok);
+    match last_failure {
+        None => evals.first().map(|&(e, _)| e),
+        Some(i) => evals.get(i + 1).map(|&(e, _)| e),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn moving_average_uses_fewer_values_at_the_start() {
+        assert_eq!(
+            moving_average(&[2.0, 4.0, 6.0, 8.0], 2),
+            vec![2.0, 3.0, 5.0, 7.0]
+        );
+    }
+
+    /// A step curve: -100 for 200 episodes, then 0 for the rest.
+    fn step_curve(jump: usize, n: usize) -> Vec<f64> {
+        (0..n)
+            .map(|i| if i < jump { -100.0 } else { 0.0 })
+            .collect()
+    }
+
+    #[test]
+    fn step_curve_converges_where_the_average_crosses() {
+        let c = convergence(&step_curve(200, 1000));
+        assert_eq!((c.start_level, c.final_level), (-100.0, 0.0));
+        // m rises above -90 when more than 10% of the window is 0: 3 of 20 zeros, i.e. at
+        // episode 203 (episodes 201..203 are the zeros).
+        assert_eq!(c.convergence_start, Some(203));
+        // m is within 5 of 0 once at most 1 of 20 values is -100: the window of episode
+        // 219 is 200..=219.
+        assert_eq!(c.eventual_convergence, Some(219));
+    }
+
+    #[test]
+    fn a_flat_or_falling_curve_has_not_converged() {
+        let c = convergence(&vec![-50.0; 300]);
+        assert_eq!((c.convergence_start, c.eventual_convergence), (None, None));
+        let falling: Vec<f64> = (0..300).map(|i| -(i as f64)).collect();
+        assert_eq!(convergence(&falling).convergence_start, None);
+    }
+
+    #[test]
+    fn a_late_dip_moves_eventual_convergence_after_it() {
+        let mut r = step_curve(100, 1000);
+        r[850] = -1000.0; // episode 851, before the last 100
+        let c = convergence(&r);
+        // The dip stays in the 20-window until episode 870; from 871 on m is within band.
+        assert_eq!(c.eventual_convergence, Some(871));
+        assert_eq!(c.convergence_start, Some(103));
+    }
+
+    #[test]
+    fn solved_at_is_the_start_of_the_final_run_of_successes() {
+        let evals = [(10, false), (20, true), (30, false), (40, true), (50, true)];
+        assert_eq!(solved_at(&evals), Some(40));
+        assert_eq!(solved_at(&[(10, true), (20, true)]), Some(10));
+        assert_eq!(solved_at(&[(10, true), (20, false)]), None);
+        assert_eq!(solved_at(&[]), None);
+    }
+}

@@ -1,0 +1,72 @@
+//! What a run reports: one [`EpisodeRecord`] per training episode, one [`EvalRecord`] per
+//! greedy evaluation, and the [`Summary`] at the end (`summary.json`).
+
+use serde::{Deserialize, Serialize};
+
+/// One training episode (a row of `episodes.csv`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct EpisodeRecord {
+    /// 1-based episode number.
+    pub episode: usize,
+    /// Sum of rewards.
+    #[serde(rename = "return")]
+    pub ret: f64,
+    pub steps: u32,
+    /// The goal was reached.
+    pub reached: bool,
+    /// Blocked moves.
+    pub collisions: u32,
+    /// Sum of accepted move lengths.
+    pub path_length: f64,
+}
+
+/// One greedy evaluation (a row of `evals.csv`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct EvalRecord {
+    /// The training episode after which it ran.
+    pub episode: usize,
+    /// Reached the goal with zero collisions.
+    pub success: bool,
+    pub reached: bool,
+    pub path_length: f64,
+    pub collisions: u32,
+    pub steps: u32,
+    #[serde(rename = "return")]
+    pub ret: f64,
+}
+
+/// The end-of-run summary (`summary.json`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Summary {
+    pub algo: String,
+    pub map: String,
+    pub seed: u64,
+    /// Training episodes done.
+    pub episodes: usize,
+    /// The run finished all its episodes (false for a stopped or failed run).
+    pub complete: bool,
+    pub env_steps: u64,
+    pub updates: u64,
+    pub wall_seconds: f64,
+    pub updates_per_second: f64,
+    /// First evaluation episode from which every later evaluation succeeded.
+    pub solved_at: Option<usize>,
+    /// The paper's "episode where convergence starts".
+    pub convergence_start: Option<usize>,
+    /// The paper's "episode of eventual convergence".
+    pub eventual_convergence: Option<usize>,
+    /// The greedy policy at the end of training reaches the goal without collision.
+    pub final_success: bool,
+    /// Its path length (whether or not it succeeded).
+    pub final_path_length: f64,
+    /// The exact shortest path's length on the map.
+    pub optimal_path_length: f64,
+    /// `final_path_length / optimal_path_length` when `final_success`.
+    pub path_length_over_optimal: Option<f64>,
+    /// Mean return of the last 100 episodes.
+    pub final_return_mean: f64,
+    pub config_hash: String,
+    pub rlpath_version: String,
+    /// Why the run stopped early, if it did.
+    pub error: Option<String>,
+}

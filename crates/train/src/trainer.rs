@@ -1,0 +1,324 @@
+//! The one off-policy loop every algorithm runs: collect an episode, store it, update,
+//! evaluate; records go to [`Callback`]s.
+//!
+//! Random streams: every run derives four ChaCha8 streams from its seed (network
+//! initialisation, acting, updates, replay sampling), so the same seed and configuration
+//! give the same episodes, bit for bit.
+
+use std::sync::Arc;
+use std::time::Instant;
+
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+use rlpath_agents::{Agent, AgentRng};
+use rlpath_env::{Env, GoalEnv, PathWorld};
+use rlpath_map::Map;
+use rlpath_replay::{Batch, Episode, HerBuffer, HerConfig};
+
+use crate::algo::Algo;
+use crate::callback::{Callback, RunStart, UpdateInfo};
+use crate::config::{RunConfig, Schedule, Warmup};
+use crate::error::TrainError;
+use crate::eval::{greedy_rollout, Rollout};
+use crate::metrics::{convergence, solved_at, FINAL_EPISODES};
+use crate::records::{EpisodeRecord, EvalRecord, Summary};
+
+/// The random streams of a run.
+pub struct Streams {
+    pub init: ChaCha8Rng,
+    pub act: AgentRng,
+    pub update: AgentRng,
+    pub replay: ChaCha8Rng,
+}
+
+impl Streams {
+    pub fn new(seed: u64) -> Self {
+        let stream = |k: u64| {
+            let mut r = ChaCha8Rng::seed_from_u64(seed);
+            r.set_stream(k);
+            r
+        };
+        Self {
+            init: stream(0),
+            act: stream(1),
+            update: stream(2),
+            replay: stream(3),
+        }
+    }
+}
+
+/// Runs updates and keeps their statistics.
+#[derive(Default)]
+struct UpdateAcc {
+    seconds: f64,
+    episode_updates: usize,
+    episode_loss: f64,
+    alpha: Option<f64>,
+}
+
+impl UpdateAcc {
+    fn start_episode(&mut self) {
+        self.episode_updates = 0;
+        self.episode_loss = 0.0;
+    }
+
+    /// `n` updates, each on a freshly sampled batch.
+    fn run(
+        &mut self,
+        agent: &mut dyn Agent,
+        buffer: &HerBuffer,
+        batch: &mut Batch,
+        rng: &mut Streams,
+        n: usize,
+    ) -> Result<(), TrainError> {
+        let t = Instant::now();
+        for _ in 0..n {
+            buffer.sample(&mut rng.replay, batch)?;
+            let s = agent.update(batch, &mut rng.update)?;
+            self.episode_loss += s.critic_loss;
+            self.alpha = s.alpha.or(self.alpha);
+        }
+        self.episode_updates += n;
+        self.seconds += t.elapsed().as_secs_f64();
+        Ok(())
+    }
+
+    fn info(&self, updates: u64) -> UpdateInfo {
+        UpdateInfo {
+            updates,
+            updates_per_second: if self.seconds > 0.0 {
+                updates as f64 / self.seconds
+            } else {
+                0.0
+            },
+            critic_loss: if self.episode_updates > 0 {
+                self.episode_loss / self.episode_updates as f64
+            } else {
+                f64::NAN
+            },
+            alpha: self.alpha,
+        }
+    }
+}
+
+/// What a finished (or stopped) run leaves.
+pub struct Outcome {
+    pub summary: Summary,
+    pub agent: Box<dyn Agent>,
+    /// The greedy policy after the last episode.
+    pub final_rollout: Rollout,
+}
+
+/// Everything one run needs.
+pub struct Trainer {
+    algo: Algo,
+    config: RunConfig,
+    map: Arc<Map>,
+    optimal_path_length: f64,
+}
+
+impl Trainer {
+    /// A run of `algo` on `map` (whose exact shortest path is `optimal_path_length`).
+    pub fn new(
+        algo: Algo,
+        config: RunConfig,
+        map: Arc<Map>,
+        optimal_path_length: f64,
+    ) -> Result<Self, TrainError> {
+        config.validate()?;
+        Ok(Self {
+            algo,
+            config,
+            map,
+            optimal_path_length,
+        })
+    }
+
+    pub fn config(&self) -> &RunConfig {
+        &self.config
+    }
+
+    pub fn algo(&self) -> Algo {
+        self.algo
+    }
+
+    /// Trains, handing records to `callbacks`; returns the summary and the agent.
+    pub fn run(&self, callbacks: &mut [&mut dyn Callback]) -> Result<Outcome, TrainError> {
+        let cfg = &self.config;
+        let t0 = Instant::now();
+        let mut env = PathWorld::with_observation(
+            self.map.clone(),
+            cfg.env.clone(),
+            cfg.observation.clone(),
+        )?;
+        let mut eval_env = env.clone();
+        let obs_dim = env.obs_dim();
+        let observation_dim = env.observation_dim();
+        let act_dim = env.action_dim();
+        let max_action = env.max_action();
+        let mut rng = Streams::new(cfg.seed);
+        let mut agent = self.algo.build(cfg, obs_dim, &mut rng.init);
+        let her = HerConfig {
+            k: if self.algo.her() { cfg.replay.k } else { 0 },
+            ..cfg.replay.clone()
+        };
+        let mut buffer = HerBuffer::new(
+            her,
+            observation_dim,
+            act_dim,
+            env.reward_fn(),
+            env.observation_builder().clone(),
+        )?;
+        let mut batch = Batch::new(cfg.train.batch_size, obs_dim, act_dim);
+
+        let start = RunStart {
+            algo: self.algo.name(),
+            map: self.map.name(),
+            seed: cfg.seed,
+            episodes: cfg.episodes,
+            optimal_path_length: self.optimal_path_length,
+        };
+        for c in callbacks.iter_mut() {
+            c.on_start(&start);
+        }
+
+        let mut obs = vec![0.0f32; obs_dim];
+        let mut observation = vec![0.0f32; observation_dim];
+        let mut a = vec![0.0f32; act_dim];
+        let mut action = vec![0.0f64; act_dim];
+        let mut returns = Vec::with_capacity(cfg.episodes);
+        let mut evals: Vec<(usize, bool)> = Vec::new();
+        let mut env_steps = 0u64;
+        let mut acc = UpdateAcc::default();
+        let mut utd_credit = 0.0f64;
+        let mut complete = true;
+        let mut episodes_done = 0;
+
+        for episode in 1..=cfg.episodes {
+            env.reset();
+            env.write_observation(&mut observation);
+            let mut ep = Episode::new(env.desired_goal(), &observation, env.achieved_goal());
+            let learning = buffer.num_episodes() >= cfg.train.minimal_episodes.max(1);
+            let mut ret = 0.0;
+            acc.start_episode();
+            let reached = loop {
+                env.write_obs(&mut obs);
+                if !learning && cfg.train.warmup == Warmup::Uniform {
+                    for v in a.iter_mut() {
+                        *v = rng.act.random_range(-1.0f32..=1.0);
+                    }
+                } else {
+                    agent.act(&obs, true, &mut rng.act, &mut a);
+                }
+                for (o, &v) in action.iter_mut().zip(&a) {
+                    *o = f64::from(v) * max_action;
+                }
+                let s = env.step(&action)?;
+                env_steps += 1;
+                ret += s.reward;
+                env.write_observation(&mut observation);
+                ep.push_step(&a, &observation, s.achieved, s.collided);
+                if cfg.train.schedule == Schedule::PerStep && learning {
+                    utd_credit += cfg.train.utd_ratio;
+                    let n = utd_credit.floor() as usize;
+                    utd_credit -= n as f64;
+                    acc.run(agent.as_mut(), &buffer, &mut batch, &mut rng, n)?;
+                }
+                if s.done() {
+                    break s.terminated;
+                }
+            };
+            let record = EpisodeRecord {
+                episode,
+                ret,
+                steps: env.steps(),
+                reached,
+                collisions: env.collisions(),
+                path_length: env.path_length(),
+            };
+            buffer.push_episode(ep)?;
+            if cfg.train.schedule == Schedule::PerEpisode
+                && buffer.num_episodes() >= cfg.train.minimal_episodes
+            {
+                acc.run(
+                    agent.as_mut(),
+                    &buffer,
+                    &mut batch,
+                    &mut rng,
+                    cfg.train.n_train,
+                )?;
+            }
+            returns.push(ret);
+            episodes_done = episode;
+            let info = acc.info(agent.updates());
+            let mut stop = false;
+            for c in callbacks.iter_mut() {
+                stop |= c.on_episode(&record, &info).is_break();
+            }
+            if episode % cfg.train.eval_every == 0 || episode == cfg.episodes {
+                let r = greedy_rollout(agent.as_mut(), &mut eval_env, &mut rng.act)?;
+                let rec = EvalRecord {
+                    episode,
+                    success: r.success(),
+                    reached: r.reached,
+                    path_length: r.path_length,
+                    collisions: r.collisions,
+                    steps: r.steps,
+                    ret: r.ret,
+                };
+                evals.push((episode, rec.success));
+                for c in callbacks.iter_mut() {
+                    c.on_eval(&rec);
+                    c.on_checkpoint(agent.as_ref(), episode);
+                }
+            }
+            if stop {
+                complete = episode == cfg.episodes;
+                break;
+            }
+        }
+
+        let final_rollout = greedy_rollout(agent.as_mut(), &mut eval_env, &mut rng.act)?;
+        let conv = convergence(&returns);
+        let wall_seconds = t0.elapsed().as_secs_f64();
+        let tail = &returns[returns.len().saturating_sub(FINAL_EPISODES)..];
+        let summary = Summary {
+            algo: self.algo.name().to_string(),
+            map: self.map.name().to_string(),
+            seed: cfg.seed,
+            episodes: episodes_done,
+            complete,
+            env_steps,
+            updates: agent.updates(),
+            wall_seconds,
+            updates_per_second: acc.info(agent.updates()).updates_per_second,
+            solved_at: solved_at(&evals),
+            convergence_start: conv.convergence_start,
+            eventual_convergence: conv.eventual_convergence,
+            final_success: final_rollout.success(),
+            final_path_length: final_rollout.path_length,
+            optimal_path_length: self.optimal_path_length,
+            path_length_over_optimal: final_rollout
+                .success()
+                .then(|| final_rollout.path_length / self.optimal_path_length),
+            final_return_mean: if tail.is_empty() {
+                f64::NAN
+            } else {
+                tail.iter().sum::<f64>() / tail.len() as f64
+            },
+            config_hash: cfg.hash(),
+            rlpath_version: env!("CARGO_PKG_VERSION").to_string(),
+            error: None,
+        };
+        for c in callbacks.iter_mut() {
+            c.on_checkpoint(agent.as_ref(), episodes_done);
+            c.on_end(&summary);
+        }
+        Ok(Outcome {
+            summary,
+            agent,
+            final_rollout,
+        })
+    }
+}

@@ -1,0 +1,181 @@
+//! Training end to end on tiny budgets: determinism, a smoke test per algorithm, and a
+//! learning test (every HER algorithm reaches the goal on an obstacle-free map).
+
+use std::sync::Arc;
+
+use rlpath_map::{Map, MapSpec, ObstacleSpec};
+use rlpath_planners::validate_reachable;
+use rlpath_train::{Algo, Callback, Recorder, RunConfig, RunDir, SavedRun, Trainer};
+
+fn open_map(size: f64, goal: [f64; 2], obstacles: Vec<ObstacleSpec>) -> Arc<Map> {
+    Arc::new(
+        Map::new(MapSpec {
+            name: "open".into(),
+            width: size,
+            height: size,
+            robot_radius: 0.25,
+            start: [1.0, 1.0],
+            goal,
+            goal_tolerance: 0.5,
+            obstacles,
+        })
+        .expect("valid test map"),
+    )
+}
+
+/// A small, fast configuration: small networks, early and frequent updates.
+fn tiny(episodes: usize, seed: u64) -> RunConfig {
+    let sets = [
+        format!("episodes={episodes}"),
+        format!("seed={seed}"),
+        "train.minimal_episodes=2".into(),
+        "train.n_train=4".into(),
+        "train.batch_size=32".into(),
+        "train.eval_every=5".into(),
+        "env.max_steps=30".into(),
+        "sac.hidden=[32, 32]".into(),
+        "td3.hidden=[32, 32]".into(),
+        "ddpg.hidden=[32, 32]".into(),
+    ];
+    RunConfig::resolve(None, &sets).expect("valid config")
+}
+
+fn train(algo: Algo, config: RunConfig, map: Arc<Map>) -> Recorder {
+    let optimal = validate_reachable(&map).expect("reachable").length;
+    let trainer = Trainer::new(algo, config, map, optimal).expect("trainer");
+    let mut rec = Recorder::default();
+    {
+        let mut cbs: [&mut dyn Callback; 1] = [&mut rec];
+        trainer.run(&mut cbs).expect("training runs");
+    }
+    rec
+}
+
+#[test]
+fn same_seed_same_episodes_different_seed_different_episodes() {
+    let map = open_map(10.0, [8.0, 8.0], vec![]);
+    let a = train(Algo::HerSac, tiny(12, 7), map.clone());
+    let b = train(Algo::HerSac, tiny(12, 7), map.clone());
+    let c = train(Algo::HerSac, tiny(12, 8), map);
+    assert_eq!(a.episodes, b.episodes);
+    assert_eq!(a.evals, b.evals);
+    assert_ne!(a.episodes, c.episodes);
+}
+
+#[test]
+fn every_algorithm_runs_a_tiny_budget() {
+    let map = open_map(
+        10.0,
+        [8.0, 8.0],
+        vec![ObstacleSpec {
+            min: [4.0, 3.0],
+            max: [5.0, 7.0],
+        }],
+    );
+    for algo in Algo::ALL {
+        let rec = train(algo, tiny(6, 1), map.clone());
+        assert_eq!(rec.episodes.len(), 6, "{algo}");
+        let s = rec.summary.expect("summary");
+        assert!(s.complete, "{algo}");
+        assert_eq!(s.algo, algo.name());
+        assert!(s.updates > 0, "{algo} made no updates");
+        assert!(s.env_steps >= 6, "{algo}");
+        assert_eq!(rec.evals.len(), 2, "{algo}");
+    }
+}
+
+#[test]
+fn every_her_algorithm_learns_to_reach_the_goal_on_an_open_map() {
+    // Four fixed seeds each; a deterministic-policy learner (TD3, DDPG) can still end a
+    // short run pushing against the border, so three of four must succeed.
+    let map = open_map(10.0, [7.0, 6.0], vec![]);
+    for algo in [Algo::HerSac, Algo::HerSacV1, Algo::HerTd3, Algo::HerDdpg] {
+        let mut successes = 0;
+        let mut report = Vec::new();
+        for seed in 0..4 {
+            let config = tiny(100, seed)
+                .with_set("train.n_train=20")
+                .and_then(|c| c.with_set("train.batch_size=64"))
+                .and_then(|c| c.with_set("sac.hidden=[64, 64]"))
+                .and_then(|c| c.with_set("td3.hidden=[64, 64]"))
+                .and_then(|c| c.with_set("ddpg.hidden=[64, 64]"))
+                .expect("sets");
+            let s = train(algo, config, map.clone()).summary.expect("summary");
+            if s.final_success {
+                successes += 1;
+                assert!(
+                    s.final_path_length < 1.3 * s.optimal_path_length,
+                    "{algo} seed {seed}: path {} vs optimum {}",
+                    s.final_path_length,
+                    s.optimal_path_length
+                );
+            }
+            report.push((seed, s.solved_at, s.final_success));
+        }
+        assert!(
+            successes >= 3,
+            "{algo} reached the goal on {successes}/4 seeds: {report:?}"
+        );
+    }
+}
+
+#[test]
+fn run_directory_round_trips_through_eval() {
+    let map = open_map(10.0, [8.0, 8.0], vec![]);
+    let dir = tempfile::tempdir().expect("tempdir");
+    let config = tiny(10, 3);
+    let mut rundir = RunDir::create(dir.path(), Algo::HerTd3, &config, &map, 4).expect("run dir");
+    let optimal = validate_reachable(&map).expect("reachable").length;
+    let trainer = Trainer::new(Algo::HerTd3, config, map, optimal).expect("trainer");
+    let outcome = {
+        let mut cbs: [&mut dyn Callback; 1] = [&mut rundir];
+        trainer.run(&mut cbs).expect("runs")
+    };
+    assert!(rundir.take_error().is_none());
+    let run = rundir.path();
+    for f in [
+        "config.toml",
+        "map.toml",
+        "episodes.csv",
+        "evals.csv",
+        "metrics.jsonl",
+        "summary.json",
+        "checkpoint.safetensors",
+        "checkpoint.json",
+    ] {
+        assert!(run.join(f).is_file(), "{f} missing");
+    }
+    let csv = std::fs::read_to_string(run.join("episodes.csv")).expect("csv");
+    assert!(csv.starts_with("episode,return,steps,reached,collisions,path_length\n"));
+    assert_eq!(csv.lines().count(), 11);
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(run.join("summary.json")).expect("json"))
+            .expect("valid");
+    for key in [
+        "algo",
+        "map",
+        "seed",
+        "episodes",
+        "env_steps",
+        "updates",
+        "wall_seconds",
+        "updates_per_second",
+        "solved_at",
+        "convergence_start",
+        "eventual_convergence",
+        "final_success",
+        "final_path_length",
+        "optimal_path_length",
+    ] {
+        assert!(summary.get(key).is_some(), "summary.json lacks {key}");
+    }
+    // The saved agent acts exactly like the trained one.
+    let saved = SavedRun::load(run, None).expect("loads");
+    assert_eq!(saved.algo, Algo::HerTd3);
+    let mut agent = saved.agent().expect("agent");
+    let mut env = rlpath_env::PathWorld::new(Arc::new(saved.map.clone()), saved.config.env.clone())
+        .expect("env");
+    let mut rng = rlpath_train::Streams::new(0).act;
+    let r = rlpath_train::greedy_rollout(agent.as_mut(), &mut env, &mut rng).expect("rollout");
+    assert_eq!(r, outcome.final_rollout);
+}
