@@ -5,6 +5,7 @@ use rand::Rng;
 
 use crate::agent::{LoadedTensors, Tensors};
 use crate::checkpoint::{load_trained, save_net, save_trained};
+use crate::losses::mse;
 use crate::net::{Net, Trained};
 use crate::nn::{Activation, NnError};
 
@@ -102,19 +103,14 @@ impl Critics {
     ) -> (f64, f64) {
         let mut loss = 0.0f64;
         let mut q_sum = 0.0f64;
-        let inv_b = 1.0 / batch as f32;
         for (i, c) in self.online.iter_mut().enumerate() {
             let q = c
                 .net
                 .forward_pair(obs, self.obs_dim, act, self.act_dim, batch);
-            for b in 0..batch {
-                let d = q[b] - y[b];
-                loss += f64::from(scale * d * d * inv_b);
-                if i == 0 {
-                    q_sum += f64::from(q[b]);
-                }
-                self.grad[b] = 2.0 * scale * d * inv_b;
+            if i == 0 {
+                q_sum = q.iter().map(|&v| f64::from(v)).sum();
             }
+            loss += f64::from(mse(q, &y[..batch], scale, &mut self.grad[..batch]));
             c.step(&self.grad[..batch]);
         }
         (loss, q_sum / batch as f64)

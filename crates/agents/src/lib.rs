@@ -14,6 +14,7 @@
 pub mod agent;
 pub mod checkpoint;
 pub mod critics;
+pub mod losses;
 pub mod net;
 pub mod nn;
 pub mod sac;

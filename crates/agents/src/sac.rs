@@ -26,6 +26,7 @@ use serde::{Deserialize, Serialize};
 use crate::agent::{finite, Agent, AgentError, AgentRng, LoadedTensors, Tensors, UpdateStats};
 use crate::checkpoint::{load_trained, save_net, save_trained, tensor};
 use crate::critics::Critics;
+use crate::losses::{mse, policy_weights, temperature};
 use crate::net::{Net, Trained};
 use crate::nn::{Activation, Adam, AdamConfig, NnError};
 use crate::squash::{self, LogStdBounds};
@@ -288,12 +289,11 @@ impl Sac {
         if !self.config.learn_alpha {
             return;
         }
-        let mean: f64 = self.logp[..batch]
-            .iter()
-            .map(|&l| f64::from(l))
-            .sum::<f64>()
-            / batch as f64;
-        let grad = -(mean + self.target_entropy) as f32;
+        let (_, grad) = temperature(
+            self.log_alpha,
+            &self.logp[..batch],
+            self.target_entropy as f32,
+        );
         let mut p = [self.log_alpha];
         self.alpha_adam.step(&mut p, &[grad]);
         self.log_alpha = p[0];
@@ -303,12 +303,12 @@ impl Sac {
     /// actor's forward cache of the last `sample_policy(obs)`. Returns the loss.
     fn step_actor(&mut self, batch: usize, alpha: f32) -> f64 {
         let a = self.act_dim;
-        let inv_b = 1.0 / batch as f32;
-        let mut loss = 0.0f64;
-        for b in 0..batch {
-            loss += f64::from((alpha * self.logp[b] - self.min_q[b]) * inv_b);
-            self.grad_logp[b] = alpha * inv_b;
-        }
+        let (loss, _) = policy_weights(
+            alpha,
+            &self.logp[..batch],
+            &self.min_q[..batch],
+            &mut self.grad_logp[..batch],
+        );
         squash::backward(
             &self.head[..batch * 2 * a],
             &self.eps[..batch * a],
@@ -320,7 +320,7 @@ impl Sac {
             &mut self.grad_head[..batch * 2 * a],
         );
         self.actor.step(&self.grad_head[..batch * 2 * a]);
-        loss
+        f64::from(loss)
     }
 
     fn update_modern(
@@ -390,12 +390,10 @@ impl Sac {
         };
         // V(s) towards min Q(s, a~) - alpha log pi(a~|s) (eq. 5).
         let v = value.v.net.forward(&batch.obs, n);
-        let mut value_loss = 0.0f64;
         for b in 0..n {
-            let d = v[b] - (self.min_q[b] - alpha * self.logp[b]);
-            value_loss += f64::from(0.5 * d * d * inv_b);
-            self.grad_v[b] = d * inv_b;
+            self.y[b] = self.min_q[b] - alpha * self.logp[b];
         }
+        let value_loss = f64::from(mse(v, &self.y[..n], 0.5, &mut self.grad_v[..n]));
         finite(value_loss, "v", "loss", self.updates)?;
         value.v.step(&self.grad_v[..n]);
         // Q towards r + gamma (1 - terminated) V_target(s') (eqs. 7-8).

@@ -232,7 +232,10 @@ impl Agent for Td3 {
         finite(critic_loss, "critic", "loss", self.updates)?;
         self.updates += 1;
         let mut actor_loss = None;
-        if self.updates % u64::from(self.config.policy_delay) == 0 {
+        if self
+            .updates
+            .is_multiple_of(u64::from(self.config.policy_delay))
+        {
             // Deterministic policy gradient through Q_1 only.
             let mu = self.actor.net.forward(&batch.obs, n);
             self.act[..n * a].copy_from_slice(mu);

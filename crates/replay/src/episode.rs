@@ -97,7 +97,7 @@ impl StoredEpisode {
     /// Checks lengths (`T >= 1`) and finiteness.
     pub(crate) fn validate(&self, observation_dim: usize, act_dim: usize) -> Result<(), Error> {
         let n_act = self.actions.len();
-        if n_act % act_dim != 0 {
+        if !n_act.is_multiple_of(act_dim) {
             let expected = n_act - n_act % act_dim;
             return Err(Error::length("episode.actions", expected, n_act));
         }

@@ -33,9 +33,9 @@ impl Owned {
             action: &self.action,
             reward: self.i as f32,
             next_obs: &self.next_obs,
-            terminated: self.i % 3 == 0,
+            terminated: self.i.is_multiple_of(3),
             truncated: self.i % 3 == 1,
-            collided: self.i % 2 == 0,
+            collided: self.i.is_multiple_of(2),
         }
     }
 }
@@ -78,7 +78,7 @@ proptest! {
                 prop_assert_eq!(batch.next_obs_row(r), &o.next_obs[..]);
                 prop_assert_eq!(batch.action_row(r), &o.action[..]);
                 // terminated is the goal flag only; a time-out stays 0.
-                prop_assert_eq!(batch.terminated[r], if i % 3 == 0 { 1.0 } else { 0.0 });
+                prop_assert_eq!(batch.terminated[r], if i.is_multiple_of(3) { 1.0 } else { 0.0 });
             }
         }
     }

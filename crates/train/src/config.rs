@@ -13,6 +13,8 @@ use rlpath_agents::{SacConfig, Td3Config};
 use rlpath_env::{EnvConfig, ObservationConfig};
 use rlpath_replay::HerConfig;
 
+use crate::algo::Algo;
+
 /// When gradient updates happen.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -53,6 +55,10 @@ pub struct TrainConfig {
     pub eval_every: usize,
     /// Actions before updates begin.
     pub warmup: Warmup,
+    /// Fraction of training episodes that start from a uniformly random free position
+    /// instead of the map's start ("exploring starts"; 0 is the paper's protocol).
+    /// Evaluations always start from the map's start.
+    pub random_start_fraction: f64,
 }
 
 impl Default for TrainConfig {
@@ -65,6 +71,7 @@ impl Default for TrainConfig {
             batch_size: 256,
             eval_every: 10,
             warmup: Warmup::Policy,
+            random_start_fraction: 0.0,
         }
     }
 }
@@ -74,6 +81,8 @@ impl Default for TrainConfig {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct RunConfig {
+    /// The algorithm (`--algo` overrides it; a run's saved `config.toml` always has it).
+    pub algo: Option<Algo>,
     /// Training episodes.
     pub episodes: usize,
     /// Master seed: every random stream of the run derives from it.
@@ -98,6 +107,7 @@ pub struct RunConfig {
 impl Default for RunConfig {
     fn default() -> Self {
         Self {
+            algo: None,
             episodes: 1000,
             seed: 0,
             env: EnvConfig::default(),
@@ -269,6 +279,12 @@ impl RunConfig {
             return Err(invalid(
                 "train.utd_ratio",
                 format!("must be in (0, 1000], found {}", t.utd_ratio),
+            ));
+        }
+        if !(0.0..=1.0).contains(&t.random_start_fraction) {
+            return Err(invalid(
+                "train.random_start_fraction",
+                format!("must be in [0, 1], found {}", t.random_start_fraction),
             ));
         }
         self.env

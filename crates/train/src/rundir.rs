@@ -134,20 +134,23 @@ impl RunDir {
             let p = dir.join(name);
             write_atomic(&p, text.as_bytes()).map_err(io(&p))
         };
+        let full = RunConfig {
+            algo: Some(algo),
+            ..config.clone()
+        };
         w(
             "config.toml",
             format!(
-                "# rlpath run configuration ({}), complete: rerun with --config\nalgo = \"{}\"\n{}",
+                "# rlpath {} run configuration, complete: `rlpath train --config` reruns it.\n{}",
                 env!("CARGO_PKG_VERSION"),
-                algo.name(),
-                config.to_toml()
+                full.to_toml()
             ),
         )?;
         w("map.toml", map.spec().to_toml())?;
         Ok(Self {
             dir,
             algo,
-            config_hash: config.hash(),
+            config_hash: full.hash(),
             obs_dim,
             episodes: Vec::new(),
             evals: Vec::new(),
@@ -300,29 +303,13 @@ impl SavedRun {
             std::fs::read_to_string(&p).map_err(io(&p))
         };
         let cfg_path = dir.join("config.toml");
-        let cfg_text = read("config.toml")?;
-        let mut table: toml::Table =
-            toml::from_str(&cfg_text).map_err(|e| TrainError::Checkpoint {
-                path: cfg_path.clone(),
-                message: e.message().to_string(),
-            })?;
-        let algo_name = match table.remove("algo") {
-            Some(toml::Value::String(s)) => s,
-            _ => {
-                return Err(TrainError::Checkpoint {
-                    path: cfg_path,
-                    message: "no `algo` in the run's configuration".into(),
-                })
-            }
+        let config = RunConfig::from_toml(&read("config.toml")?, Some(&cfg_path))?;
+        let Some(algo) = config.algo else {
+            return Err(TrainError::Checkpoint {
+                path: cfg_path,
+                message: "no `algo` in the run's configuration".into(),
+            });
         };
-        let algo: Algo = algo_name
-            .parse()
-            .map_err(|message| TrainError::Checkpoint {
-                path: cfg_path.clone(),
-                message,
-            })?;
-        let rest = toml::to_string(&table).unwrap_or_default();
-        let config = RunConfig::from_toml(&rest, Some(&cfg_path))?;
         let map = match map {
             Some(m) => m,
             None => {

@@ -30,6 +30,8 @@ pub struct Streams {
     pub act: AgentRng,
     pub update: AgentRng,
     pub replay: ChaCha8Rng,
+    /// Random starts.
+    pub explore: ChaCha8Rng,
 }
 
 impl Streams {
@@ -44,6 +46,7 @@ impl Streams {
             act: stream(1),
             update: stream(2),
             replay: stream(3),
+            explore: stream(4),
         }
     }
 }
@@ -102,6 +105,22 @@ impl UpdateAcc {
     }
 }
 
+/// A uniformly random free position of `map` outside the goal's tolerance (`None` after
+/// 10000 rejected draws, on maps with almost no free space).
+fn random_free_start(map: &Map, rng: &mut ChaCha8Rng) -> Option<rlpath_map::Point> {
+    let b = map.bounds();
+    for _ in 0..10_000 {
+        let p = rlpath_map::Point::new(
+            rng.random_range(b.min.x..=b.max.x),
+            rng.random_range(b.min.y..=b.max.y),
+        );
+        if map.point_free(p) && p.dist(map.goal()) > map.goal_tolerance() {
+            return Some(p);
+        }
+    }
+    None
+}
+
 /// What a finished (or stopped) run leaves.
 pub struct Outcome {
     pub summary: Summary,
@@ -127,6 +146,10 @@ impl Trainer {
         optimal_path_length: f64,
     ) -> Result<Self, TrainError> {
         config.validate()?;
+        let config = RunConfig {
+            algo: Some(algo),
+            ..config
+        };
         Ok(Self {
             algo,
             config,
@@ -195,8 +218,16 @@ impl Trainer {
         let mut complete = true;
         let mut episodes_done = 0;
 
+        let (start_pos, goal_pos) = (self.map.start(), self.map.goal());
         for episode in 1..=cfg.episodes {
-            env.reset();
+            let start = if cfg.train.random_start_fraction > 0.0
+                && rng.explore.random::<f64>() < cfg.train.random_start_fraction
+            {
+                random_free_start(&self.map, &mut rng.explore).unwrap_or(start_pos)
+            } else {
+                start_pos
+            };
+            env.reset_to(start, goal_pos)?;
             env.write_observation(&mut observation);
             let mut ep = Episode::new(env.desired_goal(), &observation, env.achieved_goal());
             let learning = buffer.num_episodes() >= cfg.train.minimal_episodes.max(1);

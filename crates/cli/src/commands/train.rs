@@ -19,8 +19,9 @@ use super::UsageError;
 pub struct Args {
     /// Algorithm: ddpg, td3, sac, sac-v1, her-ddpg, her-td3, her-sac, her-sac-v1
     /// (sac-v1: the paper's SAC with a value network; sac: twin target critics).
+    /// Overrides the configuration's `algo`; one of the two must give it.
     #[arg(long, value_parser = |s: &str| s.parse::<Algo>())]
-    pub algo: Algo,
+    pub algo: Option<Algo>,
     /// The map file (TOML).
     #[arg(long)]
     pub map: PathBuf,
@@ -56,16 +57,20 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     if let Some(e) = args.episodes {
         sets.push(format!("episodes={e}"));
     }
-    let config =
+    let mut config =
         RunConfig::resolve(args.config.as_deref(), &sets).map_err(|e| UsageError(e.to_string()))?;
+    let algo = args.algo.or(config.algo).ok_or_else(|| {
+        UsageError("no algorithm: give --algo (or `algo` in the --config file)".into())
+    })?;
+    config.algo = Some(algo);
     let (map, optimal) = load_validated_map(&args.map)?;
     let map = Arc::new(map);
     let obs_dim =
         PathWorld::with_observation(map.clone(), config.env.clone(), config.observation.clone())?
             .obs_dim();
-    let mut rundir = RunDir::create(&args.out, args.algo, &config, &map, obs_dim)
+    let mut rundir = RunDir::create(&args.out, algo, &config, &map, obs_dim)
         .with_context(|| format!("cannot create a run directory under {}", args.out.display()))?;
-    let trainer = Trainer::new(args.algo, config, map.clone(), optimal.length)?;
+    let trainer = Trainer::new(algo, config, map.clone(), optimal.length)?;
     let mut progress = Progress::new(args.json || args.quiet);
     let outcome = {
         let mut callbacks: [&mut dyn Callback; 2] = [&mut progress, &mut rundir];
@@ -81,7 +86,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     draw_paths(
         &map,
         &[(
-            PathKind::Learned(args.algo.name()),
+            PathKind::Learned(algo.name()),
             outcome.final_rollout.waypoints.clone(),
         )],
         Some(&optimal.waypoints),
