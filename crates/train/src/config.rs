@@ -65,8 +65,10 @@ impl Default for TrainConfig {
     fn default() -> Self {
         Self {
             schedule: Schedule::PerEpisode,
-            minimal_episodes: 200,
-            n_train: 20,
+            // rlpath's defaults: updates from episode 20 (paper: 200), 50 per episode
+            // (paper: 20). See configs/default.toml and configs/paper/.
+            minimal_episodes: 20,
+            n_train: 50,
             utd_ratio: 1.0,
             batch_size: 256,
             eval_every: 10,
@@ -108,7 +110,8 @@ impl Default for RunConfig {
     fn default() -> Self {
         Self {
             algo: None,
-            episodes: 1000,
+            // rlpath's default; the paper trains 1000 episodes.
+            episodes: 300,
             seed: 0,
             env: EnvConfig::default(),
             observation: ObservationConfig::default(),
@@ -320,6 +323,31 @@ impl RunConfig {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn bundled_default_config_is_the_code_default() {
+        let src = include_str!("../../../configs/default.toml");
+        let c = RunConfig::from_toml(src, Some(Path::new("configs/default.toml"))).unwrap();
+        assert_eq!(c, RunConfig::default());
+    }
+
+    #[test]
+    fn bundled_paper_configs_are_valid_and_follow_the_protocol() {
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/paper");
+        let mut n = 0;
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let path = entry.unwrap().path();
+            let c = RunConfig::resolve(Some(&path), &[]).unwrap();
+            assert_eq!(c.episodes, 1000, "{}", path.display());
+            assert_eq!(c.train.minimal_episodes, 200);
+            assert_eq!(c.train.n_train, 20);
+            assert_eq!(c.train.batch_size, 256);
+            assert_eq!(c.sac.hidden, vec![128, 128]);
+            assert_eq!(c.ddpg.exploration_noise, 0.1);
+            n += 1;
+        }
+        assert_eq!(n, 8);
+    }
 
     #[test]
     fn defaults_round_trip_through_toml() {
