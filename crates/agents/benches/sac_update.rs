@@ -17,7 +17,12 @@ const ACT: usize = 2;
 
 fn batch(rng: &mut ChaCha8Rng) -> Batch {
     let mut b = Batch::new(BATCH, OBS, ACT);
-    for v in b.obs.iter_mut().chain(b.next_obs.iter_mut()).chain(b.action.iter_mut()) {
+    for v in b
+        .obs
+        .iter_mut()
+        .chain(b.next_obs.iter_mut())
+        .chain(b.action.iter_mut())
+    {
         *v = rng.random_range(-1.0..1.0);
     }
     for (i, r) in b.reward.iter_mut().enumerate() {
@@ -35,19 +40,47 @@ fn updates(c: &mut Criterion) {
     let mut agents: Vec<(&str, Box<dyn Agent>)> = vec![
         (
             "sac_modern",
-            Box::new(Sac::new(SacForm::Modern, SacConfig::default(), OBS, ACT, BATCH, &mut rng)),
+            Box::new(Sac::new(
+                SacForm::Modern,
+                SacConfig::default(),
+                OBS,
+                ACT,
+                BATCH,
+                &mut rng,
+            )),
         ),
         (
             "sac_paper",
-            Box::new(Sac::new(SacForm::Paper, SacConfig::default(), OBS, ACT, BATCH, &mut rng)),
+            Box::new(Sac::new(
+                SacForm::Paper,
+                SacConfig::default(),
+                OBS,
+                ACT,
+                BATCH,
+                &mut rng,
+            )),
         ),
         (
             "td3",
-            Box::new(Td3::new("td3", Td3Config::default(), OBS, ACT, BATCH, &mut rng)),
+            Box::new(Td3::new(
+                "td3",
+                Td3Config::default(),
+                OBS,
+                ACT,
+                BATCH,
+                &mut rng,
+            )),
         ),
         (
             "ddpg",
-            Box::new(Td3::new("ddpg", Td3Config::ddpg(), OBS, ACT, BATCH, &mut rng)),
+            Box::new(Td3::new(
+                "ddpg",
+                Td3Config::ddpg(),
+                OBS,
+                ACT,
+                BATCH,
+                &mut rng,
+            )),
         ),
     ];
     let mut g = c.benchmark_group("update_h128_b256");

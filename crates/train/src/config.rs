@@ -158,6 +158,31 @@ impl fmt::Display for ConfigError {
 
 impl std::error::Error for ConfigError {}
 
+/// Sets the dotted `key` in a TOML document, making sections as needed.
+fn insert(doc: &mut toml::Value, key: &str, value: toml::Value) -> Result<(), ConfigError> {
+    let parts: Vec<&str> = key.split('.').collect();
+    if parts.iter().any(|p| p.is_empty()) {
+        return Err(invalid(key, "empty key part"));
+    }
+    let mut node = doc;
+    for (i, part) in parts.iter().enumerate() {
+        let Some(table) = node.as_table_mut() else {
+            return Err(invalid(
+                key,
+                format!("`{}` is not a section", parts[..i].join(".")),
+            ));
+        };
+        if i + 1 == parts.len() {
+            table.insert((*part).to_string(), value);
+            return Ok(());
+        }
+        node = table
+            .entry((*part).to_string())
+            .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+    }
+    Ok(())
+}
+
 fn invalid(key: &str, message: impl Into<String>) -> ConfigError {
     ConfigError {
         file: None,
@@ -204,57 +229,59 @@ impl RunConfig {
                 RunConfig::from_toml(&src, Some(path))?
             }
         };
-        for set in sets {
-            config = config.with_set(set)?;
-        }
+        config = config.with_sets(sets)?;
         config.validate()?;
         Ok(config)
     }
 
     /// Applies one `key=value` override.
     pub fn with_set(&self, set: &str) -> Result<Self, ConfigError> {
-        let Some((key, raw)) = set.split_once('=') else {
-            return Err(invalid(
-                set,
-                "expected `key=value`, e.g. `train.batch_size=128`",
-            ));
-        };
-        let key = key.trim();
-        let raw = raw.trim();
-        let value = toml::from_str::<toml::Table>(&format!("v = {raw}"))
-            .ok()
-            .and_then(|mut t| t.remove("v"))
-            .unwrap_or_else(|| toml::Value::String(raw.to_string()));
-        let mut doc = toml::Value::try_from(self).map_err(|e| invalid(key, e.to_string()))?;
-        let parts: Vec<&str> = key.split('.').collect();
-        if parts.iter().any(|p| p.is_empty()) {
-            return Err(invalid(key, "empty key part"));
-        }
-        let mut node = &mut doc;
-        for (i, part) in parts.iter().enumerate() {
-            let Some(table) = node.as_table_mut() else {
+        self.with_sets(&[set.to_string()])
+    }
+
+    /// Applies `key=value` overrides in order. They are checked together, so that keys
+    /// that only make sense as a group (`observation.kind=range_sensors` then
+    /// `observation.rays=8`) can be given one by one; an error names the first override
+    /// after which the configuration stayed invalid.
+    pub fn with_sets(&self, sets: &[String]) -> Result<Self, ConfigError> {
+        let mut doc = toml::Value::try_from(self).map_err(|e| invalid("", e.to_string()))?;
+        let mut first_bad: Option<(String, String, toml::de::Error)> = None;
+        for set in sets {
+            let Some((key, raw)) = set.split_once('=') else {
                 return Err(invalid(
-                    key,
-                    format!("`{}` is not a section", parts[..i].join(".")),
+                    set,
+                    "expected `key=value`, e.g. `train.batch_size=128`",
                 ));
             };
-            if i + 1 == parts.len() {
-                table.insert((*part).to_string(), value.clone());
-                break;
+            let (key, raw) = (key.trim(), raw.trim());
+            let value = toml::from_str::<toml::Table>(&format!("v = {raw}"))
+                .ok()
+                .and_then(|mut t| t.remove("v"))
+                .unwrap_or_else(|| toml::Value::String(raw.to_string()));
+            insert(&mut doc, key, value)?;
+            match doc.clone().try_into::<RunConfig>() {
+                Ok(_) => first_bad = None,
+                Err(e) => {
+                    if first_bad.is_none() {
+                        first_bad = Some((key.to_string(), raw.to_string(), e));
+                    }
+                }
             }
-            node = table
-                .entry((*part).to_string())
-                .or_insert_with(|| toml::Value::Table(toml::Table::new()));
         }
-        doc.try_into().map_err(|e: toml::de::Error| {
-            let msg = e.message().trim().replace('\n', "; ");
-            let msg = if msg.starts_with("unknown field") {
-                format!("unknown config key: {msg}")
-            } else {
-                format!("bad value `{raw}`: {msg}")
-            };
-            invalid(key, msg)
-        })
+        match first_bad {
+            None => doc
+                .try_into()
+                .map_err(|e: toml::de::Error| invalid("", e.message())),
+            Some((key, raw, e)) => {
+                let msg = e.message().trim().replace('\n', "; ");
+                let msg = if msg.starts_with("unknown field") {
+                    format!("unknown config key: {msg}")
+                } else {
+                    format!("bad value `{raw}`: {msg}")
+                };
+                Err(invalid(&key, msg))
+            }
+        }
     }
 
     /// Checks every field; the error names the first bad key.
@@ -372,6 +399,27 @@ mod tests {
         assert_eq!(c.replay.strategy, rlpath_replay::GoalStrategy::Final);
         assert_eq!(c.sac.hidden, vec![64, 64]);
         assert_eq!(c.sac.target_entropy, Some(-1.5));
+    }
+
+    #[test]
+    fn grouped_keys_can_be_set_one_by_one() {
+        let sets: Vec<String> = [
+            "observation.kind=range_sensors",
+            "observation.rays=8",
+            "observation.max_range=5.0",
+        ]
+        .map(String::from)
+        .to_vec();
+        let c = RunConfig::default().with_sets(&sets).unwrap();
+        assert_eq!(
+            c.observation,
+            ObservationConfig::RangeSensors {
+                rays: 8,
+                max_range: 5.0
+            }
+        );
+        let e = RunConfig::default().with_sets(&sets[..2]).unwrap_err();
+        assert_eq!(e.key.as_deref(), Some("observation.kind"), "{e}");
     }
 
     #[test]

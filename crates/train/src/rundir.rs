@@ -83,6 +83,7 @@ pub struct RunDir {
     config_hash: String,
     obs_dim: usize,
     episodes: Vec<EpisodeRecord>,
+    updates: Vec<UpdateInfo>,
     evals: Vec<EvalRecord>,
     /// The first write error; the run is stopped when one happens.
     error: Option<TrainError>,
@@ -153,6 +154,7 @@ impl RunDir {
             config_hash: full.hash(),
             obs_dim,
             episodes: Vec::new(),
+            updates: Vec::new(),
             evals: Vec::new(),
             error: None,
         })
@@ -188,7 +190,8 @@ impl RunDir {
         self.csv("evals.csv", &self.evals)?;
         let mut lines = String::new();
         let mut evals = self.evals.iter().peekable();
-        for e in &self.episodes {
+        for (e, u) in self.episodes.iter().zip(&self.updates) {
+            let finite = |v: f64| v.is_finite().then_some(v);
             lines += &json!({
                 "episode": e.episode,
                 "train/return": e.ret,
@@ -196,6 +199,10 @@ impl RunDir {
                 "train/reached": e.reached,
                 "train/collisions": e.collisions,
                 "train/path_length": e.path_length,
+                "train/updates": u.updates,
+                "train/critic_loss": finite(u.critic_loss),
+                "train/alpha": u.alpha,
+                "train/updates_per_second": u.updates_per_second,
             })
             .to_string();
             lines.push('\n');
@@ -250,8 +257,9 @@ impl RunDir {
 }
 
 impl Callback for RunDir {
-    fn on_episode(&mut self, record: &EpisodeRecord, _updates: &UpdateInfo) -> ControlFlow<()> {
+    fn on_episode(&mut self, record: &EpisodeRecord, updates: &UpdateInfo) -> ControlFlow<()> {
         self.episodes.push(record.clone());
+        self.updates.push(*updates);
         if self.error.is_some() {
             ControlFlow::Break(())
         } else {

@@ -179,3 +179,49 @@ fn run_directory_round_trips_through_eval() {
     let r = rlpath_train::greedy_rollout(agent.as_mut(), &mut env, &mut rng).expect("rollout");
     assert_eq!(r, outcome.final_rollout);
 }
+
+#[test]
+fn per_step_schedule_makes_utd_ratio_updates_per_step_once_learning() {
+    let map = open_map(10.0, [8.0, 8.0], vec![]);
+    let config = tiny(8, 4)
+        .with_set("train.schedule=\"per_step\"")
+        .and_then(|c| c.with_set("train.utd_ratio=0.5"))
+        .and_then(|c| c.with_set("train.minimal_episodes=3"))
+        .expect("sets");
+    let rec = train(Algo::HerSac, config, map);
+    let s = rec.summary.expect("summary");
+    // Episodes 4.. start with 3 stored: their steps earn half an update each.
+    let learning_steps: u64 = rec
+        .episodes
+        .iter()
+        .filter(|e| e.episode > 3)
+        .map(|e| u64::from(e.steps))
+        .sum();
+    assert!(learning_steps > 0);
+    assert_eq!(
+        s.updates,
+        learning_steps / 2,
+        "fractions carry over between steps"
+    );
+}
+
+#[test]
+fn exploring_starts_change_training_but_not_the_evaluation_start() {
+    let map = open_map(10.0, [8.0, 8.0], vec![]);
+    let plain = train(Algo::HerSac, tiny(6, 2), map.clone());
+    let config = tiny(6, 2)
+        .with_set("train.random_start_fraction=1.0")
+        .expect("set");
+    let optimal = validate_reachable(&map).expect("reachable").length;
+    let trainer = Trainer::new(Algo::HerSac, config, map.clone(), optimal).expect("trainer");
+    let mut rec = Recorder::default();
+    let outcome = {
+        let mut cbs: [&mut dyn Callback; 1] = [&mut rec];
+        trainer.run(&mut cbs).expect("runs")
+    };
+    assert_ne!(
+        plain.episodes, rec.episodes,
+        "random starts changed nothing"
+    );
+    assert_eq!(outcome.final_rollout.waypoints[0], map.start());
+}
