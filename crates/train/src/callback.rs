@@ -40,7 +40,7 @@ pub trait Callback {
     }
     /// After each evaluation.
     fn on_eval(&mut self, _record: &EvalRecord) {}
-    /// After each evaluation and at the end: a moment to save the agent.
+    /// Every `train.checkpoint_every` episodes and at the end: a moment to save the agent.
     fn on_checkpoint(&mut self, _agent: &dyn Agent, _episode: usize) {}
     /// At the end, finished or not.
     fn on_end(&mut self, _summary: &Summary) {}

@@ -53,6 +53,8 @@ pub struct TrainConfig {
     pub batch_size: usize,
     /// A greedy evaluation every this many episodes.
     pub eval_every: usize,
+    /// Save a checkpoint every this many episodes (and always at the end).
+    pub checkpoint_every: usize,
     /// Actions before updates begin.
     pub warmup: Warmup,
     /// Fraction of training episodes that start from a uniformly random free position
@@ -72,6 +74,7 @@ impl Default for TrainConfig {
             utd_ratio: 1.0,
             batch_size: 256,
             eval_every: 10,
+            checkpoint_every: 100,
             warmup: Warmup::Policy,
             random_start_fraction: 0.0,
         }
@@ -298,6 +301,9 @@ impl RunConfig {
         }
         if t.eval_every == 0 {
             return Err(invalid("train.eval_every", "must be at least 1"));
+        }
+        if t.checkpoint_every == 0 {
+            return Err(invalid("train.checkpoint_every", "must be at least 1"));
         }
         if t.n_train > 100_000 {
             return Err(invalid(

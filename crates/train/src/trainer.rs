@@ -301,6 +301,10 @@ impl Trainer {
                 evals.push((episode, rec.success));
                 for c in callbacks.iter_mut() {
                     c.on_eval(&rec);
+                }
+            }
+            if episode % cfg.train.checkpoint_every == 0 && episode != cfg.episodes {
+                for c in callbacks.iter_mut() {
                     c.on_checkpoint(agent.as_ref(), episode);
                 }
             }
