@@ -16,10 +16,8 @@ use plotters::series::{DashedLineSeries, LineSeries};
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::{Color, IntoFont, RGBColor, ShapeStyle, TextStyle, BLACK, WHITE};
 use rlpath_map::{polyline_length, segment_hits_open_rect, Map, Point, Rect};
-use std::fs::{self, File, OpenOptions};
-use std::io::{self, Write};
+use std::io;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
 
 use crate::fonts::{register_fonts, FontError, TextBackend, FONT_FAMILY};
 
@@ -575,81 +573,11 @@ fn encode_png(rgb: &[u8], (w, h): (u32, u32)) -> Result<Vec<u8>, png::EncodingEr
     Ok(bytes)
 }
 
-// ---------------------------------------------------------------------------------------
-// Atomic output.
-
-/// A temporary file beside the output; removed on drop unless renamed into place.
-struct TempFile {
-    path: PathBuf,
-    file: Option<File>,
-}
-
-impl TempFile {
-    /// Creates `.{name}.{pid}.{n}.tmp` in `dir` (never overwriting an existing file).
-    fn create(dir: &Path, name: &str) -> io::Result<Self> {
-        static COUNTER: AtomicU64 = AtomicU64::new(0);
-        let mut last = None;
-        for _ in 0..16 {
-            let n = COUNTER.fetch_add(1, Ordering::Relaxed);
-            let path = dir.join(format!(".{name}.{}.{n}.tmp", std::process::id()));
-            match OpenOptions::new().write(true).create_new(true).open(&path) {
-                Ok(file) => {
-                    return Ok(Self {
-                        path,
-                        file: Some(file),
-                    })
-                }
-                Err(e) if e.kind() == io::ErrorKind::AlreadyExists => last = Some(e),
-                Err(e) => return Err(e),
-            }
-        }
-        Err(last.unwrap_or_else(|| io::Error::other("no free temporary file name")))
-    }
-
-    fn write_all(&mut self, bytes: &[u8]) -> io::Result<()> {
-        let file = self
-            .file
-            .as_mut()
-            .ok_or_else(|| io::Error::other("temporary file already closed"))?;
-        file.write_all(bytes)?;
-        file.sync_all()
-    }
-
-    /// Closes the file and renames it to `to`.
-    fn persist(mut self, to: &Path) -> io::Result<()> {
-        drop(self.file.take());
-        fs::rename(&self.path, to)?;
-        // Renamed: nothing left to clean up.
-        self.path = PathBuf::new();
-        Ok(())
-    }
-}
-
-impl Drop for TempFile {
-    fn drop(&mut self) {
-        drop(self.file.take());
-        if !self.path.as_os_str().is_empty() {
-            let _ = fs::remove_file(&self.path);
-        }
-    }
-}
-
 fn write_atomically(out: &Path, bytes: &[u8]) -> Result<(), RenderError> {
-    let io_err = |source| RenderError::Io {
+    rlpath_map::write_atomic(out, bytes).map_err(|source| RenderError::Io {
         path: out.to_path_buf(),
         source,
-    };
-    let dir = match out.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p,
-        _ => Path::new("."),
-    };
-    let name = out
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "figure".to_string());
-    let mut tmp = TempFile::create(dir, &name).map_err(io_err)?;
-    tmp.write_all(bytes).map_err(io_err)?;
-    tmp.persist(out).map_err(io_err)
+    })
 }
 
 #[cfg(test)]
@@ -662,7 +590,7 @@ mod tests {
     }
 
     fn decode(path: &Path) -> (u32, u32, Vec<u8>) {
-        let decoder = png::Decoder::new(File::open(path).unwrap());
+        let decoder = png::Decoder::new(std::fs::File::open(path).unwrap());
         let mut reader = decoder.read_info().unwrap();
         let mut buf = vec![0; reader.output_buffer_size()];
         let info = reader.next_frame(&mut buf).unwrap();

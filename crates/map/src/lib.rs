@@ -9,8 +9,11 @@
 //! - [`Rect`], [`Point`]: the small geometric vocabulary; [`segment_hits_open_rect`] is
 //!   the slab test behind every collision check.
 //!
+//! - [`write_atomic`]: temp file + rename, for every result file the project writes.
+//!
 //! Reachability of the goal needs a planner and lives in `rlpath-planners`.
 
+pub mod atomic;
 pub mod error;
 pub mod file;
 pub mod map;
@@ -19,6 +22,7 @@ pub mod ray_rect;
 pub mod rect;
 pub mod segment_rect;
 
+pub use atomic::write_atomic;
 pub use error::{Error, ErrorKind};
 pub use file::{load_map, parse_map};
 pub use map::{Field, Map, MapSpec, ObstacleSpec};

@@ -9,7 +9,6 @@
 //! - [`greedy_rollout`]: the evaluation episode; [`SavedRun`]: a run directory read back.
 
 pub mod algo;
-pub mod atomic;
 pub mod callback;
 pub mod config;
 pub mod error;

@@ -20,10 +20,9 @@ use serde_json::json;
 
 use rlpath_agents::nn::{load_tensors, save_tensors};
 use rlpath_agents::{Agent, LoadedTensors};
-use rlpath_map::{parse_map, Map};
+use rlpath_map::{parse_map, write_atomic, Map};
 
 use crate::algo::Algo;
-use crate::atomic::write_atomic;
 use crate::callback::{Callback, UpdateInfo};
 use crate::config::RunConfig;
 use crate::error::TrainError;

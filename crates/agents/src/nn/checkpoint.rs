@@ -14,10 +14,8 @@ use super::error::NnError;
 use safetensors::tensor::TensorView;
 use safetensors::{Dtype, SafeTensors};
 use std::collections::{BTreeMap, HashMap};
-use std::fs::{self, File};
-use std::io::Write;
-use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::fs;
+use std::path::Path;
 
 /// Metadata key holding the checksum (64-bit FNV-1a, hex) of a checkpoint's contents.
 /// Reserved: a caller's entry under this key is replaced on save and dropped on load.
@@ -200,46 +198,16 @@ impl Fnv1a {
     }
 }
 
-/// Writes `bytes` to a fresh temporary file beside `path`, syncs it, renames it over
-/// `path` and syncs the directory.
+/// Writes `bytes` atomically ([`rlpath_map::write_atomic`]).
 fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), NnError> {
-    static COUNTER: AtomicU64 = AtomicU64::new(0);
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    let Some(file_name) = path.file_name() else {
-        return Err(NnError::format(path, "not a file path"));
-    };
-    let tmp = dir.join(format!(
-        ".{}.tmp.{}.{}",
-        file_name.to_string_lossy(),
-        std::process::id(),
-        COUNTER.fetch_add(1, Ordering::Relaxed)
-    ));
-    let result = (|| {
-        let mut f = File::create(&tmp).map_err(|e| NnError::io(&tmp, e))?;
-        f.write_all(bytes).map_err(|e| NnError::io(&tmp, e))?;
-        f.sync_all().map_err(|e| NnError::io(&tmp, e))?;
-        drop(f);
-        fs::rename(&tmp, path).map_err(|e| NnError::io(path, e))?;
-        // Persist the rename itself; not every platform can open a directory, so this is
-        // best effort.
-        if let Ok(d) = File::open(&dir) {
-            let _ = d.sync_all();
-        }
-        Ok(())
-    })();
-    if result.is_err() {
-        let _ = fs::remove_file(&tmp);
-    }
-    result
+    rlpath_map::write_atomic(path, bytes).map_err(|e| NnError::io(path, e))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::nn::NnErrorKind;
+    use std::path::PathBuf;
 
     type Sample = (
         Vec<(String, Vec<usize>, Vec<f32>)>,

@@ -1,4 +1,4 @@
-//! Atomic file writes: a temp file in the same directory, flushed to disk, then renamed
+//! Atomic file writes (used by every crate that writes results): a temp file in the same directory, flushed to disk, then renamed
 //! over the target, so a reader (or a crash) sees the old file or the new one, never half.
 
 use std::fs::{self, File, OpenOptions};
