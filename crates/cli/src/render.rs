@@ -84,25 +84,46 @@ pub enum RenderError {
 /// the extension of `out` (case-insensitive). The file appears atomically or not at all;
 /// an existing file at `out` is replaced.
 pub fn render_map(map: &Map, overlays: &[PathOverlay], out: &Path) -> Result<(), RenderError> {
-    let format = Format::of(out)?;
+    Format::of(out)?;
     check_overlays(map, overlays)?;
+    render_figure(&Figure::new(map, overlays), IMAGE_SIZE, out)
+}
+
+/// A figure that can draw itself on any plotters backend.
+pub trait Drawable {
+    fn draw_on<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String>;
+}
+
+impl Drawable for Figure<'_> {
+    fn draw_on<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+        self.draw(root).map_err(|e| e.to_string())
+    }
+}
+
+/// Renders `figure` at `size` pixels to `out` (.png with the bundled font, or .svg), in
+/// memory first and then written atomically.
+pub fn render_figure(
+    figure: &impl Drawable,
+    size: (u32, u32),
+    out: &Path,
+) -> Result<(), RenderError> {
+    let format = Format::of(out)?;
     register_fonts()?;
-    let figure = Figure::new(map, overlays);
     let draw_err = |message: String| RenderError::Draw {
         path: out.to_path_buf(),
         message,
     };
-    let (w, h) = IMAGE_SIZE;
+    let (w, h) = size;
     let bytes = match format {
         Format::Png => {
             let mut rgb = vec![0u8; w as usize * h as usize * 3];
             {
-                let backend = TextBackend::new(BitMapBackend::with_buffer(&mut rgb, IMAGE_SIZE))?;
+                let backend = TextBackend::new(BitMapBackend::with_buffer(&mut rgb, size))?;
                 let root = backend.into_drawing_area();
-                figure.draw(&root).map_err(|e| draw_err(e.to_string()))?;
+                figure.draw_on(&root).map_err(draw_err)?;
                 root.present().map_err(|e| draw_err(e.to_string()))?;
             }
-            encode_png(&rgb, IMAGE_SIZE).map_err(|source| RenderError::Encode {
+            encode_png(&rgb, size).map_err(|source| RenderError::Encode {
                 path: out.to_path_buf(),
                 source,
             })?
@@ -110,8 +131,8 @@ pub fn render_map(map: &Map, overlays: &[PathOverlay], out: &Path) -> Result<(),
         Format::Svg => {
             let mut svg = String::new();
             {
-                let root = SVGBackend::with_string(&mut svg, IMAGE_SIZE).into_drawing_area();
-                figure.draw(&root).map_err(|e| draw_err(e.to_string()))?;
+                let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
+                figure.draw_on(&root).map_err(draw_err)?;
                 root.present().map_err(|e| draw_err(e.to_string()))?;
             }
             svg.into_bytes()

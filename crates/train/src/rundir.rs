@@ -163,6 +163,16 @@ impl RunDir {
         &self.dir
     }
 
+    /// The episode records received so far.
+    pub fn episodes(&self) -> &[EpisodeRecord] {
+        &self.episodes
+    }
+
+    /// The evaluation records received so far.
+    pub fn evals(&self) -> &[EvalRecord] {
+        &self.evals
+    }
+
     /// The first write error, if any (the run stopped because of it).
     pub fn take_error(&mut self) -> Option<TrainError> {
         self.error.take()

@@ -10,6 +10,8 @@ use rlpath_planners::load_validated_map;
 use rlpath_train::{Algo, Callback, RunConfig, RunDir, Summary, Trainer};
 use serde_json::json;
 
+use rlpath::curves::{render_curves, Curves};
+
 use super::output::print_json;
 use super::paths::{draw_paths, PathKind};
 use super::progress::Progress;
@@ -92,6 +94,28 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         Some(&optimal.waypoints),
         &plot,
     )?;
+    let curves_png = rundir.path().join("curves.png");
+    let returns: Vec<f64> = rundir.episodes().iter().map(|e| e.ret).collect();
+    let steps: Vec<f64> = rundir
+        .episodes()
+        .iter()
+        .map(|e| f64::from(e.steps))
+        .collect();
+    let evals: Vec<(usize, bool)> = rundir
+        .evals()
+        .iter()
+        .map(|e| (e.episode, e.success))
+        .collect();
+    render_curves(
+        &Curves {
+            title: format!("{} on {}, seed {}", algo, map.name(), outcome.summary.seed),
+            returns: &returns,
+            steps: &steps,
+            evals: &evals,
+            solved_at: outcome.summary.solved_at,
+        },
+        &curves_png,
+    )?;
     if args.json {
         let mut v = serde_json::to_value(&outcome.summary)?;
         v["run_dir"] = json!(rundir.path().display().to_string());
@@ -99,6 +123,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     } else {
         print_summary(&outcome.summary, rundir.path());
         println!("  path plot          {}", plot.display());
+        println!("  learning curves    {}", curves_png.display());
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -1,0 +1,232 @@
+//! Learning curves of one run (like the paper's Figures 5 and 6): return per episode and
+//! steps per episode, each with its 20-episode moving average, and the greedy evaluations
+//! (success or failure) along the top panel.
+
+use std::path::Path;
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use crate::fonts::FONT_FAMILY;
+use crate::render::{render_figure, Drawable, RenderError};
+
+/// What a learning-curve figure shows.
+pub struct Curves<'a> {
+    /// Figure title (e.g. "her-sac on map1, seed 0").
+    pub title: String,
+    /// Return of episodes 1, 2, ...
+    pub returns: &'a [f64],
+    /// Steps of episodes 1, 2, ...
+    pub steps: &'a [f64],
+    /// `(episode, success)` of each greedy evaluation.
+    pub evals: &'a [(usize, bool)],
+    /// The first evaluation episode from which every later one succeeded.
+    pub solved_at: Option<usize>,
+}
+
+const SIZE: (u32, u32) = (1000, 760);
+const WINDOW: usize = 20;
+
+fn moving_average(v: &[f64]) -> Vec<f64> {
+    let mut out = Vec::with_capacity(v.len());
+    let mut sum = 0.0;
+    for (i, x) in v.iter().enumerate() {
+        sum += x;
+        if i >= WINDOW {
+            sum -= v[i - WINDOW];
+        }
+        out.push(sum / (i + 1).min(WINDOW) as f64);
+    }
+    out
+}
+
+fn range(v: &[f64]) -> (f64, f64) {
+    let lo = v
+        .iter()
+        .copied()
+        .filter(|x| x.is_finite())
+        .fold(f64::INFINITY, f64::min);
+    let hi = v
+        .iter()
+        .copied()
+        .filter(|x| x.is_finite())
+        .fold(f64::NEG_INFINITY, f64::max);
+    if !lo.is_finite() || !hi.is_finite() {
+        return (0.0, 1.0);
+    }
+    // A flat curve still gets a readable axis.
+    let pad = ((hi - lo) * 0.05)
+        .max(hi.abs().max(lo.abs()).max(1.0) * 0.05)
+        .max(2.5);
+    (lo - pad, hi + pad)
+}
+
+impl Curves<'_> {
+    fn panel<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        values: &[f64],
+        y_desc: &str,
+        color: RGBColor,
+        with_evals: bool,
+    ) -> Result<(), String> {
+        let n = values.len().max(1);
+        let (lo, mut hi) = range(values);
+        // Room above the curve for the row of evaluation markers.
+        let marker_y = hi;
+        if with_evals {
+            hi += (hi - lo) * 0.06;
+        }
+        let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+        let mut chart = ChartBuilder::on(area)
+            .margin(12)
+            .margin_right(28)
+            .x_label_area_size(44)
+            .y_label_area_size(64)
+            .build_cartesian_2d(1f64..n as f64, lo..hi)
+            .map_err(err)?;
+        chart
+            .configure_mesh()
+            .x_desc("episode")
+            .y_desc(y_desc)
+            .x_label_formatter(&|x| format!("{x:.0}"))
+            .y_label_formatter(&|y| format!("{y:.0}"))
+            .label_style((FONT_FAMILY, 15))
+            .axis_desc_style((FONT_FAMILY, 17))
+            .light_line_style(RGBColor(235, 235, 235))
+            .draw()
+            .map_err(err)?;
+        let pale = RGBColor(
+            (color.0 as u16 * 2 / 5 + 153) as u8,
+            (color.1 as u16 * 2 / 5 + 153) as u8,
+            (color.2 as u16 * 2 / 5 + 153) as u8,
+        );
+        let pts = |v: &[f64]| -> Vec<(f64, f64)> {
+            v.iter()
+                .enumerate()
+                .map(|(i, &y)| ((i + 1) as f64, y))
+                .collect()
+        };
+        chart
+            .draw_series(LineSeries::new(pts(values), pale.stroke_width(1)))
+            .map_err(err)?
+            .label(format!("per episode ({y_desc})"))
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 24, y)], pale.stroke_width(2))
+            });
+        chart
+            .draw_series(LineSeries::new(
+                pts(&moving_average(values)),
+                color.stroke_width(2),
+            ))
+            .map_err(err)?
+            .label(format!("{WINDOW}-episode moving average"))
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 24, y)], color.stroke_width(2))
+            });
+        if with_evals && !self.evals.is_empty() {
+            let top = marker_y + (hi - marker_y) * 0.5;
+            let green = RGBColor(44, 160, 44);
+            let red = RGBColor(214, 39, 40);
+            chart
+                .draw_series(self.evals.iter().map(|&(e, ok)| {
+                    Circle::new(
+                        (e as f64, top),
+                        3,
+                        if ok { green.filled() } else { red.filled() },
+                    )
+                }))
+                .map_err(err)?
+                .label("greedy evaluation: success / failure")
+                .legend(move |(x, y)| Circle::new((x + 12, y), 4, green.filled()));
+        }
+        if let (true, Some(s)) = (with_evals, self.solved_at) {
+            chart
+                .draw_series(LineSeries::new(
+                    vec![(s as f64, lo), (s as f64, hi)],
+                    RGBColor(44, 160, 44).stroke_width(1),
+                ))
+                .map_err(err)?
+                .label(format!("solved at episode {s}"))
+                .legend(|(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 24, y)], RGBColor(44, 160, 44))
+                });
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::LowerRight)
+            .background_style(WHITE.mix(0.85))
+            .border_style(RGBColor(160, 160, 160))
+            .label_font((FONT_FAMILY, 14))
+            .draw()
+            .map_err(err)?;
+        Ok(())
+    }
+}
+
+impl Drawable for Curves<'_> {
+    fn draw_on<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+        root.fill(&WHITE).map_err(|e| e.to_string())?;
+        let (title, body) = root.split_vertically(40);
+        title
+            .draw_text(
+                &self.title,
+                &TextStyle::from((FONT_FAMILY, 22).into_font()).pos(
+                    plotters::style::text_anchor::Pos::new(
+                        plotters::style::text_anchor::HPos::Center,
+                        plotters::style::text_anchor::VPos::Center,
+                    ),
+                ),
+                ((SIZE.0 / 2) as i32, 20),
+            )
+            .map_err(|e| e.to_string())?;
+        let (top, bottom) = body.split_vertically((SIZE.1 - 40) / 2);
+        self.panel(&top, self.returns, "return", RGBColor(31, 119, 180), true)?;
+        self.panel(&bottom, self.steps, "steps", RGBColor(255, 127, 14), false)
+    }
+}
+
+/// Draws the learning curves to `out` (.png or .svg).
+pub fn render_curves(curves: &Curves<'_>, out: &Path) -> Result<(), RenderError> {
+    render_figure(curves, SIZE, out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn curves_render_to_png_and_svg() {
+        let dir = tempfile::tempdir().unwrap();
+        let returns: Vec<f64> = (0..120).map(|i| -100.0 + i as f64).collect();
+        let steps: Vec<f64> = (0..120).map(|i| 100.0 - (i as f64) * 0.5).collect();
+        let evals: Vec<(usize, bool)> = (1..=12).map(|k| (10 * k, k > 6)).collect();
+        let c = Curves {
+            title: "her-sac on test".into(),
+            returns: &returns,
+            steps: &steps,
+            evals: &evals,
+            solved_at: Some(70),
+        };
+        let png = dir.path().join("c.png");
+        render_curves(&c, &png).unwrap();
+        assert_eq!(&std::fs::read(&png).unwrap()[..4], b"\x89PNG");
+        let svg = dir.path().join("c.svg");
+        render_curves(&c, &svg).unwrap();
+        let text = std::fs::read_to_string(&svg).unwrap();
+        assert!(text.contains("solved at episode 70") && text.contains("moving average"));
+    }
+
+    #[test]
+    fn empty_curves_still_render() {
+        let dir = tempfile::tempdir().unwrap();
+        let c = Curves {
+            title: "empty".into(),
+            returns: &[],
+            steps: &[],
+            evals: &[],
+            solved_at: None,
+        };
+        render_curves(&c, &dir.path().join("e.png")).unwrap();
+    }
+}
