@@ -181,6 +181,18 @@ fn plan_plot_and_render_write_images() {
         .success();
     let text = std::fs::read_to_string(&svg).expect("svg written");
     assert!(text.contains("<svg") && text.contains("map2"));
+
+    let out = rlpath()
+        .args(["render", "--json", "--path", "exact", "--map"])
+        .arg(map("map1"))
+        .arg("--out")
+        .arg(dir.path().join("j.png"))
+        .output()
+        .expect("runs");
+    assert!(out.status.success());
+    let v = json_of(&out.stdout);
+    assert_eq!(v["map"]["name"], "map1");
+    assert!((v["path"]["length"].as_f64().expect("length") - 20.688).abs() < 1e-3);
 }
 
 #[test]

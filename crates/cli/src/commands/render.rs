@@ -7,6 +7,9 @@ use anyhow::Context;
 use rlpath::render::{render_map, PathOverlay};
 use rlpath_planners::load_validated_map;
 
+use serde_json::json;
+
+use super::output::{map_json, print_json, waypoints_json};
 use super::plan::PlannerName;
 
 #[derive(Debug, clap::Args)]
@@ -23,11 +26,16 @@ pub struct Args {
     /// Grid cell size for `--path astar`.
     #[arg(long, default_value_t = 0.1, allow_negative_numbers = true)]
     pub resolution: f64,
+    /// Print one JSON object on stdout (the output file, map, and the drawn path's planner,
+    /// length and waypoints) instead of the one-line message.
+    #[arg(long)]
+    pub json: bool,
 }
 
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let (map, _) = load_validated_map(&args.map)?;
     let mut overlays = Vec::new();
+    let mut drawn = None;
     if let Some(name) = args.path {
         let planner = name.build(args.resolution);
         let plan = planner
@@ -35,12 +43,25 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             .with_context(|| format!("{} on {}", planner.name(), args.map.display()))?;
         overlays.push(PathOverlay {
             label: plan.planner.to_string(),
-            points: plan.waypoints,
+            points: plan.waypoints.clone(),
             color: plotters::style::RGBColor(31, 119, 180),
             dashed: false,
         });
+        drawn = Some(plan);
     }
     render_map(&map, &overlays, &args.out)?;
-    println!("wrote {}", args.out.display());
+    if args.json {
+        print_json(&json!({
+            "out": args.out.display().to_string(),
+            "map": map_json(&map),
+            "path": drawn.map(|p| json!({
+                "planner": p.planner,
+                "length": p.length,
+                "waypoints": waypoints_json(&p.waypoints),
+            })),
+        }));
+    } else {
+        println!("wrote {}", args.out.display());
+    }
     Ok(ExitCode::SUCCESS)
 }
