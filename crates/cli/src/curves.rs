@@ -7,6 +7,8 @@ use std::path::Path;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
+use rlpath_train::metrics::{moving_average, MOVING_AVERAGE_WINDOW as WINDOW};
+
 use crate::fonts::FONT_FAMILY;
 use crate::render::{render_figure, Drawable, RenderError};
 
@@ -25,20 +27,6 @@ pub struct Curves<'a> {
 }
 
 const SIZE: (u32, u32) = (1000, 760);
-const WINDOW: usize = 20;
-
-fn moving_average(v: &[f64]) -> Vec<f64> {
-    let mut out = Vec::with_capacity(v.len());
-    let mut sum = 0.0;
-    for (i, x) in v.iter().enumerate() {
-        sum += x;
-        if i >= WINDOW {
-            sum -= v[i - WINDOW];
-        }
-        out.push(sum / (i + 1).min(WINDOW) as f64);
-    }
-    out
-}
 
 fn range(v: &[f64]) -> (f64, f64) {
     let lo = v
@@ -116,7 +104,7 @@ impl Curves<'_> {
             });
         chart
             .draw_series(LineSeries::new(
-                pts(&moving_average(values)),
+                pts(&moving_average(values, WINDOW)),
                 color.stroke_width(2),
             ))
             .map_err(err)?
