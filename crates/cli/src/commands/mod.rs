@@ -35,7 +35,7 @@ pub enum Command {
     /// Draw a map (obstacles black, start yellow, goal red), optionally with a path.
     Render(render::Args),
     /// Train an agent on a map; writes a run directory (configuration, episodes.csv,
-    /// evals.csv, summary.json, checkpoint, path.png).
+    /// evals.csv, summary.json, checkpoint, path.png, curves.png).
     Train(train::Args),
     /// Run the greedy policy of a trained run and print (and draw) its path.
     ///
