@@ -4,6 +4,38 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::Error;
 
+/// How an action is limited before it moves the robot.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum ActionClip {
+    /// Each component clipped to `[-max_action, max_action]` (PATHWORLD.md): a diagonal
+    /// step can be `sqrt(2) max_action` long.
+    #[default]
+    Box,
+    /// Scaled onto the disk of radius `max_action` when longer (an option beyond the
+    /// spec): every step is at most `max_action` long, so the per-step reward pays for
+    /// path length and the shortest path in steps is the Euclidean one.
+    Disk,
+}
+
+impl ActionClip {
+    /// The limited action.
+    #[inline(always)]
+    pub fn apply(self, x: f64, y: f64, max_action: f64) -> (f64, f64) {
+        match self {
+            ActionClip::Box => (
+                x.clamp(-max_action, max_action),
+                y.clamp(-max_action, max_action),
+            ),
+            ActionClip::Disk => {
+                let n = (x * x + y * y).sqrt();
+                let s = if n > max_action { max_action / n } else { 1.0 };
+                (x * s, y * s)
+            }
+        }
+    }
+}
+
 /// Settings of one PathWorld episode. Defaults are those of PATHWORLD.md.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -18,6 +50,8 @@ pub struct EnvConfig {
     pub r_step: f64,
     /// Each action component is clipped to `[-max_action, max_action]` (world units).
     pub max_action: f64,
+    /// `box` (the spec) or `disk`.
+    pub action_clip: ActionClip,
 }
 
 impl Default for EnvConfig {
@@ -28,6 +62,7 @@ impl Default for EnvConfig {
             r_collision: -10.0,
             r_step: -1.0,
             max_action: 1.0,
+            action_clip: ActionClip::Box,
         }
     }
 }
@@ -72,6 +107,15 @@ mod tests {
             (c.max_steps, c.r_goal, c.r_collision, c.r_step),
             (100, 10.0, -10.0, -1.0)
         );
+    }
+
+    #[test]
+    fn disk_clip_bounds_the_step_length_and_keeps_short_steps() {
+        let (x, y) = ActionClip::Disk.apply(1.0, 1.0, 1.0);
+        assert!(((x * x + y * y).sqrt() - 1.0).abs() < 1e-15);
+        assert!((x - y).abs() < 1e-15, "direction kept");
+        assert_eq!(ActionClip::Disk.apply(0.3, -0.4, 1.0), (0.3, -0.4));
+        assert_eq!(ActionClip::Box.apply(1.5, -0.4, 1.0), (1.0, -0.4));
     }
 
     #[test]

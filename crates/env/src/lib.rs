@@ -19,7 +19,7 @@ pub mod traits;
 pub mod vec;
 pub mod world;
 
-pub use config::EnvConfig;
+pub use config::{ActionClip, EnvConfig};
 pub use error::{Error, ErrorKind};
 pub use obs::{scale, unscale, ObservationBuilder, ObservationConfig};
 pub use reward::RewardFn;

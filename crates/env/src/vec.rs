@@ -231,9 +231,9 @@ impl VecPathWorld {
             let (qx, qy) = (&mut self.qx[..n], &mut self.qy[..n]);
             let (x, y) = (&self.x[..n], &self.y[..n]);
             let blocked = &mut self.blocked[..n];
+            let clip = self.config.action_clip;
             for (i, a) in actions.chunks_exact(2).enumerate().take(n) {
-                ax[i] = a[0].clamp(-m, m);
-                ay[i] = a[1].clamp(-m, m);
+                (ax[i], ay[i]) = clip.apply(a[0], a[1], m);
                 qx[i] = x[i] + ax[i];
                 qy[i] = y[i] + ay[i];
                 blocked[i] = !bounds.contains_closed(Point::new(qx[i], qy[i]));

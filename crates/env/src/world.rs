@@ -4,7 +4,7 @@ use std::sync::Arc;
 
 use rlpath_map::{Map, Point};
 
-use crate::config::EnvConfig;
+use crate::config::{ActionClip, EnvConfig};
 use crate::error::{Error, ErrorKind};
 use crate::obs::{ObservationBuilder, ObservationConfig};
 use crate::reward::RewardFn;
@@ -130,10 +130,11 @@ pub(crate) fn check_free(map: &Map, start: Point, goal: Point) -> Result<(), Err
     Ok(())
 }
 
-/// Checks an action and clips it to `[-max_action, max_action]`.
+/// Checks an action and limits it as `clip` says.
 pub(crate) fn clip_action(
     action: &[f64],
     max_action: f64,
+    clip: ActionClip,
     instance: usize,
 ) -> Result<Point, Error> {
     if action.len() != 2 {
@@ -151,10 +152,8 @@ pub(crate) fn clip_action(
             }));
         }
     }
-    Ok(Point::new(
-        action[0].clamp(-max_action, max_action),
-        action[1].clamp(-max_action, max_action),
-    ))
+    let (x, y) = clip.apply(action[0], action[1], max_action);
+    Ok(Point::new(x, y))
 }
 
 impl Env for PathWorld {
@@ -182,7 +181,7 @@ impl Env for PathWorld {
         if self.done {
             return Err(Error::new(ErrorKind::EpisodeOver));
         }
-        let a = clip_action(action, self.config.max_action, 0)?;
+        let a = clip_action(action, self.config.max_action, self.config.action_clip, 0)?;
         let q = self.pos + a;
         let collided = !self.map.segment_free(self.pos, q);
         let moved = if collided {

@@ -3,7 +3,9 @@
 use std::sync::Arc;
 
 use proptest::prelude::*;
-use rlpath_env::{Env, EnvConfig, ErrorKind, GoalEnv, PathWorld, RewardFn, VecPathWorld, VecStep};
+use rlpath_env::{
+    ActionClip, Env, EnvConfig, ErrorKind, GoalEnv, PathWorld, RewardFn, VecPathWorld, VecStep,
+};
 use rlpath_map::{parse_map, Map, MapSpec, ObstacleSpec, Point};
 
 fn map1() -> Arc<Map> {
@@ -105,13 +107,18 @@ proptest! {
 
     #[test]
     fn vectorised_equals_single_step_for_step(
-        actions in prop::collection::vec(prop::collection::vec(action(), 5), 1..150)
+        actions in prop::collection::vec(prop::collection::vec(action(), 5), 1..150),
+        disk in any::<bool>(),
     ) {
         let map = map1();
         let n = 5;
+        let cfg = EnvConfig {
+            action_clip: if disk { ActionClip::Disk } else { ActionClip::Box },
+            ..EnvConfig::default()
+        };
         let mut singles: Vec<PathWorld> =
-            (0..n).map(|_| PathWorld::new(map.clone(), EnvConfig::default()).unwrap()).collect();
-        let mut venv = VecPathWorld::new(map.clone(), EnvConfig::default(), n).unwrap();
+            (0..n).map(|_| PathWorld::new(map.clone(), cfg.clone()).unwrap()).collect();
+        let mut venv = VecPathWorld::new(map.clone(), cfg.clone(), n).unwrap();
         let mut out = VecStep::new(n);
         for step in actions {
             let flat: Vec<f64> = step.iter().flat_map(|a| a.iter().copied()).collect();
@@ -130,6 +137,21 @@ proptest! {
                 }
                 prop_assert_eq!(venv.position(i), singles[i].position());
             }
+        }
+    }
+}
+
+proptest! {
+    #[test]
+    fn disk_clipped_moves_are_never_longer_than_max_action(
+        actions in prop::collection::vec(action(), 1..60)
+    ) {
+        let cfg = EnvConfig { action_clip: ActionClip::Disk, ..EnvConfig::default() };
+        let mut env = PathWorld::new(map1(), cfg).unwrap();
+        for a in actions {
+            let s = env.step(&a).unwrap();
+            prop_assert!(s.moved <= 1.0 + 1e-12);
+            if s.done() { break; }
         }
     }
 }
