@@ -102,6 +102,23 @@ fn train_writes_a_complete_run_directory_and_eval_reads_it() {
         "eval agrees with the end of training"
     );
     assert_eq!(v["path_length"], s["final_path_length"]);
+    // On another map, with a plot of the path.
+    let plot = dir.join("other.png");
+    let out = rlpath()
+        .arg("eval")
+        .arg(&dir)
+        .arg("--map")
+        .arg(root().join("maps/map1.toml"))
+        .arg("--plot")
+        .arg(&plot)
+        .arg("--json")
+        .output()
+        .expect("eval runs");
+    let v: Value = serde_json::from_slice(&out.stdout).expect("eval JSON");
+    assert_eq!(v["map"], "map1");
+    assert!((v["optimal_length"].as_f64().expect("optimum") - 20.688).abs() < 1e-3);
+    let png = std::fs::read(&plot).expect("plot written");
+    assert_eq!(&png[1..4], b"PNG");
     // The saved configuration reruns the same run.
     let again = rlpath()
         .args(["train", "--algo", "her-sac", "--json", "--config"])
