@@ -134,6 +134,45 @@ fn plan_astar_is_never_shorter_than_exact() {
 }
 
 #[test]
+fn sampling_planners_are_seeded_and_never_beat_the_optimum_and_apf_reports_getting_stuck() {
+    for planner in ["rrt-star", "prm"] {
+        let run = |seed: &str| {
+            let out = rlpath()
+                .args([
+                    "plan",
+                    "--json",
+                    "--planner",
+                    planner,
+                    "--seed",
+                    seed,
+                    "--map",
+                ])
+                .arg(map("map2"))
+                .output()
+                .expect("runs");
+            assert!(out.status.success(), "{planner}");
+            json_of(&out.stdout)
+        };
+        let (a, b) = (run("3"), run("3"));
+        assert_eq!(
+            a["waypoints"], b["waypoints"],
+            "{planner} is not deterministic"
+        );
+        let len = a["length"].as_f64().expect("length");
+        assert!(
+            (21.5018 - 1e-3..1.5 * 21.5018).contains(&len),
+            "{planner}: {len}"
+        );
+    }
+    rlpath()
+        .args(["plan", "--planner", "apf", "--map"])
+        .arg(map("map2"))
+        .assert()
+        .code(1)
+        .stderr(predicate::str::contains("stuck in a local minimum"));
+}
+
+#[test]
 fn plan_human_output_lists_waypoints() {
     rlpath()
         .args(["plan", "--map"])

@@ -1,8 +1,9 @@
-//! Plans the bundled maps with every planner and prints length, waypoints and time.
+//! Plans the bundled maps with every planner (RRT* and PRM with seed 0) and prints length,
+//! waypoints and time, or the planner's error.
 //!
 //! `cargo run --release -p rlpath-planners --example plan_maps [MAP.toml ...]`
 
-use rlpath_planners::{load_validated_map, ExactPlanner, GridAstar, Planner};
+use rlpath_planners::{load_validated_map, Apf, ExactPlanner, GridAstar, Planner, Prm, RrtStar};
 use std::time::Instant;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -15,6 +16,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         Box::new(ExactPlanner),
         Box::new(GridAstar::new(0.1)),
         Box::new(GridAstar::new(0.25)),
+        Box::new(RrtStar::default()),
+        Box::new(Prm::default()),
+        Box::new(Apf::default()),
     ];
     for path in &paths {
         let (map, _) = load_validated_map(path)?;
@@ -29,11 +33,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let mut plan = None;
             for _ in 0..5 {
                 let t = Instant::now();
-                let p = planner.plan(&map)?;
+                let p = planner.plan(&map);
                 best = best.min(t.elapsed().as_secs_f64());
                 plan = Some(p);
             }
-            if let Some(p) = plan {
+            if let Some(Err(e)) = &plan {
+                println!("  {:<10} {e}  {:.3} ms", planner.name(), best * 1e3);
+            }
+            if let Some(Ok(p)) = plan {
                 println!(
                     "  {:<10} length {:.4}  waypoints {:>3}  expanded {:>6}  {:.3} ms",
                     p.planner,

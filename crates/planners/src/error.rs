@@ -1,8 +1,8 @@
 //! The planners' error: a [`struct Error`](Error) wrapping a non-exhaustive [`ErrorKind`]
 //! (the ripgrep layout), so new failure modes can be added without breaking callers.
 
-/// An error from a planner: either no path exists (as far as the planner can tell) or the
-/// planner was configured with values it cannot work with.
+/// An error from a planner: no path exists (as far as the planner can tell), a local
+/// planner got stuck, or the planner was configured with values it cannot work with.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{kind}")]
 pub struct Error {
@@ -30,6 +30,18 @@ pub enum ErrorKind {
         /// Why the value was rejected, including the value.
         reason: String,
     },
+    /// A local planner stopped short of the goal: the artificial potential field
+    /// ([`Apf`](crate::Apf)) settled in a local minimum of its potential (or ran out of
+    /// iterations) at (`x`, `y`) after `steps` steps.
+    #[error("APF stuck in a local minimum at ({x:.3}, {y:.3}) after {steps} steps")]
+    Stuck {
+        /// Where the robot stopped, x.
+        x: f64,
+        /// Where the robot stopped, y.
+        y: f64,
+        /// How many steps it had taken.
+        steps: usize,
+    },
 }
 
 impl Error {
@@ -51,6 +63,11 @@ impl Error {
         })
     }
 
+    /// Shorthand for [`ErrorKind::Stuck`].
+    pub fn stuck(x: f64, y: f64, steps: usize) -> Self {
+        Self::new(ErrorKind::Stuck { x, y, steps })
+    }
+
     /// What went wrong.
     pub fn kind(&self) -> &ErrorKind {
         &self.kind
@@ -59,6 +76,11 @@ impl Error {
     /// The error says that no path was found.
     pub fn is_no_path(&self) -> bool {
         matches!(self.kind, ErrorKind::NoPath { .. })
+    }
+
+    /// The error says that a local planner got stuck short of the goal.
+    pub fn is_stuck(&self) -> bool {
+        matches!(self.kind, ErrorKind::Stuck { .. })
     }
 }
 
@@ -84,5 +106,11 @@ mod tests {
             "invalid planner configuration, field `resolution`: must be positive, found 0"
         );
         assert!(!e.is_no_path());
+        let e = Error::stuck(4.5, 5.0, 120);
+        assert_eq!(
+            e.to_string(),
+            "APF stuck in a local minimum at (4.500, 5.000) after 120 steps"
+        );
+        assert!(e.is_stuck() && !e.is_no_path());
     }
 }

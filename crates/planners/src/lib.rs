@@ -7,24 +7,38 @@
 //! - [`ExactPlanner`] / [`exact_shortest_path`]: the exact shortest collision-free path,
 //!   A* over the visibility graph of the grown obstacles' corners.
 //! - [`GridAstar`]: A* on an 8-connected grid of configurable resolution.
+//! - [`RrtStar`]: RRT*, the asymptotically optimal rapidly-exploring random tree
+//!   (Karaman & Frazzoli 2011), seeded and deterministic.
+//! - [`Prm`]: a probabilistic roadmap (Kavraki et al. 1996) searched with A*, seeded and
+//!   deterministic.
+//! - [`Apf`]: gradient descent on an artificial potential field (Khatib 1986), a local
+//!   method that reports [`ErrorKind::Stuck`] in the local minima it falls into.
 //! - [`validate_reachable`] / [`load_validated_map`]: map loading with the reachability
 //!   check the map crate leaves to a planner.
-//! - [`Error`] / [`ErrorKind`]: no path, or an unusable configuration.
+//! - [`Error`] / [`ErrorKind`]: no path, a stuck local planner, or an unusable
+//!   configuration.
 //!
 //! Every planner tests its moves with [`rlpath_map::Map::segment_free`], the environment's
 //! own collision test, so a plan is a path the environment accepts.
 
+pub mod apf;
 pub mod astar;
+mod check;
 mod cost;
 pub mod error;
 pub mod exact;
 pub mod plan;
+pub mod prm;
+pub mod rrt_star;
 #[cfg(test)]
 mod testing;
 pub mod validate;
 
+pub use apf::{Apf, APF_STUCK_WINDOW};
 pub use astar::{GridAstar, MAX_GRID_CELLS};
 pub use error::{Error, ErrorKind};
 pub use exact::{exact_shortest_path, ExactPlanner};
 pub use plan::{Plan, Planner};
+pub use prm::{Prm, PRM_MAX_DRAWS_PER_SAMPLE};
+pub use rrt_star::RrtStar;
 pub use validate::{load_validated_map, validate_reachable};

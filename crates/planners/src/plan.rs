@@ -47,7 +47,8 @@ impl Plan {
 ///
 /// Object safe, so planners can be chosen at run time (`Box<dyn Planner>`): the exact
 /// visibility-graph planner ([`ExactPlanner`](crate::ExactPlanner)), grid A*
-/// ([`GridAstar`](crate::GridAstar)), and later RRT*, PRM and APF.
+/// ([`GridAstar`](crate::GridAstar)), RRT* ([`RrtStar`](crate::RrtStar)), PRM
+/// ([`Prm`](crate::Prm)) and the artificial potential field ([`Apf`](crate::Apf)).
 pub trait Planner {
     /// A short stable name, used in reports and in [`Plan::planner`].
     fn name(&self) -> &'static str;

@@ -1,11 +1,11 @@
 //! Property tests of the planners on random maps: the exact planner's plans are valid and
-//! no longer than any other planner's, and grid A* never finds a path the exact planner
-//! misses.
+//! no longer than any other planner's, and grid A*, RRT*, PRM and APF never find a path
+//! the exact planner misses.
 
 use proptest::prelude::*;
 use proptest::test_runner::FileFailurePersistence;
 use rlpath_map::{Map, MapSpec, ObstacleSpec};
-use rlpath_planners::{exact_shortest_path, GridAstar, Planner};
+use rlpath_planners::{exact_shortest_path, Apf, GridAstar, Planner, Prm, RrtStar};
 
 /// A number in `[lo, hi]`: half the time on the 0.25 lattice, where grown edges and
 /// corners of different obstacles coincide (touching edges, zero-width corner gaps,
@@ -101,6 +101,47 @@ proptest! {
                 prop_assert!(false, "exact says {e} but grid A* found {:?}", grid.waypoints);
             }
             (_, Err(e)) => prop_assert!(e.is_no_path(), "{e}"),
+        }
+    }
+}
+
+proptest! {
+    // The sampling planners are slower per case: few cases, small budgets (about 2 s in a
+    // debug build).
+    #![proptest_config(ProptestConfig {
+        cases: 200,
+        failure_persistence: Some(Box::new(FileFailurePersistence::WithSource("regressions"))),
+        ..ProptestConfig::default()
+    })]
+
+    #[test]
+    fn sampling_and_potential_plans_are_valid_and_no_shorter_than_exact(
+        spec in spec(),
+        seed in any::<u64>(),
+    ) {
+        let map = map_of(spec)?;
+        let exact = exact_shortest_path(&map);
+        let planners: [Box<dyn Planner>; 3] = [
+            Box::new(RrtStar { seed, max_iterations: 400, ..RrtStar::default() }),
+            Box::new(Prm { seed, samples: 150, ..Prm::default() }),
+            Box::new(Apf { max_iterations: 1000, ..Apf::default() }),
+        ];
+        for planner in &planners {
+            match (planner.plan(&map), &exact) {
+                (Ok(plan), Ok(exact)) => {
+                    prop_assert!(plan.is_valid_on(&map), "{} plan invalid: {:?}", plan.planner, plan.waypoints);
+                    prop_assert!(
+                        plan.length >= exact.length - 1e-9,
+                        "{} {} shorter than exact {}: {:?} vs {:?}",
+                        plan.planner, plan.length, exact.length, plan.waypoints, exact.waypoints
+                    );
+                    prop_assert!((plan.length - rlpath_map::polyline_length(&plan.waypoints)).abs() < 1e-12);
+                }
+                (Ok(plan), Err(e)) => {
+                    prop_assert!(false, "exact says {e} but {} found {:?}", plan.planner, plan.waypoints);
+                }
+                (Err(e), _) => prop_assert!(e.is_no_path() || e.is_stuck(), "{}: {e}", planner.name()),
+            }
         }
     }
 }

@@ -7,7 +7,7 @@ use std::time::Instant;
 use anyhow::Context;
 use clap::ValueEnum;
 use rlpath::render::{render_map, PathOverlay};
-use rlpath_planners::{load_validated_map, ExactPlanner, GridAstar, Planner};
+use rlpath_planners::{load_validated_map, Apf, ExactPlanner, GridAstar, Planner, Prm, RrtStar};
 use serde_json::json;
 
 use super::output::{fmt_point, map_json, print_json, waypoints_json};
@@ -19,14 +19,23 @@ pub enum PlannerName {
     Exact,
     /// A* on an 8-connected occupancy grid (cell size --resolution).
     Astar,
+    /// RRT* (Karaman & Frazzoli 2011), seeded by --seed.
+    RrtStar,
+    /// Probabilistic roadmap (Kavraki et al. 1996), seeded by --seed.
+    Prm,
+    /// Artificial potential field (Khatib 1986); can get stuck in local minima.
+    Apf,
 }
 
 impl PlannerName {
     /// The planner, built from validated arguments.
-    pub fn build(self, resolution: f64) -> Box<dyn Planner> {
+    pub fn build(self, resolution: f64, seed: u64) -> Box<dyn Planner> {
         match self {
             PlannerName::Exact => Box::new(ExactPlanner),
             PlannerName::Astar => Box::new(GridAstar::new(resolution)),
+            PlannerName::RrtStar => Box::new(RrtStar::with_seed(seed)),
+            PlannerName::Prm => Box::new(Prm::with_seed(seed)),
+            PlannerName::Apf => Box::new(Apf::default()),
         }
     }
 }
@@ -42,6 +51,9 @@ pub struct Args {
     /// Grid cell size in world units (astar only).
     #[arg(long, default_value_t = 0.1, allow_negative_numbers = true)]
     pub resolution: f64,
+    /// Seed of the sampling planners (rrt-star, prm).
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
     /// Also draw the map with the path to this file (.png or .svg).
     #[arg(long, value_name = "OUT")]
     pub plot: Option<PathBuf>,
@@ -52,7 +64,7 @@ pub struct Args {
 
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let (map, optimal) = load_validated_map(&args.map)?;
-    let planner = args.planner.build(args.resolution);
+    let planner = args.planner.build(args.resolution, args.seed);
     let t0 = Instant::now();
     let plan = planner
         .plan(&map)

@@ -23,6 +23,9 @@ pub struct Args {
     /// Draw the path of this planner too.
     #[arg(long, value_enum)]
     pub path: Option<PlannerName>,
+    /// Seed for `--path rrt-star` or `--path prm`.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
     /// Grid cell size for `--path astar`.
     #[arg(long, default_value_t = 0.1, allow_negative_numbers = true)]
     pub resolution: f64,
@@ -37,7 +40,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let mut overlays = Vec::new();
     let mut drawn = None;
     if let Some(name) = args.path {
-        let planner = name.build(args.resolution);
+        let planner = name.build(args.resolution, args.seed);
         let plan = planner
             .plan(&map)
             .with_context(|| format!("{} on {}", planner.name(), args.map.display()))?;
