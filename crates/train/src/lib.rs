@@ -10,6 +10,7 @@
 
 pub mod algo;
 pub mod callback;
+pub mod compare;
 pub mod config;
 pub mod error;
 pub mod eval;
@@ -20,6 +21,7 @@ pub mod trainer;
 
 pub use algo::Algo;
 pub use callback::{Callback, Recorder, RunStart, UpdateInfo};
+pub use compare::{finished, job_dir, run_jobs, table, write_table, Job, JobResult, Row};
 pub use config::{ConfigError, RunConfig, Schedule, TrainConfig, Warmup};
 pub use error::TrainError;
 pub use eval::{greedy_rollout, Rollout};

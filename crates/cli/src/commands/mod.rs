@@ -1,6 +1,7 @@
 //! Subcommands: argument structs (clap derive) and the code that runs them.
 
 mod check_map;
+mod compare;
 mod eval;
 mod output;
 mod paths;
@@ -41,6 +42,9 @@ pub enum Command {
     ///
     /// Exit status 0 when it reaches the goal without collision, 1 otherwise.
     Eval(eval::Args),
+    /// Train every algorithm x map x seed (in parallel, resumable) and write the table of
+    /// the paper's Table 4 over seeds (table.md, table.csv).
+    Compare(compare::Args),
 }
 
 /// A usage error found after argument parsing (a bad configuration): exit status 2.
@@ -63,5 +67,6 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Render(a) => render::run(a),
         Command::Train(a) => train::run(a),
         Command::Eval(a) => eval::run(a),
+        Command::Compare(a) => compare::run(a),
     }
 }
