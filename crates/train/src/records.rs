@@ -63,6 +63,12 @@ pub struct Summary {
     pub optimal_path_length: f64,
     /// `final_path_length / optimal_path_length` when `final_success`.
     pub path_length_over_optimal: Option<f64>,
+    /// The shortest collision-free path to the goal *region* (within `goal_tolerance`,
+    /// where an episode ends), when no grown obstacle enters that circle: then it is exactly
+    /// `optimal_path_length - goal_tolerance` (the exact path's last stretch runs straight
+    /// into the goal, and a shorter path to the circle would extend, inside the free
+    /// circle, to a path to the goal shorter than the optimum). `None` otherwise.
+    pub optimal_to_goal_region: Option<f64>,
     /// Mean return of the last 100 episodes.
     pub final_return_mean: f64,
     pub config_hash: String,

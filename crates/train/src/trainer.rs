@@ -105,6 +105,16 @@ impl UpdateAcc {
     }
 }
 
+/// No grown obstacle reaches strictly inside the goal's tolerance circle.
+fn goal_circle_is_free(map: &Map) -> bool {
+    let g = map.goal();
+    map.grown_obstacles().iter().all(|r| {
+        let dx = (r.min.x - g.x).max(0.0).max(g.x - r.max.x);
+        let dy = (r.min.y - g.y).max(0.0).max(g.y - r.max.y);
+        dx * dx + dy * dy >= map.goal_tolerance() * map.goal_tolerance()
+    })
+}
+
 /// A uniformly random free position of `map` outside the goal's tolerance (`None` after
 /// 10000 rejected draws, on maps with almost no free space).
 fn random_free_start(map: &Map, rng: &mut ChaCha8Rng) -> Option<rlpath_map::Point> {
@@ -337,6 +347,8 @@ impl Trainer {
             path_length_over_optimal: final_rollout
                 .success()
                 .then(|| final_rollout.path_length / self.optimal_path_length),
+            optimal_to_goal_region: goal_circle_is_free(&self.map)
+                .then(|| (self.optimal_path_length - self.map.goal_tolerance()).max(0.0)),
             final_return_mean: if tail.is_empty() {
                 f64::NAN
             } else {

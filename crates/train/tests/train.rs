@@ -79,6 +79,8 @@ fn every_algorithm_runs_a_tiny_budget() {
         assert!(s.complete, "{algo}");
         assert_eq!(s.algo, algo.name());
         assert!(s.updates > 0, "{algo} made no updates");
+        let region = s.optimal_to_goal_region.expect("the goal circle is free");
+        assert!((region - (s.optimal_path_length - 0.5)).abs() < 1e-12);
         assert!(s.env_steps >= 6, "{algo}");
         assert_eq!(rec.evals.len(), 2, "{algo}");
     }
@@ -224,4 +226,25 @@ fn exploring_starts_change_training_but_not_the_evaluation_start() {
         "random starts changed nothing"
     );
     assert_eq!(outcome.final_rollout.waypoints[0], map.start());
+}
+
+#[test]
+fn optimum_to_the_goal_region_is_given_only_when_the_goal_circle_is_free() {
+    let near = open_map(
+        10.0,
+        [8.0, 8.0],
+        vec![ObstacleSpec {
+            min: [8.5, 7.0],
+            max: [9.0, 9.0],
+        }],
+    );
+    let s = train(Algo::HerSac, tiny(2, 0), near)
+        .summary
+        .expect("summary");
+    assert_eq!(s.optimal_to_goal_region, None);
+    let open = open_map(10.0, [8.0, 8.0], vec![]);
+    let s = train(Algo::HerSac, tiny(2, 0), open)
+        .summary
+        .expect("summary");
+    assert_eq!(s.optimal_to_goal_region, Some(s.optimal_path_length - 0.5));
 }

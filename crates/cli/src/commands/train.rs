@@ -154,7 +154,7 @@ pub fn print_summary(s: &Summary, dir: &std::path::Path) {
     println!("  convergence start  {}", opt(s.convergence_start));
     println!("  eventual conv.     {}", opt(s.eventual_convergence));
     println!(
-        "  final policy       {}, path length {:.3} (optimal {:.3}{})",
+        "  final policy       {}, path length {:.3} (optimal {:.3} to the goal{}{})",
         if s.final_success {
             "reaches the goal"
         } else {
@@ -162,6 +162,9 @@ pub fn print_summary(s: &Summary, dir: &std::path::Path) {
         },
         s.final_path_length,
         s.optimal_path_length,
+        s.optimal_to_goal_region.map_or(String::new(), |o| format!(
+            ", {o:.3} to its tolerance circle"
+        )),
         s.path_length_over_optimal
             .map_or(String::new(), |r| format!(", ratio {r:.4}"))
     );
