@@ -125,6 +125,23 @@ fn compare_writes_runs_and_a_table_that_matches_them_and_resumes() {
 }
 
 #[test]
+fn paper_preset_names_the_papers_algorithms_maps_and_configs() {
+    // From the repository's root the preset finds maps/ and configs/paper; with a bad
+    // --config-dir override the preset's algorithms are what the error names.
+    let dir = tempfile::tempdir().expect("tempdir");
+    Command::cargo_bin("rlpath")
+        .expect("binary")
+        .current_dir(root())
+        .args(["compare", "--preset", "paper", "--config-dir"])
+        .arg(dir.path())
+        .arg("--out")
+        .arg(dir.path())
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("ddpg.toml"));
+}
+
+#[test]
 fn compare_without_algorithms_or_with_a_missing_config_is_a_usage_error() {
     let dir = tempfile::tempdir().expect("tempdir");
     Command::cargo_bin("rlpath")

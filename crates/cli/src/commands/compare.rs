@@ -12,8 +12,21 @@ use serde_json::json;
 use super::output::print_json;
 use super::UsageError;
 
+/// Shorthands for whole experiments.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Preset {
+    /// The paper's three algorithms in its own formulation (ddpg, sac-v1, her-sac-v1) on
+    /// maps/map1.toml and maps/map2.toml with configs/paper (paths from the working
+    /// directory: run it from the repository's root). `--algos` adds algorithms beside them.
+    Paper,
+}
+
 #[derive(Debug, clap::Args)]
 pub struct Args {
+    /// A preset experiment; explicit options add to it (--algos) or replace it (--maps,
+    /// --config-dir).
+    #[arg(long, value_enum)]
+    pub preset: Option<Preset>,
     /// Comma-separated algorithms (see `rlpath train --help`).
     #[arg(long, value_delimiter = ',', value_parser = |s: &str| s.parse::<Algo>())]
     pub algos: Vec<Algo>,
@@ -44,7 +57,23 @@ pub struct Args {
     pub json: bool,
 }
 
-pub fn run(args: Args) -> anyhow::Result<ExitCode> {
+pub fn run(mut args: Args) -> anyhow::Result<ExitCode> {
+    if args.preset == Some(Preset::Paper) {
+        let mut algos = vec![Algo::Ddpg, Algo::SacV1, Algo::HerSacV1];
+        algos.extend(
+            args.algos
+                .iter()
+                .copied()
+                .filter(|a| !matches!(a, Algo::Ddpg | Algo::SacV1 | Algo::HerSacV1)),
+        );
+        args.algos = algos;
+        if args.maps.is_empty() {
+            args.maps = vec!["maps/map1.toml".into(), "maps/map2.toml".into()];
+        }
+        if args.config_dir.is_none() {
+            args.config_dir = Some("configs/paper".into());
+        }
+    }
     if args.algos.is_empty() || args.maps.is_empty() || args.seeds == 0 {
         return Err(UsageError("compare needs --algos, --maps and --seeds >= 1".into()).into());
     }
