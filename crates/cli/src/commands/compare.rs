@@ -164,7 +164,14 @@ pub fn run(mut args: Args) -> anyhow::Result<ExitCode> {
                 j.config.seed
             ),
         };
-        bar.println(line);
+        // A hidden bar (no terminal) prints nothing: the per-run lines still go to stderr.
+        if bar.is_hidden() {
+            if !args.json {
+                eprintln!("{line}");
+            }
+        } else {
+            bar.println(line);
+        }
         bar.inc(1);
     });
     bar.finish_and_clear();
