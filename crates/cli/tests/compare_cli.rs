@@ -1,18 +1,16 @@
 //! `rlpath compare` on a tiny budget: files, table numbers, and resuming.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-use assert_cmd::Command;
 use predicates::prelude::*;
 use serde_json::Value;
 
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
+mod common;
+
+use common::{open_map, rlpath, root, TINY};
 
 fn compare(out: &Path) -> (String, Value) {
-    let output = Command::cargo_bin("rlpath")
-        .expect("binary")
+    let output = rlpath()
         .args([
             "compare",
             "--algos",
@@ -24,25 +22,10 @@ fn compare(out: &Path) -> (String, Value) {
             "--json",
         ])
         .arg("--maps")
-        .arg(root().join("tests/maps/open10.toml"))
+        .arg(open_map())
         .arg("--out")
         .arg(out)
-        .args([
-            "--set",
-            "train.minimal_episodes=2",
-            "--set",
-            "train.n_train=4",
-            "--set",
-            "train.batch_size=16",
-            "--set",
-            "sac.hidden=[16, 16]",
-            "--set",
-            "td3.hidden=[16, 16]",
-            "--set",
-            "env.max_steps=20",
-            "--set",
-            "train.eval_every=3",
-        ])
+        .args(TINY)
         .output()
         .expect("runs");
     assert!(
@@ -129,8 +112,7 @@ fn paper_preset_names_the_papers_algorithms_maps_and_configs() {
     // From the repository's root the preset finds maps/ and configs/paper; with a bad
     // --config-dir override the preset's algorithms are what the error names.
     let dir = tempfile::tempdir().expect("tempdir");
-    Command::cargo_bin("rlpath")
-        .expect("binary")
+    rlpath()
         .current_dir(root())
         .args(["compare", "--preset", "paper", "--config-dir"])
         .arg(dir.path())
@@ -144,20 +126,18 @@ fn paper_preset_names_the_papers_algorithms_maps_and_configs() {
 #[test]
 fn compare_without_algorithms_or_with_a_missing_config_is_a_usage_error() {
     let dir = tempfile::tempdir().expect("tempdir");
-    Command::cargo_bin("rlpath")
-        .expect("binary")
+    rlpath()
         .args(["compare", "--algos", "her-sac", "--seeds", "0", "--maps"])
-        .arg(root().join("tests/maps/open10.toml"))
+        .arg(open_map())
         .arg("--out")
         .arg(dir.path())
         .assert()
         .code(2);
-    Command::cargo_bin("rlpath")
-        .expect("binary")
+    rlpath()
         .args(["compare", "--algos", "her-sac", "--config-dir"])
         .arg(dir.path())
         .arg("--maps")
-        .arg(root().join("tests/maps/open10.toml"))
+        .arg(open_map())
         .arg("--out")
         .arg(dir.path())
         .assert()

@@ -6,32 +6,9 @@ use assert_cmd::Command;
 use predicates::prelude::*;
 use serde_json::Value;
 
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
+mod common;
 
-fn open_map() -> PathBuf {
-    root().join("tests/maps/open10.toml")
-}
-
-const TINY: [&str; 12] = [
-    "--set",
-    "train.minimal_episodes=2",
-    "--set",
-    "train.n_train=4",
-    "--set",
-    "train.batch_size=16",
-    "--set",
-    "sac.hidden=[16, 16]",
-    "--set",
-    "env.max_steps=20",
-    "--set",
-    "train.eval_every=4",
-];
-
-fn rlpath() -> Command {
-    Command::cargo_bin("rlpath").expect("binary built")
-}
+use common::{open_map, rlpath, root, TINY};
 
 /// Trains her-sac on the open map into `out` and returns summary.json (with run_dir).
 fn train(out: &Path, seed: u64) -> Value {

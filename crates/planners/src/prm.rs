@@ -142,37 +142,12 @@ impl Planner for Prm {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::exact_shortest_path;
-    use crate::testing::{bundled, map10, WALL};
+    use crate::testing::{bundled, check_seeded_planner, map10, WALL};
     use crate::ErrorKind;
 
     #[test]
-    fn bundled_plans_are_valid_and_near_optimal() {
-        for name in ["map1", "map2"] {
-            let map = bundled(name);
-            let optimum = exact_shortest_path(&map).unwrap().length;
-            for seed in 0..3 {
-                let plan = Prm::with_seed(seed).plan(&map).unwrap();
-                assert!(plan.is_valid_on(&map), "{name} seed {seed}: {plan:?}");
-                assert!(plan.length >= optimum - 1e-9, "{name}: {}", plan.length);
-                assert!(
-                    plan.length <= 1.5 * optimum,
-                    "{name} seed {seed}: {} vs optimum {optimum}",
-                    plan.length
-                );
-                assert_eq!(plan.planner, "prm");
-            }
-        }
-    }
-
-    #[test]
-    fn same_seed_same_plan_different_seed_different_plan() {
-        let map = bundled("map2");
-        let a = Prm::with_seed(3).plan(&map).unwrap();
-        let b = Prm::with_seed(3).plan(&map).unwrap();
-        let c = Prm::with_seed(4).plan(&map).unwrap();
-        assert_eq!(a, b);
-        assert_ne!(a.waypoints, c.waypoints);
+    fn bundled_plans_are_valid_near_optimal_and_seeded() {
+        check_seeded_planner(Prm::with_seed, Prm::NAME);
     }
 
     #[test]

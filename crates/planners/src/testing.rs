@@ -40,3 +40,32 @@ pub(crate) fn corner_gap(overlap: f64, start: [f64; 2], goal: [f64; 2]) -> Map {
     let b = 5.0 - overlap;
     map10(&[[0.0, 0.0, 4.5, 4.5], [b, b, 10.0, 10.0]], start, goal)
 }
+
+/// A seeded planner on both bundled maps, seeds 0-2: every plan is valid, no shorter than
+/// the exact optimum and at most 1.5 times it; the same seed gives the same plan and
+/// another seed another one (on `map2`, seeds 3 and 4).
+pub(crate) fn check_seeded_planner<P: crate::Planner>(make: impl Fn(u64) -> P, name: &str) {
+    for map_name in ["map1", "map2"] {
+        let map = bundled(map_name);
+        let optimum = crate::exact_shortest_path(&map).unwrap().length;
+        for seed in 0..3 {
+            let plan = make(seed).plan(&map).unwrap();
+            assert!(plan.is_valid_on(&map), "{map_name} seed {seed}: {plan:?}");
+            assert!(plan.length >= optimum - 1e-9, "{map_name}: {}", plan.length);
+            assert!(
+                plan.length <= 1.5 * optimum,
+                "{map_name} seed {seed}: {} vs optimum {optimum}",
+                plan.length
+            );
+            assert_eq!(plan.planner, name);
+        }
+    }
+    let map = bundled("map2");
+    let (a, b, c) = (
+        make(3).plan(&map).unwrap(),
+        make(3).plan(&map).unwrap(),
+        make(4).plan(&map).unwrap(),
+    );
+    assert_eq!(a, b);
+    assert_ne!(a.waypoints, c.waypoints);
+}
