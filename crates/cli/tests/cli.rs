@@ -269,7 +269,15 @@ fn usage_errors_exit_with_2() {
 
 #[test]
 fn every_subcommand_has_help() {
-    for sub in ["check-map", "plan", "render"] {
+    for sub in [
+        "check-map",
+        "plan",
+        "render",
+        "train",
+        "eval",
+        "compare",
+        "report",
+    ] {
         rlpath()
             .args([sub, "--help"])
             .assert()

@@ -13,6 +13,8 @@
 //!   deterministic.
 //! - [`Apf`]: gradient descent on an artificial potential field (Khatib 1986), a local
 //!   method that reports [`ErrorKind::Stuck`] in the local minima it falls into.
+//! - [`PlannerKind`]: the planners by name (`exact`, `astar`, `rrt-star`, `prm`, `apf`)
+//!   and how each is built, shared by every front end.
 //! - [`validate_reachable`] / [`load_validated_map`]: map loading with the reachability
 //!   check the map crate leaves to a planner.
 //! - [`Error`] / [`ErrorKind`]: no path, a stuck local planner, or an unusable
@@ -27,6 +29,7 @@ mod check;
 mod cost;
 pub mod error;
 pub mod exact;
+pub mod kind;
 pub mod plan;
 pub mod prm;
 pub mod rrt_star;
@@ -38,6 +41,7 @@ pub use apf::{Apf, APF_STUCK_WINDOW};
 pub use astar::{GridAstar, MAX_GRID_CELLS};
 pub use error::{Error, ErrorKind};
 pub use exact::{exact_shortest_path, ExactPlanner};
+pub use kind::PlannerKind;
 pub use plan::{Plan, Planner};
 pub use prm::{Prm, PRM_MAX_DRAWS_PER_SAMPLE};
 pub use rrt_star::RrtStar;

@@ -68,3 +68,18 @@ impl Callback for Recorder {
         self.summary = Some(summary.clone());
     }
 }
+
+/// Stops the run at the next episode boundary once its test returns true (an interrupt, a
+/// deadline): `on_episode` returns `Break`, so the trainer ends cleanly, checkpoints, and
+/// marks the summary incomplete.
+pub struct StopWhen<F: Fn() -> bool>(pub F);
+
+impl<F: Fn() -> bool> Callback for StopWhen<F> {
+    fn on_episode(&mut self, _record: &EpisodeRecord, _updates: &UpdateInfo) -> ControlFlow<()> {
+        if (self.0)() {
+            ControlFlow::Break(())
+        } else {
+            ControlFlow::Continue(())
+        }
+    }
+}

@@ -2,11 +2,15 @@
 //! start, at most `max_steps` steps; it succeeds when it reaches the goal with zero
 //! collisions.
 
+use std::sync::Arc;
+
 use rlpath_agents::{Agent, AgentRng};
 use rlpath_env::{Env, PathWorld};
 use rlpath_map::Point;
 
 use crate::error::TrainError;
+use crate::rundir::SavedRun;
+use crate::trainer::Streams;
 
 /// One greedy episode.
 #[derive(Clone, Debug, PartialEq)]
@@ -63,4 +67,18 @@ pub fn greedy_rollout(
             });
         }
     }
+}
+
+/// The greedy episode of a saved run's checkpoint on its map (`saved.map`), with the run's
+/// environment and observation settings and its seed's action stream: what `rlpath eval`
+/// shows.
+pub fn saved_run_rollout(saved: &SavedRun) -> Result<Rollout, TrainError> {
+    let mut env = PathWorld::with_observation(
+        Arc::new(saved.map.clone()),
+        saved.config.env.clone(),
+        saved.config.observation.clone(),
+    )?;
+    let mut agent = saved.agent()?;
+    let mut rng = Streams::new(saved.config.seed).act;
+    greedy_rollout(agent.as_mut(), &mut env, &mut rng)
 }

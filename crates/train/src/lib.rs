@@ -6,7 +6,12 @@
 //! - [`Callback`]: where records go ([`RunDir`] writes a run directory; [`Recorder`] keeps
 //!   them in memory); [`EpisodeRecord`], [`EvalRecord`], [`Summary`].
 //! - [`metrics`]: `solved_at`, `convergence_start`, `eventual_convergence`.
-//! - [`greedy_rollout`]: the evaluation episode; [`SavedRun`]: a run directory read back.
+//! - [`greedy_rollout`]: the evaluation episode; [`SavedRun`]: a run directory read back,
+//!   [`saved_run_rollout`]: its checkpoint's greedy episode.
+//! - [`compare`]: many runs in parallel, resumable and stoppable ([`run_jobs`]);
+//!   [`planner_runs`]: timed classical-planner runs kept as [`PlannerRecord`]s;
+//!   [`table`]: the comparison table ([`Row`]); [`results`]: a results directory read
+//!   back ([`load_results`]).
 
 pub mod algo;
 pub mod callback;
@@ -15,16 +20,24 @@ pub mod config;
 pub mod error;
 pub mod eval;
 pub mod metrics;
+pub mod planner_runs;
 pub mod records;
+pub mod results;
 pub mod rundir;
+pub mod table;
 pub mod trainer;
 
 pub use algo::Algo;
-pub use callback::{Callback, Recorder, RunStart, UpdateInfo};
-pub use compare::{finished, job_dir, run_jobs, table, write_table, Job, JobResult, Row};
+pub use callback::{Callback, Recorder, RunStart, StopWhen, UpdateInfo};
+pub use compare::{finished, job_dir, run_jobs, Job, JobResult};
 pub use config::{ConfigError, RunConfig, Schedule, TrainConfig, Warmup};
 pub use error::TrainError;
-pub use eval::{greedy_rollout, Rollout};
+pub use eval::{greedy_rollout, saved_run_rollout, Rollout};
+pub use planner_runs::{
+    plan_or_resume, planner_record_path, planner_seeds, run_planner, PlannerRecord,
+};
 pub use records::{EpisodeRecord, EvalRecord, Summary};
+pub use results::{load_results, load_run, LoadedRun, Results};
 pub use rundir::{CheckpointInfo, RunDir, SavedRun};
+pub use table::{planner_rows, table, table_markdown, write_table, Row, RowKind, TABLE_HEADER};
 pub use trainer::{Outcome, Streams, Trainer};

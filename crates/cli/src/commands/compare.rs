@@ -4,12 +4,20 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 use std::sync::Arc;
 
+use anyhow::Context;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use rlpath_planners::load_validated_map;
-use rlpath_train::{job_dir, run_jobs, table, write_table, Algo, Job, JobResult, RunConfig};
+use rlpath::interrupt;
+use rlpath::report::manifest::{Machine, Manifest, ManifestMap};
+use rlpath::report::{generate, REPORT_HTML};
+use rlpath_planners::{load_validated_map, GridAstar, PlannerKind};
+use rlpath_train::rundir::timestamp;
+use rlpath_train::{
+    job_dir, plan_or_resume, planner_seeds, run_jobs, Algo, Job, JobResult, RunConfig,
+};
 use serde_json::json;
 
 use super::output::print_json;
+use super::planner_arg::planner_parser;
 use super::UsageError;
 
 /// Shorthands for whole experiments.
@@ -49,7 +57,16 @@ pub struct Args {
     /// Runs at a time (default: the number of cores).
     #[arg(long)]
     pub jobs: Option<usize>,
-    /// Results directory: runs/ inside it, and table.md, table.csv.
+    /// Comma-separated classical planners to add to the table, each on every map:
+    /// exact, astar, rrt-star, prm, apf (the sampling planners rrt-star and prm once per
+    /// seed 0..N, the others once).
+    #[arg(long, value_delimiter = ',', value_parser = planner_parser())]
+    pub planners: Vec<PlannerKind>,
+    /// Grid cell size of the astar planner, in world units.
+    #[arg(long, default_value_t = GridAstar::DEFAULT_RESOLUTION, allow_negative_numbers = true)]
+    pub resolution: f64,
+    /// Results directory: runs/ and planners/ inside it, compare.json, table.md,
+    /// table.csv, the figures (PNG and SVG) and report.html.
     #[arg(long, default_value = "results/compare")]
     pub out: PathBuf,
     /// Print the table rows as one JSON object on stdout.
@@ -58,6 +75,7 @@ pub struct Args {
 }
 
 pub fn run(mut args: Args) -> anyhow::Result<ExitCode> {
+    let argv: Vec<String> = std::env::args().collect();
     if args.preset == Some(Preset::Paper) {
         let mut algos = vec![Algo::Ddpg, Algo::SacV1, Algo::HerSacV1];
         algos.extend(
@@ -77,11 +95,30 @@ pub fn run(mut args: Args) -> anyhow::Result<ExitCode> {
     if args.algos.is_empty() || args.maps.is_empty() || args.seeds == 0 {
         return Err(UsageError("compare needs --algos, --maps and --seeds >= 1".into()).into());
     }
+    if !(args.resolution.is_finite() && args.resolution > 0.0) {
+        return Err(UsageError(format!(
+            "--resolution must be a positive number, found {}",
+            args.resolution
+        ))
+        .into());
+    }
     let mut maps = Vec::new();
     for p in &args.maps {
         let (m, plan) = load_validated_map(p)?;
+        if maps
+            .iter()
+            .any(|(o, _): &(Arc<rlpath_map::Map>, f64)| o.name() == m.name())
+        {
+            return Err(UsageError(format!(
+                "{}: a second map named `{}`: map names must differ (they name the runs)",
+                p.display(),
+                m.name()
+            ))
+            .into());
+        }
         maps.push((Arc::new(m), plan.length));
     }
+    interrupt::install().map_err(anyhow::Error::msg)?;
     let mut sets = args.sets.clone();
     if let Some(e) = args.episodes {
         sets.push(format!("episodes={e}"));
@@ -117,10 +154,65 @@ pub fn run(mut args: Args) -> anyhow::Result<ExitCode> {
             }
         }
     }
-    std::fs::create_dir_all(args.out.join("runs"))?;
+    let runs_dir = args.out.join("runs");
+    std::fs::create_dir_all(&runs_dir)
+        .with_context(|| format!("cannot create {}", runs_dir.display()))?;
     let workers = args
         .jobs
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let manifest = Manifest {
+        rlpath_version: env!("CARGO_PKG_VERSION").to_string(),
+        argv,
+        started: timestamp(),
+        working_directory: std::env::current_dir()
+            .map_or_else(|_| String::new(), |d| d.display().to_string()),
+        preset: args.preset.map(|_| "paper".to_string()),
+        algos: args.algos.iter().map(|a| a.name().to_string()).collect(),
+        maps: maps
+            .iter()
+            .zip(&args.maps)
+            .map(|((m, optimal), file)| ManifestMap {
+                name: m.name().to_string(),
+                file: file.display().to_string(),
+                optimal_path_length: *optimal,
+            })
+            .collect(),
+        seeds: args.seeds,
+        episodes: args.episodes,
+        config_dir: args.config_dir.as_ref().map(|d| d.display().to_string()),
+        sets,
+        planners: args.planners.iter().map(|k| k.name().to_string()).collect(),
+        planner_resolution: args.resolution,
+        jobs: workers,
+        out: args.out.display().to_string(),
+        machine: Machine::detect(),
+    };
+    manifest.write(&args.out)?;
+    let stop = || interrupt::requested().is_some();
+    // Planners first, alone on the machine, so their times are not those of a busy one.
+    for &kind in &args.planners {
+        for (map, optimal) in &maps {
+            for seed in planner_seeds(kind, args.seeds) {
+                if stop() {
+                    break;
+                }
+                let (rec, reused) =
+                    plan_or_resume(&args.out, map, *optimal, kind, args.resolution, seed)?;
+                if !args.json {
+                    eprintln!(
+                        "{kind} {} seed {seed}: {}{}",
+                        map.name(),
+                        match (&rec.failure, rec.length) {
+                            (Some(why), _) => format!("FAILED: {why}"),
+                            (None, Some(l)) => format!("length {l:.3}, {:.3} ms", rec.planning_ms),
+                            (None, None) => "no path".into(),
+                        },
+                        if reused { " (already done)" } else { "" }
+                    );
+                }
+            }
+        }
+    }
     let bar = ProgressBar::with_draw_target(
         Some(jobs.len() as u64),
         if args.json {
@@ -135,7 +227,7 @@ pub fn run(mut args: Args) -> anyhow::Result<ExitCode> {
         )
         .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
-    let results = run_jobs(&jobs, workers, &|i, r| {
+    let results = run_jobs(&jobs, workers, &stop, &|i, r| {
         let j = &jobs[i];
         let line = match r {
             JobResult::Trained(s) => format!(
@@ -157,6 +249,14 @@ pub fn run(mut args: Args) -> anyhow::Result<ExitCode> {
                 j.map.name(),
                 j.config.seed
             ),
+            JobResult::Interrupted(s) => format!(
+                "{} {} seed {}: stopped after {} episodes (incomplete; a rerun trains it again)",
+                j.algo,
+                j.map.name(),
+                j.config.seed,
+                s.episodes
+            ),
+            JobResult::NotStarted => String::new(),
             JobResult::Failed(e) => format!(
                 "{} {} seed {}: FAILED: {e}",
                 j.algo,
@@ -175,25 +275,51 @@ pub fn run(mut args: Args) -> anyhow::Result<ExitCode> {
         bar.inc(1);
     });
     bar.finish_and_clear();
-    let mut summaries = Vec::new();
-    let mut failures = 0;
-    for r in results {
+    let (mut done, mut failures, mut stopped) = (0, 0, 0);
+    for r in &results {
         match r {
-            JobResult::Trained(s) | JobResult::Resumed(s) => summaries.push(s),
+            JobResult::Trained(_) | JobResult::Resumed(_) => done += 1,
+            JobResult::Interrupted(_) | JobResult::NotStarted => stopped += 1,
             JobResult::Failed(_) => failures += 1,
         }
     }
-    let rows = table(&summaries);
-    write_table(&args.out, &rows)?;
-    if args.json {
-        print_json(
-            &json!({ "out": args.out.display().to_string(), "rows": rows, "failed_runs": failures }),
+    if let Some(sig) = interrupt::requested() {
+        let msg = format!(
+            "interrupted by {}: {done} of {} runs finished, {stopped} stopped or not started; \
+             rerun the same command to resume",
+            interrupt::signal_name(sig),
+            jobs.len()
         );
+        if args.json {
+            print_json(&json!({
+                "out": args.out.display().to_string(),
+                "interrupted": interrupt::signal_name(sig),
+                "finished_runs": done,
+                "stopped_runs": stopped,
+                "failed_runs": failures,
+            }));
+        }
+        eprintln!("{msg}");
+        return Ok(ExitCode::from(interrupt::exit_code(sig)));
+    }
+    let report = generate(&args.out)?;
+    for w in &report.warnings {
+        eprintln!("warning: {w}");
+    }
+    if args.json {
+        print_json(&json!({
+            "out": args.out.display().to_string(),
+            "rows": report.rows,
+            "failed_runs": failures,
+            "warnings": report.warnings,
+            "files": report.files.iter().map(|f| f.display().to_string()).collect::<Vec<_>>(),
+        }));
     } else {
         print!("{}", std::fs::read_to_string(args.out.join("table.md"))?);
         println!(
-            "wrote {} and table.csv",
-            args.out.join("table.md").display()
+            "wrote {} (with table.csv, {} figures as PNG and SVG, compare.json)",
+            args.out.join(REPORT_HTML).display(),
+            report.figures.len()
         );
     }
     Ok(if failures == 0 {

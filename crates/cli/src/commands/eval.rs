@@ -5,9 +5,8 @@ use std::process::ExitCode;
 use std::sync::Arc;
 
 use anyhow::Context;
-use rlpath_env::PathWorld;
 use rlpath_planners::{load_validated_map, validate_reachable};
-use rlpath_train::{greedy_rollout, SavedRun, Streams};
+use rlpath_train::{saved_run_rollout, SavedRun};
 use serde_json::json;
 
 use super::output::{fmt_point, print_json, waypoints_json};
@@ -37,14 +36,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         .with_context(|| format!("loading the run {}", args.run_dir.display()))?;
     let optimal = validate_reachable(&saved.map)?;
     let map = Arc::new(saved.map.clone());
-    let mut env = PathWorld::with_observation(
-        map.clone(),
-        saved.config.env.clone(),
-        saved.config.observation.clone(),
-    )?;
-    let mut agent = saved.agent()?;
-    let mut rng = Streams::new(saved.config.seed).act;
-    let r = greedy_rollout(agent.as_mut(), &mut env, &mut rng)?;
+    let r = saved_run_rollout(&saved)?;
     if let Some(out) = &args.plot {
         draw_paths(
             &map,

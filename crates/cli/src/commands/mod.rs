@@ -6,8 +6,10 @@ mod eval;
 mod output;
 mod paths;
 mod plan;
+mod planner_arg;
 mod progress;
 mod render;
+mod report;
 mod train;
 
 use std::process::ExitCode;
@@ -37,14 +39,27 @@ pub enum Command {
     Render(render::Args),
     /// Train an agent on a map; writes a run directory (configuration, episodes.csv,
     /// evals.csv, summary.json, checkpoint, path.png, curves.png).
+    ///
+    /// Ctrl-C (SIGINT) or SIGTERM stops it at the next episode boundary: the checkpoint
+    /// and records are written, summary.json says complete = false, exit status 130 / 143.
     Train(train::Args),
     /// Run the greedy policy of a trained run and print (and draw) its path.
     ///
     /// Exit status 0 when it reaches the goal without collision, 1 otherwise.
     Eval(eval::Args),
-    /// Train every algorithm x map x seed (in parallel, resumable) and write the table of
-    /// the paper's Table 4 over seeds (table.md, table.csv).
+    /// Train every algorithm x map x seed (in parallel, resumable; Ctrl-C stops cleanly)
+    /// and write the paper's Table 4 over seeds (table.md, table.csv), with classical
+    /// planners beside the learners (--planners), the figures and report.html.
+    ///
+    /// Exit status 0 when every run finished, 1 when one failed, 130 / 143 when stopped by
+    /// SIGINT / SIGTERM (rerun the same command to resume).
     Compare(compare::Args),
+    /// Rebuild a comparison's table.md, table.csv, figures and report.html from its results
+    /// directory (runs/, planners/, compare.json), without training.
+    ///
+    /// Exit status 1 when the directory holds no complete run; incomplete runs are skipped
+    /// with a warning naming them.
+    Report(report::Args),
 }
 
 /// A usage error found after argument parsing (a bad configuration): exit status 2.
@@ -68,5 +83,6 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Train(a) => train::run(a),
         Command::Eval(a) => eval::run(a),
         Command::Compare(a) => compare::run(a),
+        Command::Report(a) => report::run(a),
     }
 }

@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use plotters::style::RGBColor;
+use rlpath::figures::{color, paths::EXACT_COLOR};
 use rlpath::render::{render_map, PathOverlay};
 use rlpath_map::{Map, Point};
 
@@ -11,13 +11,6 @@ pub enum PathKind<'a> {
     /// A learned policy's greedy path, labelled with the algorithm.
     Learned(&'a str),
 }
-
-const COLORS: [RGBColor; 4] = [
-    RGBColor(31, 119, 180),
-    RGBColor(214, 39, 40),
-    RGBColor(44, 160, 44),
-    RGBColor(148, 103, 189),
-];
 
 /// Draws `paths` over `map`, with the exact shortest path dashed when given.
 pub fn draw_paths(
@@ -34,7 +27,7 @@ pub fn draw_paths(
                 PathKind::Learned(name) => (*name).to_string(),
             },
             points: pts.clone(),
-            color: COLORS[i % COLORS.len()],
+            color: color(i),
             dashed: false,
         })
         .collect();
@@ -42,7 +35,7 @@ pub fn draw_paths(
         overlays.push(PathOverlay {
             label: "exact shortest".into(),
             points: e.to_vec(),
-            color: RGBColor(90, 90, 90),
+            color: EXACT_COLOR,
             dashed: true,
         });
     }

@@ -5,40 +5,12 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use anyhow::Context;
-use clap::ValueEnum;
 use rlpath::render::{render_map, PathOverlay};
-use rlpath_planners::{load_validated_map, Apf, ExactPlanner, GridAstar, Planner, Prm, RrtStar};
+use rlpath_planners::{load_validated_map, PlannerKind};
 use serde_json::json;
 
 use super::output::{fmt_point, map_json, print_json, waypoints_json};
-
-/// The classical planners.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum PlannerName {
-    /// Exact shortest path: visibility graph over the grown obstacles.
-    Exact,
-    /// A* on an 8-connected occupancy grid (cell size --resolution).
-    Astar,
-    /// RRT* (Karaman & Frazzoli 2011), seeded by --seed.
-    RrtStar,
-    /// Probabilistic roadmap (Kavraki et al. 1996), seeded by --seed.
-    Prm,
-    /// Artificial potential field (Khatib 1986); can get stuck in local minima.
-    Apf,
-}
-
-impl PlannerName {
-    /// The planner, built from validated arguments.
-    pub fn build(self, resolution: f64, seed: u64) -> Box<dyn Planner> {
-        match self {
-            PlannerName::Exact => Box::new(ExactPlanner),
-            PlannerName::Astar => Box::new(GridAstar::new(resolution)),
-            PlannerName::RrtStar => Box::new(RrtStar::with_seed(seed)),
-            PlannerName::Prm => Box::new(Prm::with_seed(seed)),
-            PlannerName::Apf => Box::new(Apf::default()),
-        }
-    }
-}
+use super::planner_arg::planner_parser;
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -46,8 +18,8 @@ pub struct Args {
     #[arg(long)]
     pub map: PathBuf,
     /// Which planner to run.
-    #[arg(long, value_enum, default_value_t = PlannerName::Exact)]
-    pub planner: PlannerName,
+    #[arg(long, value_parser = planner_parser(), default_value = "exact")]
+    pub planner: PlannerKind,
     /// Grid cell size in world units (astar only).
     #[arg(long, default_value_t = 0.1, allow_negative_numbers = true)]
     pub resolution: f64,

@@ -5,12 +5,12 @@ use std::process::ExitCode;
 
 use anyhow::Context;
 use rlpath::render::{render_map, PathOverlay};
-use rlpath_planners::load_validated_map;
+use rlpath_planners::{load_validated_map, PlannerKind};
 
 use serde_json::json;
 
 use super::output::{map_json, print_json, waypoints_json};
-use super::plan::PlannerName;
+use super::planner_arg::planner_parser;
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -21,8 +21,8 @@ pub struct Args {
     #[arg(long)]
     pub out: PathBuf,
     /// Draw the path of this planner too.
-    #[arg(long, value_enum)]
-    pub path: Option<PlannerName>,
+    #[arg(long, value_parser = planner_parser())]
+    pub path: Option<PlannerKind>,
     /// Seed for `--path rrt-star` or `--path prm`.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,

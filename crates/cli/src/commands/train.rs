@@ -5,9 +5,10 @@ use std::process::ExitCode;
 use std::sync::Arc;
 
 use anyhow::Context;
+use rlpath::interrupt;
 use rlpath_env::{Env, PathWorld};
 use rlpath_planners::load_validated_map;
-use rlpath_train::{Algo, Callback, RunConfig, RunDir, Summary, Trainer};
+use rlpath_train::{Algo, Callback, RunConfig, RunDir, StopWhen, Summary, Trainer};
 use serde_json::json;
 
 use rlpath::curves::{render_curves, Curves};
@@ -73,9 +74,11 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let mut rundir = RunDir::create(&args.out, algo, &config, &map, obs_dim)
         .with_context(|| format!("cannot create a run directory under {}", args.out.display()))?;
     let trainer = Trainer::new(algo, config, map.clone(), optimal.length)?;
+    interrupt::install().map_err(anyhow::Error::msg)?;
     let mut progress = Progress::new(args.json || args.quiet);
+    let mut stop = StopWhen(|| interrupt::requested().is_some());
     let outcome = {
-        let mut callbacks: [&mut dyn Callback; 2] = [&mut progress, &mut rundir];
+        let mut callbacks: [&mut dyn Callback; 3] = [&mut progress, &mut rundir, &mut stop];
         trainer.run(&mut callbacks)?
     };
     if let Some(e) = rundir.take_error() {
@@ -124,6 +127,16 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         print_summary(&outcome.summary, rundir.path());
         println!("  path plot          {}", plot.display());
         println!("  learning curves    {}", curves_png.display());
+    }
+    if let Some(sig) = interrupt::requested() {
+        eprintln!(
+            "interrupted by {} after episode {}: {} holds its checkpoint and records, \
+             summary.json says complete = false",
+            interrupt::signal_name(sig),
+            outcome.summary.episodes,
+            rundir.path().display()
+        );
+        return Ok(ExitCode::from(interrupt::exit_code(sig)));
     }
     Ok(ExitCode::SUCCESS)
 }

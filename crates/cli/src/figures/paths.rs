@@ -1,0 +1,85 @@
+//! The final greedy path of every algorithm over a map (the paper's Figure 4), each
+//! labelled with the seed it comes from and whether it succeeded, and the exact shortest
+//! path dashed for reference; drawn by [`crate::render::render_map`].
+
+use std::path::Path;
+
+use plotters::style::RGBColor;
+use rlpath_map::{Map, Point};
+
+use super::display_name;
+use crate::render::{render_map, PathOverlay, RenderError};
+
+/// The colour of the exact shortest path.
+pub const EXACT_COLOR: RGBColor = RGBColor(90, 90, 90);
+
+/// One algorithm's greedy path on the map.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GreedyPath {
+    pub algo: String,
+    /// The seed of the run it comes from.
+    pub seed: u64,
+    /// It reached the goal without collision.
+    pub success: bool,
+    pub color: RGBColor,
+    pub points: Vec<Point>,
+}
+
+impl GreedyPath {
+    /// The legend text (the figure appends the length).
+    pub fn label(&self) -> String {
+        format!(
+            "{}, seed {}{}",
+            display_name(&self.algo),
+            self.seed,
+            if self.success { "" } else { " (fails)" }
+        )
+    }
+}
+
+/// Draws `paths` over `map`, with the exact shortest path dashed when given, to `out`
+/// (.png or .svg).
+pub fn render_paths(
+    map: &Map,
+    paths: &[GreedyPath],
+    exact: Option<&[Point]>,
+    out: &Path,
+) -> Result<(), RenderError> {
+    let mut overlays: Vec<PathOverlay> = paths
+        .iter()
+        .map(|p| PathOverlay {
+            label: p.label(),
+            points: p.points.clone(),
+            color: p.color,
+            dashed: false,
+        })
+        .collect();
+    if let Some(e) = exact {
+        overlays.push(PathOverlay {
+            label: "exact shortest".into(),
+            points: e.to_vec(),
+            color: EXACT_COLOR,
+            dashed: true,
+        });
+    }
+    render_map(map, &overlays, out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn labels_name_the_seed_and_a_failure() {
+        let mut p = GreedyPath {
+            algo: "her-sac".into(),
+            seed: 2,
+            success: true,
+            color: super::super::color(0),
+            points: vec![],
+        };
+        assert_eq!(p.label(), "HER-SAC, seed 2");
+        p.success = false;
+        assert_eq!(p.label(), "HER-SAC, seed 2 (fails)");
+    }
+}
