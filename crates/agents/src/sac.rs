@@ -337,7 +337,8 @@ impl Sac {
             .target_min(&batch.next_obs, &self.next_act, n, &mut self.y);
         for b in 0..n {
             let soft = self.y[b] - alpha * self.next_logp[b];
-            self.y[b] = batch.reward[b] + gamma * (1.0 - batch.terminated[b]) * soft;
+            self.y[b] = batch.reward[b]
+                + gamma.powi(batch.horizon[b] as i32) * (1.0 - batch.terminated[b]) * soft;
         }
         // Policy sample at s (kept for the actor step), then the temperature.
         self.sample_policy(&batch.obs, n, rng, false);
@@ -399,7 +400,8 @@ impl Sac {
         // Q towards r + gamma (1 - terminated) V_target(s') (eqs. 7-8).
         let vt = value.v_target.forward(&batch.next_obs, n);
         for b in 0..n {
-            self.y[b] = batch.reward[b] + gamma * (1.0 - batch.terminated[b]) * vt[b];
+            self.y[b] = batch.reward[b]
+                + gamma.powi(batch.horizon[b] as i32) * (1.0 - batch.terminated[b]) * vt[b];
         }
         let (critic_loss, q_mean) =
             self.critics

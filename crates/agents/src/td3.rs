@@ -224,7 +224,8 @@ impl Agent for Td3 {
         self.critics
             .target_min(&batch.next_obs, &self.next_act, n, &mut self.y);
         for b in 0..n {
-            self.y[b] = batch.reward[b] + gamma * (1.0 - batch.terminated[b]) * self.y[b];
+            self.y[b] = batch.reward[b]
+                + gamma.powi(batch.horizon[b] as i32) * (1.0 - batch.terminated[b]) * self.y[b];
         }
         let (critic_loss, q_mean) =
             self.critics

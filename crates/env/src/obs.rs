@@ -35,6 +35,11 @@ pub enum ObservationConfig {
     /// (the first along +x), each the free distance to the nearest grown obstacle or
     /// border, capped at `max_range` and scaled to [-1, 1].
     RangeSensors { rays: u32, max_range: f64 },
+    /// `(x, y)` scaled, then Fourier features of the scaled position:
+    /// `sin(pi 2^k x), cos(pi 2^k x), sin(pi 2^k y), cos(pi 2^k y)` for `k < frequencies`
+    /// (Tancik et al. 2020: a low-dimensional input so encoded lets a small network learn
+    /// the sharp edges obstacles put in the value function).
+    Fourier { frequencies: u32 },
 }
 
 impl ObservationConfig {
@@ -54,6 +59,14 @@ impl ObservationConfig {
                 ));
             }
         }
+        if let ObservationConfig::Fourier { frequencies } = self {
+            if *frequencies == 0 || *frequencies > 16 {
+                return Err(Error::config(
+                    "observation.frequencies",
+                    format!("must be between 1 and 16, found {frequencies}"),
+                ));
+            }
+        }
         Ok(())
     }
 
@@ -62,6 +75,7 @@ impl ObservationConfig {
         match self {
             ObservationConfig::Position => 2,
             ObservationConfig::RangeSensors { rays, .. } => 2 + *rays as usize,
+            ObservationConfig::Fourier { frequencies } => 2 + 4 * *frequencies as usize,
         }
     }
 }
@@ -74,13 +88,14 @@ pub struct ObservationBuilder {
     height: f64,
     rays: Vec<Point>,
     max_range: f64,
+    frequencies: usize,
 }
 
 impl ObservationBuilder {
     pub fn new(config: ObservationConfig, map: &Map) -> Result<Self, Error> {
         config.validate()?;
         let (rays, max_range) = match &config {
-            ObservationConfig::Position => (Vec::new(), 1.0),
+            ObservationConfig::Position | ObservationConfig::Fourier { .. } => (Vec::new(), 1.0),
             ObservationConfig::RangeSensors { rays, max_range } => {
                 let n = *rays as usize;
                 let dirs = (0..n)
@@ -92,8 +107,13 @@ impl ObservationBuilder {
                 (dirs, *max_range)
             }
         };
+        let frequencies = match &config {
+            ObservationConfig::Fourier { frequencies } => *frequencies as usize,
+            _ => 0,
+        };
         Ok(Self {
             config,
+            frequencies,
             width: map.width(),
             height: map.height(),
             rays,
@@ -107,7 +127,7 @@ impl ObservationBuilder {
 
     /// Length of the goal-free observation.
     pub fn dim(&self) -> usize {
-        2 + self.rays.len()
+        2 + self.rays.len() + 4 * self.frequencies
     }
 
     /// Writes the goal-free observation at `pos` into `out[..self.dim()]`.
@@ -118,12 +138,33 @@ impl ObservationBuilder {
             let d = map.ray_distance(pos, *dir, self.max_range);
             *o = scale(d, self.max_range);
         }
+        let (x, y) = (out[0], out[1]);
+        self.write_features(x, y, &mut out[2 + self.rays.len()..self.dim()]);
     }
 
-    /// Writes the scaled goal into `out[..2]`.
+    /// Length of the scaled goal as the agent sees it: `(gx, gy)`, then its Fourier
+    /// features with [`ObservationConfig::Fourier`].
+    pub fn goal_dim(&self) -> usize {
+        2 + 4 * self.frequencies
+    }
+
+    /// Fourier features of the scaled point `(x, y)` into `out[..4 * frequencies]`.
+    fn write_features(&self, x: f32, y: f32, out: &mut [f32]) {
+        let (x, y) = (f64::from(x), f64::from(y));
+        for (k, f) in out.chunks_exact_mut(4).take(self.frequencies).enumerate() {
+            let w = std::f64::consts::PI * (1u64 << k) as f64;
+            let (sx, cx) = (w * x).sin_cos();
+            let (sy, cy) = (w * y).sin_cos();
+            f.copy_from_slice(&[sx as f32, cx as f32, sy as f32, cy as f32]);
+        }
+    }
+
+    /// Writes the scaled goal (and its features) into `out[..self.goal_dim()]`.
     pub fn write_goal(&self, goal: Point, out: &mut [f32]) {
         out[0] = scale(goal.x, self.width);
         out[1] = scale(goal.y, self.height);
+        let (x, y) = (out[0], out[1]);
+        self.write_features(x, y, &mut out[2..self.goal_dim()]);
     }
 }
 
@@ -150,5 +191,43 @@ mod tests {
             .unwrap_err()
             .to_string()
             .contains("observation.rays"));
+    }
+
+    #[test]
+    fn fourier_features_encode_position_and_goal() {
+        let map = rlpath_map::parse_map(
+            "width = 20.0\nheight = 10.0\nrobot_radius = 0.25\ngoal_tolerance = 0.5\n\
+             start = [1.0, 1.0]\ngoal = [15.0, 5.0]\n",
+            None,
+        )
+        .unwrap();
+        let b =
+            ObservationBuilder::new(ObservationConfig::Fourier { frequencies: 3 }, &map).unwrap();
+        assert_eq!(b.dim(), 14);
+        assert_eq!(b.goal_dim(), 14);
+        assert_eq!(ObservationConfig::Fourier { frequencies: 3 }.dim(), 14);
+        let mut o = vec![0.0f32; 14];
+        b.write_observation(&map, Point::new(15.0, 2.5), &mut o);
+        let (x, y) = (0.5f64, -0.5f64);
+        assert_eq!(&o[..2], &[x as f32, y as f32]);
+        for k in 0..3 {
+            let w = std::f64::consts::PI * f64::from(1u32 << k);
+            let want = [(w * x).sin(), (w * x).cos(), (w * y).sin(), (w * y).cos()];
+            for (j, v) in want.iter().enumerate() {
+                assert!(
+                    (f64::from(o[2 + 4 * k + j]) - v).abs() < 1e-6,
+                    "k {k} j {j}"
+                );
+            }
+        }
+        let mut g = vec![0.0f32; 14];
+        b.write_goal(Point::new(15.0, 2.5), &mut g);
+        assert_eq!(g, o, "a goal is encoded as a position is");
+        let bad = ObservationConfig::Fourier { frequencies: 0 };
+        assert!(bad
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .contains("observation.frequencies"));
     }
 }

@@ -158,7 +158,7 @@ pub(crate) fn clip_action(
 
 impl Env for PathWorld {
     fn obs_dim(&self) -> usize {
-        self.obs.dim() + 2
+        self.obs.dim() + self.obs.goal_dim()
     }
 
     fn action_dim(&self) -> usize {
@@ -211,7 +211,8 @@ impl Env for PathWorld {
         let n = self.obs.dim();
         self.obs
             .write_observation(&self.map, self.pos, &mut out[..n]);
-        self.obs.write_goal(self.goal, &mut out[n..n + 2]);
+        self.obs
+            .write_goal(self.goal, &mut out[n..n + self.obs.goal_dim()]);
     }
 }
 

@@ -49,6 +49,7 @@ fn her_sample(c: &mut Criterion) {
         strategy: GoalStrategy::Future,
         k: 4,
         capacity: Capacity::Episodes(10_000),
+        n_step: 1,
     };
     let mut buf = HerBuffer::new(config, 2, 2, reward, goals).expect("buffer");
     let mut rng = ChaCha8Rng::seed_from_u64(0);

@@ -27,6 +27,9 @@ pub struct Batch {
     /// `1.0` if the transition ended the episode at the goal (the target is not
     /// bootstrapped), else `0.0`. A time-out (truncation) is `0.0`: it *is* bootstrapped.
     pub terminated: Vec<f32>,
+    /// Environment steps between `obs` and `next_obs` (1 for one-step transitions; up to
+    /// `n` for n-step returns): the target bootstraps with `gamma^horizon`.
+    pub horizon: Vec<f32>,
 }
 
 impl Batch {
@@ -54,6 +57,7 @@ impl Batch {
             reward: vec![0.0; size],
             next_obs: vec![0.0; n_obs],
             terminated: vec![0.0; size],
+            horizon: vec![1.0; size],
         })
     }
 
@@ -67,6 +71,7 @@ impl Batch {
         self.reward.resize(size, 0.0);
         self.next_obs.resize(n_obs, 0.0);
         self.terminated.resize(size, 0.0);
+        self.horizon.resize(size, 1.0);
         Ok(())
     }
 
@@ -115,7 +120,8 @@ impl Batch {
         shape("next_obs.len()", n_obs, self.next_obs.len())?;
         shape("action.len()", n_act, self.action.len())?;
         shape("reward.len()", self.size, self.reward.len())?;
-        shape("terminated.len()", self.size, self.terminated.len())
+        shape("terminated.len()", self.size, self.terminated.len())?;
+        shape("horizon.len()", self.size, self.horizon.len())
     }
 }
 

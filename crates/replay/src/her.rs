@@ -24,7 +24,8 @@ use crate::error::{Error, ErrorKind};
 pub use crate::her_config::{Capacity, GoalStrategy, HerConfig};
 use crate::store::EpisodeStore;
 
-/// Length of the scaled goal appended to each observation.
+/// Length of the scaled goal `(gx, gy)` (the goal part of an input is longer with Fourier
+/// features: see `ObservationBuilder::goal_dim`).
 pub const GOAL_DIM: usize = 2;
 
 /// Where the goal of one sampled transition came from.
@@ -60,6 +61,8 @@ pub struct HerBuffer {
     store: EpisodeStore,
     reward: RewardFn,
     goals: ObservationBuilder,
+    /// The agent's discount, for n-step returns (`None` until [`HerBuffer::set_discount`]).
+    gamma: Option<f64>,
 }
 
 impl HerBuffer {
@@ -104,7 +107,21 @@ impl HerBuffer {
             store,
             reward,
             goals,
+            gamma: None,
         })
+    }
+
+    /// The discount n-step returns sum with (the agent's `gamma`); needed when
+    /// `n_step > 1`, unused otherwise.
+    pub fn set_discount(&mut self, gamma: f64) -> Result<(), Error> {
+        if !(gamma.is_finite() && (0.0..=1.0).contains(&gamma)) {
+            return Err(Error::config(
+                "gamma",
+                format!("must be in [0, 1], found {gamma}"),
+            ));
+        }
+        self.gamma = Some(gamma);
+        Ok(())
     }
 
     /// Stores a finished episode, evicting the oldest whole episodes when over capacity.
@@ -142,7 +159,7 @@ impl HerBuffer {
 
     /// Length of a sampled agent input, `observation_dim + 2` (the batch's `obs_dim`).
     pub fn obs_dim(&self) -> usize {
-        self.store.observation_dim() + GOAL_DIM
+        self.store.observation_dim() + self.goals.goal_dim()
     }
 
     /// Number of action components.
@@ -187,12 +204,23 @@ impl HerBuffer {
         mut sink: impl FnMut(HerSample),
     ) -> Result<(), Error> {
         let (od, ad) = (self.observation_dim(), self.act_dim());
-        let obs_dim = od + GOAL_DIM;
+        let obs_dim = od + self.goals.goal_dim();
         batch.check_shape(obs_dim, ad)?;
         if self.store.num_transitions() == 0 {
             return Err(Error::new(ErrorKind::EmptyBuffer));
         }
         let k = self.config.k;
+        let n = self.config.n_step.max(1) as usize;
+        let gamma = match (n, self.gamma) {
+            (1, _) => 1.0,
+            (_, Some(g)) => g,
+            (_, None) => {
+                return Err(Error::config(
+                    "n_step",
+                    "n-step returns need the agent's discount (HerBuffer::set_discount)",
+                ))
+            }
+        };
         for i in 0..batch.size {
             let Some((e, t)) = self.store.sample_transition(rng) else {
                 return Err(Error::new(ErrorKind::EmptyBuffer));
@@ -204,21 +232,32 @@ impl HerBuffer {
             } else {
                 (ep.desired_goal(), GoalSource::Desired)
             };
-            let achieved = ep.achieved(t + 1);
-            let collided = ep.collided(t);
-            let reward = self.reward.reward(achieved, goal, collided);
-            let terminated = self.reward.reached(achieved, goal);
+            // Up to n rewards for `goal`, stopping where it is reached or the episode ends;
+            // with n = 1 exactly `reward(ag_{t+1}, goal, collided_t)`.
+            let steps = ep.num_steps();
+            let (mut reward, mut discount, mut m, mut terminated) = (0.0, 1.0, 0, false);
+            while m < n && t + m < steps {
+                let achieved = ep.achieved(t + m + 1);
+                reward += discount * self.reward.reward(achieved, goal, ep.collided(t + m));
+                m += 1;
+                if self.reward.reached(achieved, goal) {
+                    terminated = true;
+                    break;
+                }
+                discount *= gamma;
+            }
 
             let row = i * obs_dim..(i + 1) * obs_dim;
             let obs = &mut batch.obs[row.clone()];
             obs[..od].copy_from_slice(ep.observation(t, od));
             self.goals.write_goal(goal, &mut obs[od..]);
             let next_obs = &mut batch.next_obs[row];
-            next_obs[..od].copy_from_slice(ep.observation(t + 1, od));
+            next_obs[..od].copy_from_slice(ep.observation(t + m, od));
             next_obs[od..].copy_from_slice(&batch.obs[i * obs_dim + od..(i + 1) * obs_dim]);
             batch.action[i * ad..(i + 1) * ad].copy_from_slice(ep.action(t, ad));
             batch.reward[i] = reward as f32;
             batch.terminated[i] = if terminated { 1.0 } else { 0.0 };
+            batch.horizon[i] = m as f32;
             sink(HerSample {
                 episode_id: ep.id(),
                 step: t,

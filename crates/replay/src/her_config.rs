@@ -73,6 +73,11 @@ pub struct HerConfig {
     pub k: u32,
     /// When the oldest episodes are evicted.
     pub capacity: Capacity,
+    /// Steps of the sampled return: 1 is the one-step transition of the paper and of
+    /// HER; `n > 1` sums up to `n` discounted rewards (recomputed for the sampled goal,
+    /// stopping where that goal is reached or the episode ends) and bootstraps from the
+    /// observation `n` steps later (n-step HER, as in Yang et al. 2021, "MHER").
+    pub n_step: u32,
 }
 
 impl Default for HerConfig {
@@ -81,6 +86,7 @@ impl Default for HerConfig {
             strategy: GoalStrategy::Future,
             k: 4,
             capacity: Capacity::default(),
+            n_step: 1,
         }
     }
 }
@@ -88,6 +94,12 @@ impl Default for HerConfig {
 impl HerConfig {
     /// Checks every field; the first bad one is named in the error.
     pub fn validate(&self) -> Result<(), Error> {
+        if !(1..=100).contains(&self.n_step) {
+            return Err(Error::config(
+                "n_step",
+                format!("must be in 1..=100, found {}", self.n_step),
+            ));
+        }
         self.capacity.validate()
     }
 
@@ -133,11 +145,12 @@ mod tests {
             strategy: GoalStrategy::Episode,
             k: 2,
             capacity: Capacity::Transitions(500),
+            n_step: 1,
         };
         let json = serde_json::to_string(&c).unwrap();
         assert_eq!(
             json,
-            r#"{"strategy":"episode","k":2,"capacity":{"transitions":500}}"#
+            r#"{"strategy":"episode","k":2,"capacity":{"transitions":500},"n_step":1}"#
         );
         assert_eq!(serde_json::from_str::<HerConfig>(&json).unwrap(), c);
         let partial: HerConfig = serde_json::from_str(r#"{"k":0}"#).unwrap();

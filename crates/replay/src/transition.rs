@@ -253,6 +253,7 @@ impl ReplayBuffer {
             batch.action[i * ad..(i + 1) * ad].copy_from_slice(&self.action[j * ad..(j + 1) * ad]);
             batch.reward[i] = self.reward[j];
             batch.terminated[i] = if self.terminated[j] { 1.0 } else { 0.0 };
+            batch.horizon[i] = 1.0;
         }
         Ok(())
     }

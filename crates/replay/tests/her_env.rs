@@ -93,6 +93,7 @@ fn real_goal_rewards_and_terminations_match_the_env_bit_for_bit() {
             strategy: GoalStrategy::Future,
             k: 0,
             capacity: Capacity::Episodes(100),
+            n_step: 1,
         },
         env.observation_dim(),
         env.action_dim(),

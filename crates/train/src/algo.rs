@@ -66,6 +66,15 @@ impl Algo {
         )
     }
 
+    /// The discount of this algorithm's agent under `config`.
+    pub fn gamma(self, config: &RunConfig) -> f64 {
+        match self {
+            Algo::Sac | Algo::HerSac | Algo::SacV1 | Algo::HerSacV1 => config.sac.gamma,
+            Algo::Td3 | Algo::HerTd3 => config.td3.gamma,
+            Algo::Ddpg | Algo::HerDdpg => config.ddpg.gamma,
+        }
+    }
+
     /// The agent for inputs of `obs_dim`, 2-D actions, batches up to `max_batch`.
     pub fn build(self, config: &RunConfig, obs_dim: usize, rng: &mut impl Rng) -> Box<dyn Agent> {
         let b = config.train.batch_size;

@@ -61,6 +61,10 @@ pub struct TrainConfig {
     /// instead of the map's start ("exploring starts"; 0 is the paper's protocol).
     /// Evaluations always start from the map's start.
     pub random_start_fraction: f64,
+    /// Fraction of training episodes whose goal is a uniformly random free position
+    /// instead of the map's goal (0 is the paper's protocol). Evaluations always use the
+    /// map's goal.
+    pub random_goal_fraction: f64,
 }
 
 impl Default for TrainConfig {
@@ -77,6 +81,7 @@ impl Default for TrainConfig {
             checkpoint_every: 100,
             warmup: Warmup::Policy,
             random_start_fraction: 0.0,
+            random_goal_fraction: 0.0,
         }
     }
 }
@@ -321,6 +326,12 @@ impl RunConfig {
             return Err(invalid(
                 "train.random_start_fraction",
                 format!("must be in [0, 1], found {}", t.random_start_fraction),
+            ));
+        }
+        if !(0.0..=1.0).contains(&t.random_goal_fraction) {
+            return Err(invalid(
+                "train.random_goal_fraction",
+                format!("must be in [0, 1], found {}", t.random_goal_fraction),
             ));
         }
         self.env

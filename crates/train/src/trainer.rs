@@ -203,6 +203,7 @@ impl Trainer {
             env.reward_fn(),
             env.observation_builder().clone(),
         )?;
+        buffer.set_discount(self.algo.gamma(cfg))?;
         let mut batch = Batch::new(cfg.train.batch_size, obs_dim, act_dim);
 
         let start = RunStart {
@@ -237,7 +238,14 @@ impl Trainer {
             } else {
                 start_pos
             };
-            env.reset_to(start, goal_pos)?;
+            let goal = if cfg.train.random_goal_fraction > 0.0
+                && rng.explore.random::<f64>() < cfg.train.random_goal_fraction
+            {
+                random_free_start(&self.map, &mut rng.explore).unwrap_or(goal_pos)
+            } else {
+                goal_pos
+            };
+            env.reset_to(start, goal)?;
             env.write_observation(&mut observation);
             let mut ep = Episode::new(env.desired_goal(), &observation, env.achieved_goal());
             let learning = buffer.num_episodes() >= cfg.train.minimal_episodes.max(1);

@@ -248,3 +248,37 @@ fn optimum_to_the_goal_region_is_given_only_when_the_goal_circle_is_free() {
         .expect("summary");
     assert_eq!(s.optimal_to_goal_region, Some(s.optimal_path_length - 0.5));
 }
+
+#[test]
+fn learning_options_run_reproducibly_and_keep_the_evaluation_task() {
+    let map = open_map(10.0, [8.0, 8.0], vec![]);
+    let config = tiny(6, 2)
+        .with_sets(&[
+            "observation.kind=fourier".into(),
+            "observation.frequencies=2".into(),
+            "replay.n_step=3".into(),
+            "train.random_goal_fraction=1.0".into(),
+        ])
+        .expect("sets");
+    let run = |config: RunConfig| {
+        let optimal = validate_reachable(&map).expect("reachable").length;
+        let trainer = Trainer::new(Algo::HerSac, config, map.clone(), optimal).expect("trainer");
+        let mut rec = Recorder::default();
+        let outcome = {
+            let mut cbs: [&mut dyn Callback; 1] = [&mut rec];
+            trainer.run(&mut cbs).expect("runs")
+        };
+        (rec, outcome)
+    };
+    let (a, out) = run(config.clone());
+    let (b, _) = run(config);
+    assert_eq!(a.episodes, b.episodes, "same seed, same episodes");
+    assert!(out.summary.updates > 0);
+    // Evaluations go from the map's start to the map's goal whatever the training goals.
+    assert_eq!(out.final_rollout.waypoints[0], map.start());
+    let bad = tiny(2, 0).with_set("train.random_goal_fraction=1.5");
+    let e = bad
+        .and_then(|c| c.validate().map(|_| c))
+        .expect_err("out of range");
+    assert!(e.to_string().contains("train.random_goal_fraction"), "{e}");
+}

@@ -47,6 +47,7 @@ pub fn her(
             strategy,
             k,
             capacity,
+            n_step: 1,
         },
         observation_dim,
         ACT_DIM,

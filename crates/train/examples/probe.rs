@@ -1,0 +1,51 @@
+//! Diagnostic: from a grid of starts, does a trained run's greedy policy reach the map's
+//! goal? Prints an ASCII map ('o' reached, '.' not, '#' blocked).
+use std::sync::Arc;
+
+use rlpath_env::{Env, GoalEnv, PathWorld};
+use rlpath_map::Point;
+use rlpath_train::{SavedRun, Streams};
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let dir = std::env::args().nth(1).expect("RUN_DIR");
+    let run = SavedRun::load(std::path::Path::new(&dir), None)?;
+    let mut agent = run.agent()?;
+    let map = Arc::new(run.map.clone());
+    let mut env = PathWorld::with_observation(
+        map.clone(),
+        run.config.env.clone(),
+        run.config.observation.clone(),
+    )?;
+    let mut rng = Streams::new(0).act;
+    let mut obs = vec![0.0f32; env.obs_dim()];
+    let mut a = vec![0.0f32; 2];
+    let (mut ok, mut n) = (0, 0);
+    for yi in (0..20).rev() {
+        let mut line = String::new();
+        for xi in 0..20 {
+            let p = Point::new(xi as f64 + 0.5, yi as f64 + 0.5);
+            if !map.point_free(p) {
+                line.push('#');
+                continue;
+            }
+            env.reset_to(p, map.goal())?;
+            let reached = loop {
+                env.write_obs(&mut obs);
+                agent.act(&obs, false, &mut rng, &mut a);
+                let s = env.step(&[f64::from(a[0]), f64::from(a[1])])?;
+                if s.done() {
+                    break s.terminated;
+                }
+            };
+            n += 1;
+            ok += reached as usize;
+            line.push(if reached { 'o' } else { '.' });
+        }
+        println!("{line}");
+    }
+    println!(
+        "reached from {ok}/{n} starts; goal {:?}",
+        env.desired_goal()
+    );
+    Ok(())
+}
