@@ -35,7 +35,8 @@ pub struct UpdateStats {
 /// A training failure that stops the run.
 #[derive(Debug, Clone, PartialEq)]
 pub enum AgentError {
-    /// A loss or a network's output became NaN or infinite.
+    /// A loss, a Q-value or a network's parameter became NaN or infinite (`what` is
+    /// `loss`, `q_value` or `parameter`; `update` the update that produced it, from 1).
     NonFinite {
         network: &'static str,
         what: &'static str,
@@ -81,6 +82,28 @@ pub trait Agent: Send {
     fn tensors(&self) -> Tensors;
     /// Restores what [`Agent::tensors`] saved; a missing or misshapen tensor is an error.
     fn load_tensors(&mut self, tensors: &LoadedTensors) -> Result<(), NnError>;
+}
+
+/// Returns an error naming `network` when one of its parameters is NaN or infinite.
+pub(crate) fn finite_params(
+    params: &[f32],
+    network: &'static str,
+    update: u64,
+) -> Result<(), AgentError> {
+    // All exponent bits set: NaN or infinite. An integer OR-reduction, so it vectorises.
+    const EXP: u32 = 0x7f80_0000;
+    let bad = params
+        .iter()
+        .fold(0u32, |acc, x| acc | u32::from(x.to_bits() & EXP == EXP));
+    if bad == 0 {
+        Ok(())
+    } else {
+        Err(AgentError::NonFinite {
+            network,
+            what: "parameter",
+            update,
+        })
+    }
 }
 
 /// Returns an error when `v` is not finite.

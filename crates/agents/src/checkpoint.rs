@@ -40,10 +40,84 @@ pub fn load_trained(name: &str, t: &mut Trained, tensors: &LoadedTensors) -> Res
     let n = t.net.mlp.num_params();
     let m = tensor(tensors, &format!("optim.{name}.m"), n)?;
     let v = tensor(tensors, &format!("optim.{name}.v"), n)?;
-    let step = tensor(tensors, &format!("optim.{name}.t"), 1)?[0];
-    if !(step.is_finite() && step >= 0.0) {
-        return Err(NnError::shape(format!("optim.{name}.t"), vec![1], vec![1]));
-    }
-    t.adam.set_state(m, v, step as u64)?;
+    let step = count(tensors, &format!("optim.{name}.t"))?;
+    t.adam.set_state(m, v, step)?;
     Ok(())
+}
+
+/// The largest count a checkpoint may hold. Counts are saved as `f32`, so they are exact up
+/// to 2^24 (16,777,216 updates) and rounded beyond.
+pub const MAX_COUNT: u64 = 1 << 62;
+
+/// A step or update count saved as a one-element tensor: a whole number in
+/// `0..=MAX_COUNT` (so that counting on from it cannot overflow).
+pub fn count(t: &LoadedTensors, name: &str) -> Result<u64, NnError> {
+    let v = tensor(t, name, 1)?[0];
+    if v.is_finite() && v >= 0.0 && v.fract() == 0.0 && v <= MAX_COUNT as f32 {
+        Ok(v as u64)
+    } else {
+        Err(NnError::invalid_value(
+            name,
+            format!("a count must be a whole number in 0..={MAX_COUNT}, found {v}"),
+        ))
+    }
+}
+
+/// The layer sizes of every network among `tensors` (`[in, hidden..., out]`, from the
+/// `name.{i}.weight` tensors of shape `[out, in]`), by network name: what a checkpoint
+/// records so that loading it into differently shaped networks is an error that says
+/// which network and how. Optimiser states (`optim.*`) and scalars are left out.
+pub fn network_shapes<'a>(
+    tensors: impl IntoIterator<Item = (&'a str, &'a [usize])>,
+) -> std::collections::BTreeMap<String, Vec<usize>> {
+    let mut layers: std::collections::BTreeMap<String, Vec<(usize, usize, usize)>> =
+        std::collections::BTreeMap::new();
+    for (name, shape) in tensors {
+        let mut parts = name.split('.');
+        let (Some(net), Some(index), Some("weight"), None) =
+            (parts.next(), parts.next(), parts.next(), parts.next())
+        else {
+            continue;
+        };
+        let (Ok(index), [out, inp]) = (index.parse::<usize>(), shape) else {
+            continue;
+        };
+        if net == "optim" {
+            continue;
+        }
+        layers
+            .entry(net.to_string())
+            .or_default()
+            .push((index, *inp, *out));
+    }
+    layers
+        .into_iter()
+        .map(|(net, mut ls)| {
+            ls.sort_unstable();
+            let mut sizes = vec![ls[0].1];
+            sizes.extend(ls.iter().map(|l| l.2));
+            (net, sizes)
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn network_shapes_read_layer_sizes_from_weight_names() {
+        let t: Vec<(String, Vec<usize>)> = vec![
+            ("actor.0.weight".into(), vec![16, 4]),
+            ("actor.0.bias".into(), vec![16]),
+            ("actor.2.weight".into(), vec![4, 16]),
+            ("optim.actor.m".into(), vec![10]),
+            ("q1.0.weight".into(), vec![8, 6]),
+            ("log_alpha".into(), vec![1]),
+        ];
+        let s = network_shapes(t.iter().map(|(n, s)| (n.as_str(), s.as_slice())));
+        assert_eq!(s.len(), 2);
+        assert_eq!(s["actor"], vec![4, 16, 4]);
+        assert_eq!(s["q1"], vec![6, 8]);
+    }
 }

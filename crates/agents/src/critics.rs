@@ -3,7 +3,7 @@
 
 use rand::Rng;
 
-use crate::agent::{LoadedTensors, Tensors};
+use crate::agent::{finite_params, AgentError, LoadedTensors, Tensors};
 use crate::checkpoint::{load_trained, save_net, save_trained};
 use crate::losses::mse;
 use crate::net::{Net, Trained};
@@ -167,6 +167,20 @@ impl Critics {
         for (t, c) in self.target.iter_mut().zip(&self.online) {
             t.track(&c.net, tau);
         }
+    }
+
+    /// Checks every online critic's parameters (the targets are convex combinations of
+    /// them), naming the first bad one (`q1`, `q2`, ...).
+    pub fn check_finite(&self, update: u64) -> Result<(), AgentError> {
+        const NAMES: [&str; 8] = ["q1", "q2", "q3", "q4", "q5", "q6", "q7", "q8"];
+        for (i, c) in self.online.iter().enumerate() {
+            finite_params(
+                c.net.mlp.params(),
+                NAMES.get(i).copied().unwrap_or("critic"),
+                update,
+            )?;
+        }
+        Ok(())
     }
 
     /// Named tensors: `q1.*`, `q2.*`, `q1_target.*`, ... and their optimiser states.

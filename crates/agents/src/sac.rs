@@ -23,8 +23,10 @@ use rand::Rng;
 use rand_distr::StandardNormal;
 use serde::{Deserialize, Serialize};
 
-use crate::agent::{finite, Agent, AgentError, AgentRng, LoadedTensors, Tensors, UpdateStats};
-use crate::checkpoint::{load_trained, save_net, save_trained, tensor};
+use crate::agent::{
+    finite, finite_params, Agent, AgentError, AgentRng, LoadedTensors, Tensors, UpdateStats,
+};
+use crate::checkpoint::{count, load_trained, save_net, save_trained, tensor};
 use crate::critics::Critics;
 use crate::losses::{mse, policy_weights, temperature};
 use crate::net::{Net, Trained};
@@ -124,9 +126,9 @@ impl SacConfig {
 
 /// Checks the fields every algorithm has.
 pub(crate) fn check_common(hidden: &[usize], gamma: f64, tau: f64) -> Result<(), String> {
-    if hidden.is_empty() || hidden.iter().any(|&h| h == 0 || h > 4096) {
+    if hidden.is_empty() || hidden.len() > 16 || hidden.iter().any(|&h| h == 0 || h > 4096) {
         return Err(format!(
-            "`hidden` must list 1 or more layer sizes in 1..=4096, found {hidden:?}"
+            "`hidden` must list 1 to 16 layer sizes in 1..=4096, found {hidden:?}"
         ));
     }
     if !(gamma.is_finite() && (0.0..=1.0).contains(&gamma)) {
@@ -346,7 +348,8 @@ impl Sac {
         let (critic_loss, q_mean) =
             self.critics
                 .regress(&batch.obs, &batch.action, &self.y, n, 0.5);
-        finite(critic_loss, "critic", "loss", self.updates)?;
+        finite(critic_loss, "critic", "loss", self.updates + 1)?;
+        finite(q_mean, "critic", "q_value", self.updates + 1)?;
         // Actor against the updated critics: d(-mean min Q)/da.
         self.critics.min_q_and_action_grad(
             &batch.obs,
@@ -356,7 +359,7 @@ impl Sac {
             &mut self.min_q,
             &mut self.grad_act,
         );
-        let actor_loss = finite(self.step_actor(n, alpha), "actor", "loss", self.updates)?;
+        let actor_loss = finite(self.step_actor(n, alpha), "actor", "loss", self.updates + 1)?;
         self.critics.track(self.config.tau as f32);
         Ok(UpdateStats {
             critic_loss,
@@ -395,7 +398,7 @@ impl Sac {
             self.y[b] = self.min_q[b] - alpha * self.logp[b];
         }
         let value_loss = f64::from(mse(v, &self.y[..n], 0.5, &mut self.grad_v[..n]));
-        finite(value_loss, "v", "loss", self.updates)?;
+        finite(value_loss, "v", "loss", self.updates + 1)?;
         value.v.step(&self.grad_v[..n]);
         // Q towards r + gamma (1 - terminated) V_target(s') (eqs. 7-8).
         let vt = value.v_target.forward(&batch.next_obs, n);
@@ -406,9 +409,10 @@ impl Sac {
         let (critic_loss, q_mean) =
             self.critics
                 .regress(&batch.obs, &batch.action, &self.y, n, 0.5);
-        finite(critic_loss, "critic", "loss", self.updates)?;
+        finite(critic_loss, "critic", "loss", self.updates + 1)?;
+        finite(q_mean, "critic", "q_value", self.updates + 1)?;
         // Policy (eq. 20), with the gradient taken before the critic step above.
-        let actor_loss = finite(self.step_actor(n, alpha), "actor", "loss", self.updates)?;
+        let actor_loss = finite(self.step_actor(n, alpha), "actor", "loss", self.updates + 1)?;
         self.step_alpha(n);
         let Some(value) = self.value.as_mut() else {
             unreachable!("the paper's form always has value networks")
@@ -474,6 +478,12 @@ impl Agent for Sac {
                 update: self.updates,
             });
         }
+        // The parameters each step changed (targets are convex combinations of them).
+        finite_params(self.actor.net.mlp.params(), "actor", self.updates)?;
+        self.critics.check_finite(self.updates)?;
+        if let Some(v) = &self.value {
+            finite_params(v.v.net.mlp.params(), "v", self.updates)?;
+        }
         Ok(stats)
     }
 
@@ -508,9 +518,9 @@ impl Agent for Sac {
         self.log_alpha = tensor(t, "log_alpha", 1)?[0];
         let m = tensor(t, "optim.log_alpha.m", 1)?;
         let v = tensor(t, "optim.log_alpha.v", 1)?;
-        let step = tensor(t, "optim.log_alpha.t", 1)?[0];
-        self.alpha_adam.set_state(m, v, step.max(0.0) as u64)?;
-        self.updates = tensor(t, "updates", 1)?[0].max(0.0) as u64;
+        let step = count(t, "optim.log_alpha.t")?;
+        self.alpha_adam.set_state(m, v, step)?;
+        self.updates = count(t, "updates")?;
         Ok(())
     }
 }

@@ -13,8 +13,10 @@ use rand::Rng;
 use rand_distr::StandardNormal;
 use serde::{Deserialize, Serialize};
 
-use crate::agent::{finite, Agent, AgentError, AgentRng, LoadedTensors, Tensors, UpdateStats};
-use crate::checkpoint::{load_trained, save_net, save_trained, tensor};
+use crate::agent::{
+    finite, finite_params, Agent, AgentError, AgentRng, LoadedTensors, Tensors, UpdateStats,
+};
+use crate::checkpoint::{count, load_trained, save_net, save_trained};
 use crate::critics::Critics;
 use crate::net::{Net, Trained};
 use crate::nn::{Activation, NnError};
@@ -230,7 +232,8 @@ impl Agent for Td3 {
         let (critic_loss, q_mean) =
             self.critics
                 .regress(&batch.obs, &batch.action, &self.y, n, 1.0);
-        finite(critic_loss, "critic", "loss", self.updates)?;
+        finite(critic_loss, "critic", "loss", self.updates + 1)?;
+        finite(q_mean, "critic", "q_value", self.updates + 1)?;
         self.updates += 1;
         let mut actor_loss = None;
         if self
@@ -257,7 +260,9 @@ impl Agent for Td3 {
             let tau = self.config.tau as f32;
             self.actor_target.track(&self.actor.net, tau);
             self.critics.track(tau);
+            finite_params(self.actor.net.mlp.params(), "actor", self.updates)?;
         }
+        self.critics.check_finite(self.updates)?;
         Ok(UpdateStats {
             critic_loss,
             actor_loss,
@@ -284,7 +289,7 @@ impl Agent for Td3 {
         load_trained("actor", &mut self.actor, t)?;
         self.actor_target.mlp.load_from(t, "actor_target")?;
         self.critics.load(t)?;
-        self.updates = tensor(t, "updates", 1)?[0].max(0.0) as u64;
+        self.updates = count(t, "updates")?;
         Ok(())
     }
 }

@@ -9,7 +9,8 @@
 //! - [`Rect`], [`Point`]: the small geometric vocabulary; [`segment_hits_open_rect`] is
 //!   the slab test behind every collision check.
 //!
-//! - [`write_atomic`]: temp file + rename, for every result file the project writes.
+//! - [`write_atomic`]: temp file + rename, for every result file the project writes
+//!   ([`write_atomic_with`] streams a large one).
 //!
 //! Reachability of the goal needs a planner and lives in `rlpath-planners`.
 
@@ -22,7 +23,7 @@ pub mod ray_rect;
 pub mod rect;
 pub mod segment_rect;
 
-pub use atomic::write_atomic;
+pub use atomic::{is_atomic_temp, write_atomic, write_atomic_with};
 pub use error::{Error, ErrorKind};
 pub use file::{load_map, parse_map};
 pub use map::{Field, Map, MapSpec, ObstacleSpec};

@@ -109,6 +109,10 @@ impl EpisodeStore {
     /// Validates `ep`, then stores it, evicting the oldest episodes (whole) until the
     /// capacity holds. On error nothing changes. Returns the new episode's id.
     pub fn push(&mut self, ep: Episode) -> Result<u64, Error> {
+        let next_id = self
+            .next_id
+            .checked_add(1)
+            .ok_or_else(|| Error::state("no episode id is left (next_id is u64::MAX)"))?;
         let stored =
             StoredEpisode::from_episode(ep, self.next_id, self.observation_dim, self.act_dim)?;
         let steps = stored.num_steps();
@@ -128,7 +132,7 @@ impl EpisodeStore {
             }
         }
         let id = stored.id();
-        self.next_id += 1;
+        self.next_id = next_id;
         self.append(stored);
         Ok(id)
     }

@@ -297,3 +297,21 @@ fn corrupt_or_mismatched_saved_states_are_errors() {
     };
     assert!(HerBuffer::from_store(other, store, REWARD, goals()).is_err());
 }
+
+/// Found by `fuzz_state_structurally_valid_but_wrong_contents_then_resume` (train): a
+/// restored store whose `next_id` is `u64::MAX` overflowed on the next push.
+#[test]
+fn regression_restored_store_with_next_id_at_u64_max_refuses_the_next_push() {
+    let buf = filled(GoalStrategy::Future, 4);
+    let mut json = serde_json::to_value(buf.store()).expect("serialize");
+    json["next_id"] = serde_json::json!(u64::MAX);
+    let store: EpisodeStore = serde_json::from_value(json).expect("ids below next_id");
+    let mut restored =
+        HerBuffer::from_store(buf.config().clone(), store, REWARD, goals()).expect("restore");
+    let before = restored.num_episodes();
+    let e = restored
+        .push_episode(line_episode(9, 4, 2))
+        .expect_err("no id left");
+    assert!(e.to_string().contains("no episode id is left"), "{e}");
+    assert_eq!(restored.num_episodes(), before, "nothing changed");
+}

@@ -3,9 +3,12 @@
 
 use std::ops::ControlFlow;
 
-use rlpath_agents::Agent;
+use serde::{Deserialize, Serialize};
 
-use crate::records::{EpisodeRecord, EvalRecord, Summary};
+use rlpath_agents::{Agent, Tensors};
+
+use crate::records::{EpisodeRecord, EvalRecord, History, Summary};
+use crate::state::TrainState;
 
 /// Facts about a run, given once at its start.
 #[derive(Clone, Debug)]
@@ -18,7 +21,8 @@ pub struct RunStart<'a> {
 }
 
 /// Statistics of the updates since the last episode, for progress displays and logs.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct UpdateInfo {
     /// Updates done so far in the run.
     pub updates: u64,
@@ -30,9 +34,25 @@ pub struct UpdateInfo {
     pub alpha: Option<f64>,
 }
 
+/// What a checkpoint hands to [`Callback::on_checkpoint`]: the agent, its tensors and the
+/// whole training state, consistent with each other, after `episode` episodes.
+pub struct Checkpoint<'a> {
+    pub agent: &'a dyn Agent,
+    /// Training episodes done.
+    pub episode: usize,
+    /// `agent.tensors()` (also in `state.agent`).
+    pub tensors: &'a Tensors,
+    /// What `rlpath train --resume` goes on from.
+    pub state: &'a TrainState<'a>,
+}
+
 /// Receives what the trainer produces. Every method has a default that does nothing.
 pub trait Callback {
     fn on_start(&mut self, _start: &RunStart<'_>) {}
+    /// Right after `on_start` when the run resumes from a saved state: every record it had
+    /// reported up to that state (later ones, from after the last checkpoint, are gone and
+    /// will be reported again).
+    fn on_resume(&mut self, _history: &History) {}
     /// After each training episode; `Break` stops the run cleanly (the summary is then
     /// marked incomplete).
     fn on_episode(&mut self, _record: &EpisodeRecord, _updates: &UpdateInfo) -> ControlFlow<()> {
@@ -40,8 +60,12 @@ pub trait Callback {
     }
     /// After each evaluation.
     fn on_eval(&mut self, _record: &EvalRecord) {}
-    /// Every `train.checkpoint_every` episodes and at the end: a moment to save the agent.
-    fn on_checkpoint(&mut self, _agent: &dyn Agent, _episode: usize) {}
+    /// Every `train.checkpoint_every` episodes and after the last episode (finished or
+    /// stopped): a moment to save the agent and the training state.
+    fn on_checkpoint(&mut self, _checkpoint: &Checkpoint<'_>) {}
+    /// When training fails (it diverged, or the environment or buffer refused), before the
+    /// error is returned; no checkpoint is made after it.
+    fn on_failure(&mut self, _error: &crate::TrainError) {}
     /// At the end, finished or not.
     fn on_end(&mut self, _summary: &Summary) {}
 }
@@ -55,6 +79,11 @@ pub struct Recorder {
 }
 
 impl Callback for Recorder {
+    fn on_resume(&mut self, history: &History) {
+        self.episodes = history.episodes.clone();
+        self.evals = history.evals.clone();
+    }
+
     fn on_episode(&mut self, record: &EpisodeRecord, _updates: &UpdateInfo) -> ControlFlow<()> {
         self.episodes.push(record.clone());
         ControlFlow::Continue(())

@@ -3,8 +3,9 @@
 //! table over seeds is in [`crate::table`]).
 //!
 //! Resumable: a run whose `summary.json` exists and says `complete` is read back instead of
-//! trained again; any other run (never started, or interrupted half-way) is trained from
-//! the start, so nothing is half-counted.
+//! trained again; a run interrupted half-way goes on from its last checkpoint's
+//! `state.bin` (when it was made by the same algorithm and configuration), ending exactly
+//! as if it had not stopped; any other run is trained from the start.
 //!
 //! Stoppable: when the `stop` test of [`run_jobs`] turns true, no new run starts and every
 //! running one ends at its next episode boundary, its summary marked incomplete.
@@ -40,6 +41,9 @@ pub fn job_dir(out: &Path, map: &str, algo: Algo, seed: u64) -> PathBuf {
 }
 
 /// The summary of a finished run in `dir`, if it has one and it is complete.
+///
+/// A comparison's run directories are read without the lock: a complete summary is
+/// written last, atomically, and never changes after.
 pub fn finished(dir: &Path) -> Option<Summary> {
     let text = std::fs::read_to_string(dir.join("summary.json")).ok()?;
     let s: Summary = serde_json::from_str(&text).ok()?;
@@ -110,25 +114,16 @@ fn run_one(job: &Job, stop: &(dyn Fn() -> bool + Sync)) -> JobResult {
         return JobResult::Resumed(s);
     }
     let result = (|| -> Result<Summary, TrainError> {
-        std::fs::create_dir_all(&job.dir).map_err(|source| TrainError::Io {
-            path: job.dir.clone(),
-            source,
-        })?;
-        // A half-finished earlier attempt: its summary must not survive this one.
-        let stale = job.dir.join("summary.json");
-        if stale.exists() {
-            std::fs::remove_file(&stale).map_err(|source| TrainError::Io {
-                path: stale,
-                source,
-            })?;
-        }
         let obs_dim = rlpath_env::PathWorld::with_observation(
             job.map.clone(),
             job.config.env.clone(),
             job.config.observation.clone(),
         )
         .map(|e| rlpath_env::Env::obs_dim(&e))?;
-        let mut rundir = RunDir::open(job.dir.clone(), job.algo, &job.config, &job.map, obs_dim)?;
+        // Locks the directory; an interrupted attempt of the same run is resumed from its
+        // last checkpoint, anything else there is cleared first.
+        let (mut rundir, state) =
+            RunDir::open_or_resume(job.dir.clone(), job.algo, &job.config, &job.map, obs_dim)?;
         let trainer = Trainer::new(
             job.algo,
             job.config.clone(),
@@ -138,7 +133,10 @@ fn run_one(job: &Job, stop: &(dyn Fn() -> bool + Sync)) -> JobResult {
         let mut stopper = StopWhen(stop);
         let outcome = {
             let mut cbs: [&mut dyn Callback; 2] = [&mut rundir, &mut stopper];
-            trainer.run(&mut cbs)?
+            match state {
+                Some(st) => trainer.resume(st, &mut cbs)?,
+                None => trainer.run(&mut cbs)?,
+            }
         };
         if let Some(e) = rundir.take_error() {
             return Err(e);

@@ -28,6 +28,14 @@ pub enum TrainError {
     },
     /// A checkpoint could not be saved or loaded.
     Checkpoint { path: PathBuf, message: String },
+    /// Training diverged: a loss, Q-value or parameter became NaN or infinite during
+    /// `episode` (the last checkpoint, from before it, is kept).
+    Diverged { episode: usize, error: AgentError },
+    /// A training state cannot be used to resume: unreadable, corrupted, or not this
+    /// run's (the message says which).
+    State { path: PathBuf, message: String },
+    /// Another process holds the directory's lock.
+    Locked { dir: PathBuf, holder: Option<u32> },
 }
 
 impl fmt::Display for TrainError {
@@ -40,6 +48,17 @@ impl fmt::Display for TrainError {
             TrainError::Agent(e) => write!(f, "{e}"),
             TrainError::Io { path, source } => write!(f, "{}: {source}", path.display()),
             TrainError::Checkpoint { path, message } => write!(f, "{}: {message}", path.display()),
+            TrainError::Diverged { episode, error } => {
+                write!(f, "training stopped in episode {episode}: {error}")
+            }
+            TrainError::State { path, message } => write!(f, "{}: {message}", path.display()),
+            TrainError::Locked { dir, holder } => write!(
+                f,
+                "{} is in use by another rlpath process{}: it cannot be written by two at once \
+                 (wait for that one to finish, or stop it)",
+                dir.display(),
+                holder.map_or_else(String::new, |p| format!(" (pid {p})"))
+            ),
         }
     }
 }
@@ -74,6 +93,15 @@ impl From<rlpath_replay::Error> for TrainError {
 impl From<AgentError> for TrainError {
     fn from(e: AgentError) -> Self {
         TrainError::Agent(e)
+    }
+}
+
+impl From<crate::state::StateError> for TrainError {
+    fn from(e: crate::state::StateError) -> Self {
+        TrainError::State {
+            path: e.path,
+            message: e.message,
+        }
     }
 }
 

@@ -3,6 +3,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::callback::UpdateInfo;
+
 /// One training episode (a row of `episodes.csv`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct EpisodeRecord {
@@ -75,4 +77,62 @@ pub struct Summary {
     pub rlpath_version: String,
     /// Why the run stopped early, if it did.
     pub error: Option<String>,
+}
+
+/// Every record a run has reported so far, in order: one [`EpisodeRecord`] and one
+/// [`UpdateInfo`] per episode, one [`EvalRecord`] per evaluation. Kept in the training
+/// state, so that a resumed run's record files are those of an uninterrupted run.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct History {
+    pub episodes: Vec<EpisodeRecord>,
+    pub updates: Vec<UpdateInfo>,
+    pub evals: Vec<EvalRecord>,
+}
+
+impl History {
+    /// Returns of every episode, in order.
+    pub fn returns(&self) -> Vec<f64> {
+        self.episodes.iter().map(|e| e.ret).collect()
+    }
+
+    /// `(episode, success)` of every evaluation.
+    pub fn eval_successes(&self) -> Vec<(usize, bool)> {
+        self.evals.iter().map(|e| (e.episode, e.success)).collect()
+    }
+
+    /// Checks that the records are those of episodes `1..=episodes`: one episode record and
+    /// one update record each, numbered in order, evaluations in order and within them.
+    pub fn validate(&self, episodes: usize) -> Result<(), String> {
+        if self.episodes.len() != episodes || self.updates.len() != episodes {
+            return Err(format!(
+                "{} episode and {} update records for {episodes} episodes",
+                self.episodes.len(),
+                self.updates.len()
+            ));
+        }
+        if let Some((i, e)) = self
+            .episodes
+            .iter()
+            .enumerate()
+            .find(|(i, e)| e.episode != i + 1)
+        {
+            return Err(format!(
+                "episode record {} is numbered {}",
+                i + 1,
+                e.episode
+            ));
+        }
+        let mut last = 0;
+        for v in &self.evals {
+            if v.episode < last || v.episode > episodes || v.episode == 0 {
+                return Err(format!(
+                    "evaluation after episode {} out of order or beyond episode {episodes}",
+                    v.episode
+                ));
+            }
+            last = v.episode;
+        }
+        Ok(())
+    }
 }

@@ -98,7 +98,7 @@ impl<T: Scalar> Adam<T> {
     pub fn step(&mut self, params: &mut [T], grads: &[T]) {
         assert_eq!(params.len(), self.m.len(), "Adam::step: params length");
         assert_eq!(grads.len(), self.m.len(), "Adam::step: grads length");
-        self.t += 1;
+        self.t = self.t.saturating_add(1);
         let c = &self.config;
         let t = i32::try_from(self.t).unwrap_or(i32::MAX);
         let bc1 = 1.0 - c.beta1.powi(t);

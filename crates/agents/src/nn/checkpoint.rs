@@ -35,6 +35,16 @@ pub fn save_tensors(
     tensors: &[(String, Vec<usize>, Vec<f32>)],
     metadata: &BTreeMap<String, String>,
 ) -> Result<(), NnError> {
+    let buffer = serialize_tensors(path, tensors, metadata)?;
+    write_atomic(path, &buffer)
+}
+
+/// The bytes [`save_tensors`] writes (`path` only names the file in errors).
+pub fn serialize_tensors(
+    path: &Path,
+    tensors: &[(String, Vec<usize>, Vec<f32>)],
+    metadata: &BTreeMap<String, String>,
+) -> Result<Vec<u8>, NnError> {
     let mut by_name: BTreeMap<&str, (&[usize], &[f32])> = BTreeMap::new();
     for (name, shape, data) in tensors {
         let count = shape.iter().try_fold(1usize, |acc, &d| acc.checked_mul(d));
@@ -71,22 +81,50 @@ pub fn save_tensors(
         views.push((*name, view));
     }
     let header_meta: HashMap<String, String> = meta.into_iter().collect();
-    let buffer = safetensors::serialize(views, &Some(header_meta))
-        .map_err(|e| NnError::format(path, format!("cannot serialise: {e:?}")))?;
-    write_atomic(path, &buffer)
+    safetensors::serialize(views, &Some(header_meta))
+        .map_err(|e| NnError::format(path, format!("cannot serialise: {e:?}")))
 }
 
 /// Reads a file written by [`save_tensors`] (or any safetensors file of `f32` tensors).
 /// Returns the tensors by name and the metadata (without [`CHECKSUM_KEY`]).
 ///
+/// A file without a checksum (as PyTorch writes them) loads unverified: use
+/// [`load_tensors_verified`] for files that must be rlpath's own.
+///
 /// # Errors
 /// An unreadable file; a truncated or corrupted one; a tensor of another dtype than `f32`;
 /// a checksum mismatch. Every error names the path and what is wrong; none panics.
 pub fn load_tensors(path: &Path) -> Result<(TensorMap, BTreeMap<String, String>), NnError> {
+    load(path, false)
+}
+
+/// [`load_tensors`] for checkpoints rlpath wrote: a file without its checksum is an error
+/// too (a damaged header could otherwise drop the checksum entry and let corrupted values
+/// through unverified).
+pub fn load_tensors_verified(
+    path: &Path,
+) -> Result<(TensorMap, BTreeMap<String, String>), NnError> {
+    load(path, true)
+}
+
+fn load(
+    path: &Path,
+    require_checksum: bool,
+) -> Result<(TensorMap, BTreeMap<String, String>), NnError> {
     let buffer = fs::read(path).map_err(|e| NnError::io(path, e))?;
-    let st = SafeTensors::deserialize(&buffer)
+    parse_tensors(&buffer, path, require_checksum)
+}
+
+/// [`load_tensors`] (or, with `require_checksum`, [`load_tensors_verified`]) of a file's
+/// bytes; `path` names it in errors.
+pub fn parse_tensors(
+    buffer: &[u8],
+    path: &Path,
+    require_checksum: bool,
+) -> Result<(TensorMap, BTreeMap<String, String>), NnError> {
+    let st = SafeTensors::deserialize(buffer)
         .map_err(|e| NnError::format(path, describe(&e, buffer.len())))?;
-    let (_, header) = SafeTensors::read_metadata(&buffer)
+    let (_, header) = SafeTensors::read_metadata(buffer)
         .map_err(|e| NnError::format(path, describe(&e, buffer.len())))?;
     let mut meta: BTreeMap<String, String> = header
         .metadata()
@@ -95,6 +133,15 @@ pub fn load_tensors(path: &Path) -> Result<(TensorMap, BTreeMap<String, String>)
         .into_iter()
         .collect();
     let stored_sum = meta.remove(CHECKSUM_KEY);
+    if require_checksum && stored_sum.is_none() {
+        return Err(NnError::format(
+            path,
+            format!(
+                "no `{CHECKSUM_KEY}` entry: not a checkpoint written by rlpath, or its header is \
+                 corrupted"
+            ),
+        ));
+    }
 
     let mut tensors = TensorMap::new();
     for (name, view) in st.tensors() {
@@ -334,6 +381,28 @@ mod tests {
             );
             format_reason(r, &path);
         }
+    }
+
+    /// Found by `fuzz_checkpoint_mutated_real_checkpoint`: one flip in the checksum's key
+    /// and one in the data loaded the changed values unverified.
+    #[test]
+    fn regression_flipped_checksum_key_and_data_bit_is_an_error_when_verified() {
+        let (_dir, path, bytes) = saved();
+        let header_len = u64::from_le_bytes(bytes[..8].try_into().expect("8 bytes")) as usize;
+        let header = std::str::from_utf8(&bytes[8..8 + header_len]).expect("utf8");
+        let key = 8 + header.find(CHECKSUM_KEY).expect("checksum key");
+        let mut b = bytes.clone();
+        b[key] ^= 0x01;
+        let last = b.len() - 1;
+        b[last] ^= 0x01;
+        fs::write(&path, &b).expect("write");
+        let text = format_reason(load_tensors_verified(&path), &path);
+        assert!(
+            text.contains("no `rlpath.checksum.fnv1a64` entry"),
+            "{text}"
+        );
+        // The lenient loader (for PyTorch's files) takes it, unverified, without panicking.
+        assert!(load_tensors(&path).is_ok());
     }
 
     #[test]

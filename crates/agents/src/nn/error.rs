@@ -55,6 +55,15 @@ pub enum NnErrorKind {
         /// The tensor's name.
         name: String,
     },
+    /// A tensor holds a value it cannot have (a step count that is negative, fractional
+    /// or absurdly large).
+    #[error("tensor '{name}': {reason}")]
+    InvalidValue {
+        /// The tensor's name.
+        name: String,
+        /// What is wrong with its value.
+        reason: String,
+    },
     /// A network specification is unusable (fewer than two sizes, a zero size).
     #[error("invalid network spec: {reason}")]
     InvalidSpec {
@@ -113,6 +122,15 @@ impl NnError {
     }
 
     /// An [`NnErrorKind::MissingTensor`] error.
+    /// An [`NnErrorKind::InvalidValue`] error.
+    pub fn invalid_value(name: impl Into<String>, reason: impl Into<String>) -> Self {
+        NnErrorKind::InvalidValue {
+            name: name.into(),
+            reason: reason.into(),
+        }
+        .into()
+    }
+
     pub fn missing(name: impl Into<String>) -> Self {
         NnErrorKind::MissingTensor { name: name.into() }.into()
     }

@@ -42,7 +42,10 @@ mod scalar;
 mod gradcheck;
 
 pub use adam::{Adam, AdamConfig};
-pub use checkpoint::{load_tensors, save_tensors, TensorMap, CHECKSUM_KEY};
+pub use checkpoint::{
+    load_tensors, load_tensors_verified, parse_tensors, save_tensors, serialize_tensors, TensorMap,
+    CHECKSUM_KEY,
+};
 pub use error::{NnError, NnErrorKind};
 #[doc(hidden)]
 pub use kernels::alloc_audit;

@@ -12,7 +12,7 @@ use rlpath::report::{generate, REPORT_HTML};
 use rlpath_planners::{load_validated_map, GridAstar, PlannerKind};
 use rlpath_train::rundir::timestamp;
 use rlpath_train::{
-    job_dir, plan_or_resume, planner_seeds, run_jobs, Algo, Job, JobResult, RunConfig,
+    job_dir, plan_or_resume, planner_seeds, run_jobs, Algo, DirLock, Job, JobResult, RunConfig,
 };
 use serde_json::json;
 
@@ -157,6 +157,8 @@ pub fn run(mut args: Args) -> anyhow::Result<ExitCode> {
     let runs_dir = args.out.join("runs");
     std::fs::create_dir_all(&runs_dir)
         .with_context(|| format!("cannot create {}", runs_dir.display()))?;
+    // One comparison per results directory at a time; held until the end.
+    let _lock = DirLock::acquire(&args.out)?;
     let workers = args
         .jobs
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
@@ -250,7 +252,7 @@ pub fn run(mut args: Args) -> anyhow::Result<ExitCode> {
                 j.config.seed
             ),
             JobResult::Interrupted(s) => format!(
-                "{} {} seed {}: stopped after {} episodes (incomplete; a rerun trains it again)",
+                "{} {} seed {}: stopped after {} episodes (incomplete; a rerun resumes it)",
                 j.algo,
                 j.map.name(),
                 j.config.seed,

@@ -42,6 +42,14 @@ pub enum Command {
     ///
     /// Ctrl-C (SIGINT) or SIGTERM stops it at the next episode boundary: the checkpoint
     /// and records are written, summary.json says complete = false, exit status 130 / 143.
+    /// `--resume RUN_DIR` goes on with a stopped or killed run from its last checkpoint
+    /// (state.bin, saved every train.checkpoint_every episodes and at the end) and ends
+    /// exactly as an uninterrupted run would.
+    ///
+    /// A run directory has one writer: a second process pointed at it (a second --resume)
+    /// refuses with the first one's pid (lock file rlpath.lock). Training that diverges (a
+    /// NaN or infinite loss, Q-value or parameter) stops with an error naming the network
+    /// and the update, keeping the last good checkpoint (exit status 1).
     Train(train::Args),
     /// Run the greedy policy of a trained run and print (and draw) its path.
     ///
@@ -52,7 +60,9 @@ pub enum Command {
     /// planners beside the learners (--planners), the figures and report.html.
     ///
     /// Exit status 0 when every run finished, 1 when one failed, 130 / 143 when stopped by
-    /// SIGINT / SIGTERM (rerun the same command to resume).
+    /// SIGINT / SIGTERM (rerun the same command to resume: interrupted runs go on from
+    /// their last checkpoint). A second compare (or report) on the same --out refuses
+    /// while the first runs (lock file rlpath.lock).
     Compare(compare::Args),
     /// Rebuild a comparison's table.md, table.csv, figures and report.html from its results
     /// directory (runs/, planners/, compare.json), without training.

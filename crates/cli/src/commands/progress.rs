@@ -5,7 +5,7 @@ use std::collections::VecDeque;
 use std::ops::ControlFlow;
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use rlpath_train::{Callback, EpisodeRecord, EvalRecord, RunStart, Summary, UpdateInfo};
+use rlpath_train::{Callback, EpisodeRecord, EvalRecord, History, RunStart, Summary, UpdateInfo};
 
 /// A [`Callback`] that draws one progress bar for a run.
 pub struct Progress {
@@ -41,6 +41,15 @@ impl Callback for Progress {
         self.bar.set_length(start.episodes as u64);
         self.bar
             .set_prefix(format!("{} {} seed {}", start.algo, start.map, start.seed));
+    }
+
+    fn on_resume(&mut self, history: &History) {
+        let from = history.episodes.len().saturating_sub(20);
+        self.returns = history.episodes[from..].iter().map(|e| e.ret).collect();
+        let from = history.evals.len().saturating_sub(10);
+        self.evals = history.evals[from..].iter().map(|e| e.success).collect();
+        self.bar.set_position(history.episodes.len() as u64);
+        self.bar.reset_eta();
     }
 
     fn on_episode(&mut self, r: &EpisodeRecord, u: &UpdateInfo) -> ControlFlow<()> {

@@ -5,6 +5,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use rlpath::report::{generate, REPORT_HTML};
+use rlpath_train::DirLock;
 use serde_json::json;
 
 use super::output::print_json;
@@ -20,6 +21,12 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
+    // Not while a comparison writes the same directory.
+    let _lock = if args.results_dir.is_dir() {
+        Some(DirLock::acquire(&args.results_dir)?)
+    } else {
+        None
+    };
     let report = generate(&args.results_dir)?;
     for w in &report.warnings {
         eprintln!("warning: {w}");

@@ -7,8 +7,10 @@ use std::sync::Arc;
 use anyhow::Context;
 use rlpath::interrupt;
 use rlpath_env::{Env, PathWorld};
-use rlpath_planners::load_validated_map;
-use rlpath_train::{Algo, Callback, RunConfig, RunDir, StopWhen, Summary, Trainer};
+use rlpath_planners::{load_validated_map, validate_reachable};
+use rlpath_train::{
+    Algo, Callback, RunConfig, RunDir, StopWhen, Summary, TrainError, TrainState, Trainer,
+};
 use serde_json::json;
 
 use rlpath::curves::{render_curves, Curves};
@@ -26,8 +28,8 @@ pub struct Args {
     #[arg(long, value_parser = |s: &str| s.parse::<Algo>())]
     pub algo: Option<Algo>,
     /// The map file (TOML).
-    #[arg(long)]
-    pub map: PathBuf,
+    #[arg(long, required_unless_present = "resume")]
+    pub map: Option<PathBuf>,
     /// A run configuration (TOML); see configs/. Defaults in code apply to what it omits.
     #[arg(long)]
     pub config: Option<PathBuf>,
@@ -50,9 +52,33 @@ pub struct Args {
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
+    /// Go on with the interrupted (Ctrl-C, SIGTERM, killed, crashed) run in RUN_DIR from
+    /// its last checkpoint (`state.bin`: networks, optimiser states, replay buffer,
+    /// random streams, episode counter), with its own config.toml and map.toml; the run
+    /// then ends exactly as if it had never stopped (same episodes.csv, evals.csv and
+    /// summary.json, wall times aside). Records of episodes after the checkpoint are
+    /// dropped and trained again. A run that never reached a checkpoint starts over; a
+    /// complete one is left as it is. Takes no --algo, --map, --config, --set, --seed,
+    /// --episodes or --out.
+    #[arg(
+        long,
+        value_name = "RUN_DIR",
+        conflicts_with_all = ["algo", "map", "config", "sets", "seed", "episodes", "out"]
+    )]
+    pub resume: Option<PathBuf>,
 }
 
-pub fn run(args: Args) -> anyhow::Result<ExitCode> {
+/// The run directory, trainer and state of a new run, or of one resumed.
+struct Prepared {
+    rundir: RunDir,
+    trainer: Trainer,
+    state: Option<TrainState<'static>>,
+    map: Arc<rlpath_map::Map>,
+    optimal: rlpath_planners::Plan,
+    algo: Algo,
+}
+
+fn prepare_new(args: &Args) -> anyhow::Result<Prepared> {
     let mut sets = args.sets.clone();
     if let Some(s) = args.seed {
         sets.push(format!("seed={s}"));
@@ -66,20 +92,120 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         UsageError("no algorithm: give --algo (or `algo` in the --config file)".into())
     })?;
     config.algo = Some(algo);
-    let (map, optimal) = load_validated_map(&args.map)?;
+    let map_path = args
+        .map
+        .as_ref()
+        .ok_or_else(|| UsageError("--map is required (unless --resume)".into()))?;
+    let (map, optimal) = load_validated_map(map_path)?;
     let map = Arc::new(map);
     let obs_dim =
         PathWorld::with_observation(map.clone(), config.env.clone(), config.observation.clone())?
             .obs_dim();
-    let mut rundir = RunDir::create(&args.out, algo, &config, &map, obs_dim)
+    // Before any training: an unwritable --out fails here.
+    let rundir = RunDir::create(&args.out, algo, &config, &map, obs_dim)
         .with_context(|| format!("cannot create a run directory under {}", args.out.display()))?;
     let trainer = Trainer::new(algo, config, map.clone(), optimal.length)?;
+    Ok(Prepared {
+        rundir,
+        trainer,
+        state: None,
+        map,
+        optimal,
+        algo,
+    })
+}
+
+/// `Ok(None)`: the run is complete already (its summary is printed).
+fn prepare_resume(args: &Args, dir: &std::path::Path) -> anyhow::Result<Option<Prepared>> {
+    let (rundir, resume) =
+        RunDir::resume(dir).with_context(|| format!("cannot resume {}", dir.display()))?;
+    if let Some(s) = &resume.finished {
+        if args.json {
+            let mut v = serde_json::to_value(s)?;
+            v["run_dir"] = json!(dir.display().to_string());
+            print_json(&v);
+        } else {
+            println!(
+                "{} is complete already ({} episodes): nothing to resume",
+                dir.display(),
+                s.episodes
+            );
+        }
+        return Ok(None);
+    }
+    let optimal =
+        validate_reachable(&resume.map).with_context(|| format!("the map of {}", dir.display()))?;
+    if !args.json {
+        match &resume.state {
+            Some(st) => eprintln!(
+                "resuming {} after episode {} of {}",
+                dir.display(),
+                st.episode,
+                resume.config.episodes
+            ),
+            None => eprintln!(
+                "{} has no checkpoint yet: training it again from its first episode",
+                dir.display()
+            ),
+        }
+    }
+    let map = Arc::new(resume.map);
+    let trainer = Trainer::new(resume.algo, resume.config, map.clone(), optimal.length)?;
+    Ok(Some(Prepared {
+        rundir,
+        trainer,
+        state: resume.state,
+        map,
+        optimal,
+        algo: resume.algo,
+    }))
+}
+
+pub fn run(args: Args) -> anyhow::Result<ExitCode> {
+    let prepared = match &args.resume {
+        None => prepare_new(&args)?,
+        Some(dir) => match prepare_resume(&args, dir)? {
+            Some(p) => p,
+            None => return Ok(ExitCode::SUCCESS),
+        },
+    };
+    let Prepared {
+        mut rundir,
+        trainer,
+        state,
+        map,
+        optimal,
+        algo,
+    } = prepared;
     interrupt::install().map_err(anyhow::Error::msg)?;
     let mut progress = Progress::new(args.json || args.quiet);
     let mut stop = StopWhen(|| interrupt::requested().is_some());
-    let outcome = {
+    let result = {
         let mut callbacks: [&mut dyn Callback; 3] = [&mut progress, &mut rundir, &mut stop];
-        trainer.run(&mut callbacks)?
+        match state {
+            Some(st) => trainer.resume(st, &mut callbacks),
+            None => trainer.run(&mut callbacks),
+        }
+    };
+    let outcome = match result {
+        Ok(o) => o,
+        Err(e @ TrainError::Diverged { .. }) => {
+            let kept = match rundir.last_checkpoint() {
+                Some(ep) => format!(
+                    "the last good checkpoint, after episode {ep}, is kept in {}",
+                    rundir.path().display()
+                ),
+                None => format!(
+                    "no checkpoint had been saved yet in {}",
+                    rundir.path().display()
+                ),
+            };
+            return Err(anyhow::Error::new(e).context(format!("training diverged; {kept}")));
+        }
+        Err(e) => {
+            return Err(anyhow::Error::new(e)
+                .context(format!("training the run {}", rundir.path().display())))
+        }
     };
     if let Some(e) = rundir.take_error() {
         return Err(e).context(format!(
