@@ -78,6 +78,19 @@ impl ObservationConfig {
             ObservationConfig::Fourier { frequencies } => 2 + 4 * *frequencies as usize,
         }
     }
+
+    /// Length of the goal as the agent sees it (`(gx, gy)`, plus its Fourier features).
+    pub fn goal_dim(&self) -> usize {
+        match self {
+            ObservationConfig::Fourier { frequencies } => 2 + 4 * *frequencies as usize,
+            _ => 2,
+        }
+    }
+
+    /// Length of the agent's whole input: observation, then goal.
+    pub fn input_dim(&self) -> usize {
+        self.dim() + self.goal_dim()
+    }
 }
 
 /// Builds observations for one map; holds the precomputed ray directions.
@@ -206,6 +219,11 @@ mod tests {
         assert_eq!(b.dim(), 14);
         assert_eq!(b.goal_dim(), 14);
         assert_eq!(ObservationConfig::Fourier { frequencies: 3 }.dim(), 14);
+        assert_eq!(
+            ObservationConfig::Fourier { frequencies: 3 }.input_dim(),
+            28
+        );
+        assert_eq!(ObservationConfig::Position.input_dim(), 4);
         let mut o = vec![0.0f32; 14];
         b.write_observation(&map, Point::new(15.0, 2.5), &mut o);
         let (x, y) = (0.5f64, -0.5f64);

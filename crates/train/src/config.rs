@@ -71,16 +71,17 @@ impl Default for TrainConfig {
     fn default() -> Self {
         Self {
             schedule: Schedule::PerEpisode,
-            // rlpath's defaults: updates from episode 20 (paper: 200), 50 per episode
-            // (paper: 20). See configs/default.toml and configs/paper/.
+            // rlpath's defaults: updates from episode 20 (paper: 200), 100 per episode
+            // (paper: 20), half the episodes from random starts (paper: none). See
+            // configs/default.toml and configs/paper/.
             minimal_episodes: 20,
-            n_train: 50,
+            n_train: 100,
             utd_ratio: 1.0,
             batch_size: 256,
             eval_every: 10,
             checkpoint_every: 100,
             warmup: Warmup::Policy,
-            random_start_fraction: 0.0,
+            random_start_fraction: 0.5,
             random_goal_fraction: 0.0,
         }
     }
@@ -118,13 +119,19 @@ impl Default for RunConfig {
     fn default() -> Self {
         Self {
             algo: None,
-            // rlpath's default; the paper trains 1000 episodes.
-            episodes: 300,
+            // rlpath's defaults (configs/default.toml says why each differs from the
+            // paper's protocol in configs/paper/): 500 episodes (paper: 1000), Fourier
+            // features of positions and goals (paper: (x, y, gx, gy) alone), HER with
+            // k = 1 (paper: 4).
+            episodes: 500,
             seed: 0,
             env: EnvConfig::default(),
-            observation: ObservationConfig::default(),
+            observation: ObservationConfig::Fourier { frequencies: 4 },
             train: TrainConfig::default(),
-            replay: HerConfig::default(),
+            replay: HerConfig {
+                k: 1,
+                ..HerConfig::default()
+            },
             sac: SacConfig::default(),
             td3: Td3Config::default(),
             ddpg: Td3Config::ddpg(),
@@ -181,6 +188,11 @@ fn insert(doc: &mut toml::Value, key: &str, value: toml::Value) -> Result<(), Co
             ));
         };
         if i + 1 == parts.len() {
+            // A new `kind` of a tagged section (`observation.kind`) starts the section
+            // afresh: the old kind's fields (`frequencies`, `rays`) do not belong to it.
+            if *part == "kind" && table.get("kind").is_some_and(|k| *k != value) {
+                table.clear();
+            }
             table.insert((*part).to_string(), value);
             return Ok(());
         }
@@ -388,6 +400,16 @@ mod tests {
             assert_eq!(c.train.batch_size, 256);
             assert_eq!(c.sac.hidden, vec![128, 128]);
             assert_eq!(c.ddpg.exploration_noise, 0.1);
+            // The paper's task, not rlpath's defaults: its observation, its starts and
+            // goals, its relabelling.
+            assert_eq!(c.observation, ObservationConfig::Position);
+            assert_eq!(c.train.random_start_fraction, 0.0);
+            assert_eq!(c.train.random_goal_fraction, 0.0);
+            let her = path
+                .file_name()
+                .is_some_and(|n| n.to_string_lossy().starts_with("her-"));
+            assert_eq!(c.replay.k, if her { 4 } else { 0 }, "{}", path.display());
+            assert_eq!(c.replay.n_step, 1);
             n += 1;
         }
         assert_eq!(n, 8);
@@ -437,6 +459,19 @@ mod tests {
         );
         let e = RunConfig::default().with_sets(&sets[..2]).unwrap_err();
         assert_eq!(e.key.as_deref(), Some("observation.kind"), "{e}");
+        // Back to the bare position from the Fourier default: its `frequencies` goes too.
+        let c = RunConfig::default()
+            .with_set("observation.kind=position")
+            .unwrap();
+        assert_eq!(c.observation, ObservationConfig::Position);
+        // The same kind again keeps its fields.
+        let c = RunConfig::default()
+            .with_sets(&[
+                "observation.frequencies=5".into(),
+                "observation.kind=fourier".into(),
+            ])
+            .unwrap();
+        assert_eq!(c.observation, ObservationConfig::Fourier { frequencies: 5 });
     }
 
     #[test]

@@ -95,8 +95,10 @@ fn every_her_algorithm_learns_to_reach_the_goal_on_an_open_map() {
         let mut successes = 0;
         let mut report = Vec::new();
         for seed in 0..4 {
+            // The paper's observation: this tests the algorithms, not the encoding.
             let config = tiny(100, seed)
-                .with_set("train.n_train=20")
+                .with_set("observation.kind=position")
+                .and_then(|c| c.with_set("train.n_train=20"))
                 .and_then(|c| c.with_set("train.batch_size=64"))
                 .and_then(|c| c.with_set("sac.hidden=[64, 64]"))
                 .and_then(|c| c.with_set("td3.hidden=[64, 64]"))
@@ -126,7 +128,9 @@ fn run_directory_round_trips_through_eval() {
     let map = open_map(10.0, [8.0, 8.0], vec![]);
     let dir = tempfile::tempdir().expect("tempdir");
     let config = tiny(10, 3);
-    let mut rundir = RunDir::create(dir.path(), Algo::HerTd3, &config, &map, 4).expect("run dir");
+    let obs_dim = config.observation.input_dim();
+    let mut rundir =
+        RunDir::create(dir.path(), Algo::HerTd3, &config, &map, obs_dim).expect("run dir");
     let optimal = validate_reachable(&map).expect("reachable").length;
     let trainer = Trainer::new(Algo::HerTd3, config, map, optimal).expect("trainer");
     let outcome = {
@@ -175,8 +179,12 @@ fn run_directory_round_trips_through_eval() {
     let saved = SavedRun::load(run, None).expect("loads");
     assert_eq!(saved.algo, Algo::HerTd3);
     let mut agent = saved.agent().expect("agent");
-    let mut env = rlpath_env::PathWorld::new(Arc::new(saved.map.clone()), saved.config.env.clone())
-        .expect("env");
+    let mut env = rlpath_env::PathWorld::with_observation(
+        Arc::new(saved.map.clone()),
+        saved.config.env.clone(),
+        saved.config.observation.clone(),
+    )
+    .expect("env");
     let mut rng = rlpath_train::Streams::new(0).act;
     let r = rlpath_train::greedy_rollout(agent.as_mut(), &mut env, &mut rng).expect("rollout");
     assert_eq!(r, outcome.final_rollout);
