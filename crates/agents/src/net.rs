@@ -16,6 +16,9 @@ pub struct Net {
     input: Vec<f32>,
     /// `dL/d input` of the last [`Net::input_grad`] (`[batch, in]`).
     pub grad_in: Vec<f32>,
+    /// When set, [`Net::forward`] reads rows of `full_dim` values and feeds the network
+    /// only these columns (an actor that sees part of the agent's input).
+    columns: Option<(Vec<usize>, usize)>,
 }
 
 impl Net {
@@ -45,17 +48,45 @@ impl Net {
             input: vec![0.0; max_batch * i],
             grad_in: vec![0.0; max_batch * i],
             mlp,
+            columns: None,
         }
+    }
+
+    /// Makes [`Net::forward`] take rows of `full_dim` values of which the network sees
+    /// `columns` (as many as its input), in that order.
+    ///
+    /// # Panics
+    /// If the number of columns is not the network's input size or one is out of range.
+    pub fn with_columns(mut self, columns: Vec<usize>, full_dim: usize) -> Self {
+        assert_eq!(columns.len(), self.mlp.in_dim(), "one column per input");
+        assert!(columns.iter().all(|&c| c < full_dim), "column out of range");
+        self.columns = Some((columns, full_dim));
+        self
     }
 
     /// A copy of the parameters with its own workspace (target networks).
     pub fn duplicate(&self, max_batch: usize) -> Self {
-        Self::from_mlp(self.mlp.clone(), max_batch)
+        let mut net = Self::from_mlp(self.mlp.clone(), max_batch);
+        net.columns = self.columns.clone();
+        net
     }
 
     /// Forward pass over `batch` rows of `x`; the result is in `self.out[..batch * out]`.
     pub fn forward(&mut self, x: &[f32], batch: usize) -> &[f32] {
         let o = self.mlp.out_dim();
+        let x = match &self.columns {
+            None => x,
+            Some((cols, full)) => {
+                let w = cols.len();
+                for r in 0..batch {
+                    let row = &x[r * full..(r + 1) * full];
+                    for (d, &c) in self.input[r * w..(r + 1) * w].iter_mut().zip(cols) {
+                        *d = row[c];
+                    }
+                }
+                &self.input[..batch * w]
+            }
+        };
         let y = self.mlp.forward(x, batch, &mut self.work);
         self.out[..batch * o].copy_from_slice(&y[..batch * o]);
         &self.out[..batch * o]
@@ -149,5 +180,29 @@ impl Trained {
         self.grads.fill(0.0);
         self.net.param_grad(grad_out, &mut self.grads);
         self.adam.step(self.net.mlp.params_mut(), &self.grads);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use rand::SeedableRng;
+    use rand_chacha::ChaCha8Rng;
+
+    use super::*;
+
+    #[test]
+    fn a_net_with_columns_sees_only_those_columns() {
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        let full = Net::new(vec![3, 8, 2], Activation::Identity, 4, &mut rng);
+        let mut picked = full.duplicate(4).with_columns(vec![4, 0, 2], 6);
+        let mut plain = full.duplicate(4);
+        // Two rows of six values; the network sees columns 4, 0 and 2 of each.
+        let x = [0.1, 9.0, 0.3, 9.0, 0.5, 9.0, -0.2, 7.0, 0.4, 7.0, 0.6, 7.0];
+        let seen = [0.5, 0.1, 0.3, 0.6, -0.2, 0.4];
+        let want = plain.forward(&seen, 2).to_vec();
+        assert_eq!(picked.forward(&x, 2), &want[..]);
+        // Target copies keep the selection.
+        let mut copy = picked.duplicate(4);
+        assert_eq!(copy.forward(&x, 2), &want[..]);
     }
 }

@@ -46,6 +46,10 @@ pub enum SacForm {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct SacConfig {
+    /// The input columns the actor sees (`None`: all of them). Not a configuration key:
+    /// set from the observation's layout when the agent is built.
+    #[serde(skip)]
+    pub actor_inputs: Option<Vec<usize>>,
     /// Hidden layer sizes of every network.
     pub hidden: Vec<usize>,
     /// Adam learning rate of the policy.
@@ -73,6 +77,7 @@ pub struct SacConfig {
 impl Default for SacConfig {
     fn default() -> Self {
         Self {
+            actor_inputs: None,
             hidden: vec![128, 128],
             actor_lr: 1e-3,
             critic_lr: 1e-3,
@@ -184,13 +189,14 @@ impl Sac {
         max_batch: usize,
         rng: &mut impl Rng,
     ) -> Self {
-        let mut actor_sizes = vec![obs_dim];
+        let mut actor_sizes = vec![config.actor_inputs.as_ref().map_or(obs_dim, Vec::len)];
         actor_sizes.extend_from_slice(&config.hidden);
         actor_sizes.push(2 * act_dim);
-        let actor = Trained::new(
-            Net::new(actor_sizes, Activation::Identity, max_batch, rng),
-            config.actor_lr,
-        );
+        let mut actor_net = Net::new(actor_sizes, Activation::Identity, max_batch, rng);
+        if let Some(cols) = &config.actor_inputs {
+            actor_net = actor_net.with_columns(cols.clone(), obs_dim);
+        }
+        let actor = Trained::new(actor_net, config.actor_lr);
         let modern = form == SacForm::Modern;
         let critics = Critics::new(
             2,

@@ -25,6 +25,10 @@ use rlpath_replay::Batch;
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Td3Config {
+    /// The input columns the actor sees (`None`: all of them). Not a configuration key:
+    /// set from the observation's layout when the agent is built.
+    #[serde(skip)]
+    pub actor_inputs: Option<Vec<usize>>,
     /// Hidden layer sizes of every network.
     pub hidden: Vec<usize>,
     /// Adam learning rate of the policy.
@@ -50,6 +54,7 @@ pub struct Td3Config {
 impl Default for Td3Config {
     fn default() -> Self {
         Self {
+            actor_inputs: None,
             hidden: vec![128, 128],
             actor_lr: 1e-3,
             critic_lr: 1e-3,
@@ -137,13 +142,14 @@ impl Td3 {
         max_batch: usize,
         rng: &mut impl Rng,
     ) -> Self {
-        let mut sizes = vec![obs_dim];
+        let mut sizes = vec![config.actor_inputs.as_ref().map_or(obs_dim, Vec::len)];
         sizes.extend_from_slice(&config.hidden);
         sizes.push(act_dim);
-        let actor = Trained::new(
-            Net::new(sizes, Activation::Tanh, max_batch, rng),
-            config.actor_lr,
-        );
+        let mut actor_net = Net::new(sizes, Activation::Tanh, max_batch, rng);
+        if let Some(cols) = &config.actor_inputs {
+            actor_net = actor_net.with_columns(cols.clone(), obs_dim);
+        }
+        let actor = Trained::new(actor_net, config.actor_lr);
         let actor_target = actor.net.duplicate(max_batch);
         let critics = Critics::new(
             config.n_critics,

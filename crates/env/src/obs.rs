@@ -39,7 +39,14 @@ pub enum ObservationConfig {
     /// `sin(pi 2^k x), cos(pi 2^k x), sin(pi 2^k y), cos(pi 2^k y)` for `k < frequencies`
     /// (Tancik et al. 2020: a low-dimensional input so encoded lets a small network learn
     /// the sharp edges obstacles put in the value function).
-    Fourier { frequencies: u32 },
+    Fourier {
+        frequencies: u32,
+        /// Whether the actor (policy network) sees the features too; by default only the
+        /// critics do, and the actor gets the bare position, readings and goal, which
+        /// keeps the policy smooth.
+        #[serde(default)]
+        actor_features: bool,
+    },
 }
 
 impl ObservationConfig {
@@ -59,7 +66,7 @@ impl ObservationConfig {
                 ));
             }
         }
-        if let ObservationConfig::Fourier { frequencies } = self {
+        if let ObservationConfig::Fourier { frequencies, .. } = self {
             if *frequencies == 0 || *frequencies > 16 {
                 return Err(Error::config(
                     "observation.frequencies",
@@ -75,15 +82,30 @@ impl ObservationConfig {
         match self {
             ObservationConfig::Position => 2,
             ObservationConfig::RangeSensors { rays, .. } => 2 + *rays as usize,
-            ObservationConfig::Fourier { frequencies } => 2 + 4 * *frequencies as usize,
+            ObservationConfig::Fourier { frequencies, .. } => 2 + 4 * *frequencies as usize,
         }
     }
 
     /// Length of the goal as the agent sees it (`(gx, gy)`, plus its Fourier features).
     pub fn goal_dim(&self) -> usize {
         match self {
-            ObservationConfig::Fourier { frequencies } => 2 + 4 * *frequencies as usize,
+            ObservationConfig::Fourier { frequencies, .. } => 2 + 4 * *frequencies as usize,
             _ => 2,
+        }
+    }
+
+    /// The input columns an actor sees, when not all of them: with Fourier features the
+    /// critics' privilege unless `actor_features`, so the bare position and goal.
+    pub fn actor_columns(&self) -> Option<Vec<usize>> {
+        match self {
+            ObservationConfig::Fourier {
+                actor_features: false,
+                ..
+            } => {
+                let od = self.dim();
+                Some(vec![0, 1, od, od + 1])
+            }
+            _ => None,
         }
     }
 
@@ -121,7 +143,7 @@ impl ObservationBuilder {
             }
         };
         let frequencies = match &config {
-            ObservationConfig::Fourier { frequencies } => *frequencies as usize,
+            ObservationConfig::Fourier { frequencies, .. } => *frequencies as usize,
             _ => 0,
         };
         Ok(Self {
@@ -214,16 +236,44 @@ mod tests {
             None,
         )
         .unwrap();
-        let b =
-            ObservationBuilder::new(ObservationConfig::Fourier { frequencies: 3 }, &map).unwrap();
+        let b = ObservationBuilder::new(
+            ObservationConfig::Fourier {
+                frequencies: 3,
+                actor_features: false,
+            },
+            &map,
+        )
+        .unwrap();
         assert_eq!(b.dim(), 14);
         assert_eq!(b.goal_dim(), 14);
-        assert_eq!(ObservationConfig::Fourier { frequencies: 3 }.dim(), 14);
         assert_eq!(
-            ObservationConfig::Fourier { frequencies: 3 }.input_dim(),
+            ObservationConfig::Fourier {
+                frequencies: 3,
+                actor_features: false
+            }
+            .dim(),
+            14
+        );
+        assert_eq!(
+            ObservationConfig::Fourier {
+                frequencies: 3,
+                actor_features: false
+            }
+            .input_dim(),
             28
         );
         assert_eq!(ObservationConfig::Position.input_dim(), 4);
+        let f3 = ObservationConfig::Fourier {
+            frequencies: 3,
+            actor_features: false,
+        };
+        assert_eq!(f3.actor_columns(), Some(vec![0, 1, 14, 15]));
+        let all = ObservationConfig::Fourier {
+            frequencies: 3,
+            actor_features: true,
+        };
+        assert_eq!(all.actor_columns(), None);
+        assert_eq!(ObservationConfig::Position.actor_columns(), None);
         let mut o = vec![0.0f32; 14];
         b.write_observation(&map, Point::new(15.0, 2.5), &mut o);
         let (x, y) = (0.5f64, -0.5f64);
@@ -241,7 +291,10 @@ mod tests {
         let mut g = vec![0.0f32; 14];
         b.write_goal(Point::new(15.0, 2.5), &mut g);
         assert_eq!(g, o, "a goal is encoded as a position is");
-        let bad = ObservationConfig::Fourier { frequencies: 0 };
+        let bad = ObservationConfig::Fourier {
+            frequencies: 0,
+            actor_features: false,
+        };
         assert!(bad
             .validate()
             .unwrap_err()

@@ -6,7 +6,7 @@ use std::str::FromStr;
 use rand::Rng;
 use serde::{Deserialize, Serialize};
 
-use rlpath_agents::{Agent, Sac, SacForm, Td3};
+use rlpath_agents::{Agent, Sac, SacConfig, SacForm, Td3, Td3Config};
 
 use crate::config::RunConfig;
 
@@ -79,29 +79,28 @@ impl Algo {
     pub fn build(self, config: &RunConfig, obs_dim: usize, rng: &mut impl Rng) -> Box<dyn Agent> {
         let b = config.train.batch_size;
         let name = self.name();
+        let actor_inputs = config.observation.actor_columns();
+        let sac = SacConfig {
+            actor_inputs: actor_inputs.clone(),
+            ..config.sac.clone()
+        };
+        let td3 = Td3Config {
+            actor_inputs: actor_inputs.clone(),
+            ..config.td3.clone()
+        };
+        let ddpg = Td3Config {
+            actor_inputs,
+            ..config.ddpg.clone()
+        };
         match self {
-            Algo::Sac | Algo::HerSac => Box::new(Sac::new(
-                SacForm::Modern,
-                config.sac.clone(),
-                obs_dim,
-                2,
-                b,
-                rng,
-            )),
-            Algo::SacV1 | Algo::HerSacV1 => Box::new(Sac::new(
-                SacForm::Paper,
-                config.sac.clone(),
-                obs_dim,
-                2,
-                b,
-                rng,
-            )),
-            Algo::Td3 | Algo::HerTd3 => {
-                Box::new(Td3::new(name, config.td3.clone(), obs_dim, 2, b, rng))
+            Algo::Sac | Algo::HerSac => {
+                Box::new(Sac::new(SacForm::Modern, sac.clone(), obs_dim, 2, b, rng))
             }
-            Algo::Ddpg | Algo::HerDdpg => {
-                Box::new(Td3::new(name, config.ddpg.clone(), obs_dim, 2, b, rng))
+            Algo::SacV1 | Algo::HerSacV1 => {
+                Box::new(Sac::new(SacForm::Paper, sac.clone(), obs_dim, 2, b, rng))
             }
+            Algo::Td3 | Algo::HerTd3 => Box::new(Td3::new(name, td3, obs_dim, 2, b, rng)),
+            Algo::Ddpg | Algo::HerDdpg => Box::new(Td3::new(name, ddpg, obs_dim, 2, b, rng)),
         }
     }
 }

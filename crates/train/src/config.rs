@@ -126,7 +126,10 @@ impl Default for RunConfig {
             episodes: 500,
             seed: 0,
             env: EnvConfig::default(),
-            observation: ObservationConfig::Fourier { frequencies: 4 },
+            observation: ObservationConfig::Fourier {
+                frequencies: 4,
+                actor_features: false,
+            },
             train: TrainConfig::default(),
             replay: HerConfig {
                 k: 1,
@@ -471,7 +474,13 @@ mod tests {
                 "observation.kind=fourier".into(),
             ])
             .unwrap();
-        assert_eq!(c.observation, ObservationConfig::Fourier { frequencies: 5 });
+        assert_eq!(
+            c.observation,
+            ObservationConfig::Fourier {
+                frequencies: 5,
+                actor_features: false
+            }
+        );
     }
 
     #[test]
