@@ -108,6 +108,7 @@ fn assert_same_run(a: &Path, b: &Path) {
         let o = v.as_object_mut().expect("object");
         o.remove("wall_seconds");
         o.remove("updates_per_second");
+        o.remove("seconds_to_solve");
         v
     };
     let (sa, sb) = (json(&a.join("summary.json")), json(&b.join("summary.json")));

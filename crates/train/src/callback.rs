@@ -32,6 +32,9 @@ pub struct UpdateInfo {
     pub critic_loss: f64,
     /// The SAC temperature, when there is one.
     pub alpha: Option<f64>,
+    /// Wall seconds of the run so far, after this episode's updates (across resumes).
+    #[serde(default)]
+    pub elapsed_seconds: f64,
 }
 
 /// What a checkpoint hands to [`Callback::on_checkpoint`]: the agent, its tensors and the

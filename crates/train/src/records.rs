@@ -53,6 +53,9 @@ pub struct Summary {
     pub updates_per_second: f64,
     /// First evaluation episode from which every later evaluation succeeded.
     pub solved_at: Option<usize>,
+    /// Wall seconds from the start of the run to the end of episode `solved_at`.
+    #[serde(default)]
+    pub seconds_to_solve: Option<f64>,
     /// The paper's "episode where convergence starts".
     pub convergence_start: Option<usize>,
     /// The paper's "episode of eventual convergence".

@@ -473,6 +473,7 @@ impl RunDir {
                 "train/critic_loss": finite(u.critic_loss),
                 "train/alpha": u.alpha,
                 "train/updates_per_second": u.updates_per_second,
+                "train/elapsed_seconds": u.elapsed_seconds,
             })
             .to_string();
             lines.push('\n');

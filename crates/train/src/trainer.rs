@@ -110,6 +110,7 @@ impl UpdateAcc {
                 f64::NAN
             },
             alpha: self.alpha,
+            elapsed_seconds: 0.0,
         }
     }
 }
@@ -483,7 +484,10 @@ impl Trainer {
                         episode,
                     )?;
                 }
-                let info = acc.info(agent.updates());
+                let info = UpdateInfo {
+                    elapsed_seconds: wall_before + t0.elapsed().as_secs_f64(),
+                    ..acc.info(agent.updates())
+                };
                 let mut stop = false;
                 for c in callbacks.iter_mut() {
                     stop |= c.on_episode(&record, &info).is_break();
@@ -557,6 +561,7 @@ impl Trainer {
         let conv = convergence(&returns);
         let wall_seconds = wall_before + t0.elapsed().as_secs_f64();
         let tail = &returns[returns.len().saturating_sub(FINAL_EPISODES)..];
+        let solved_at = solved_at(&history.eval_successes());
         let summary = Summary {
             algo: self.algo.name().to_string(),
             map: self.map.name().to_string(),
@@ -567,7 +572,13 @@ impl Trainer {
             updates: agent.updates(),
             wall_seconds,
             updates_per_second: acc.info(agent.updates()).updates_per_second,
-            solved_at: solved_at(&history.eval_successes()),
+            solved_at,
+            seconds_to_solve: solved_at.and_then(|e| {
+                history
+                    .updates
+                    .get(e.wrapping_sub(1))
+                    .map(|u| u.elapsed_seconds)
+            }),
             convergence_start: conv.convergence_start,
             eventual_convergence: conv.eventual_convergence,
             final_success: final_rollout.success(),

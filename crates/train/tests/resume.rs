@@ -144,21 +144,23 @@ fn assert_same_run(a: &Path, b: &Path) {
         let o = v.as_object_mut().expect("object");
         o.remove("wall_seconds");
         o.remove("updates_per_second");
+        o.remove("seconds_to_solve");
         v
     };
     let (sa, sb) = (json(&a.join("summary.json")), json(&b.join("summary.json")));
     assert_eq!(sa["complete"], true);
     assert_eq!(strip(sa), strip(sb));
-    // metrics.jsonl too, but for the measured `train/updates_per_second`.
+    // metrics.jsonl too, but for the measured `train/updates_per_second` and
+    // `train/elapsed_seconds`.
     let lines = |p: &Path| -> Vec<Value> {
         std::fs::read_to_string(p.join("metrics.jsonl"))
             .expect("metrics")
             .lines()
             .map(|l| {
                 let mut v: Value = serde_json::from_str(l).expect("line");
-                v.as_object_mut()
-                    .expect("object")
-                    .remove("train/updates_per_second");
+                let o = v.as_object_mut().expect("object");
+                o.remove("train/updates_per_second");
+                o.remove("train/elapsed_seconds");
                 v
             })
             .collect()
