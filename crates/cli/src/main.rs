@@ -10,6 +10,13 @@ use clap::Parser;
 use commands::Cli;
 
 fn main() -> ExitCode {
+    // Output piped into `head` and closed early: end quietly, as other Unix tools do,
+    // instead of panicking on the failed write (Rust ignores SIGPIPE by default).
+    // SAFETY: restoring a signal's default disposition before any thread exists.
+    #[cfg(unix)]
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     let cli = Cli::parse();
     match commands::run(cli) {
         Ok(code) => code,

@@ -285,3 +285,20 @@ fn every_subcommand_has_help() {
             .stdout(predicate::str::contains("Usage: rlpath"));
     }
 }
+
+#[test]
+fn output_into_a_closed_pipe_ends_quietly_without_a_panic() {
+    // `rlpath plan ... | head -1`: the reader goes away before the writer is done.
+    let mut child = std::process::Command::new(assert_cmd::cargo::cargo_bin("rlpath"))
+        .args(["plan", "--planner", "rrt-star", "--map"])
+        .arg(map("map2"))
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("spawns");
+    drop(child.stdout.take());
+    let out = child.wait_with_output().expect("waits");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert!(stderr.is_empty(), "no error either: {stderr}");
+}

@@ -1,5 +1,8 @@
-//! Diagnostic: from a grid of starts, does a trained run's greedy policy reach the map's
-//! goal? Prints an ASCII map ('o' reached, '.' not, '#' blocked).
+//! Diagnostic: from a grid of starts (cell centres, 1 unit apart), does a trained run's
+//! greedy policy reach the map's goal? Prints an ASCII map, top row first ('o' reached,
+//! '.' not, '#' centre inside a grown obstacle) and the count.
+//!
+//! `cargo run --release -p rlpath-train --example probe -- RUN_DIR`
 use std::sync::Arc;
 
 use rlpath_env::{Env, GoalEnv, PathWorld};
@@ -7,7 +10,10 @@ use rlpath_map::Point;
 use rlpath_train::{SavedRun, Streams};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let dir = std::env::args().nth(1).expect("RUN_DIR");
+    let Some(dir) = std::env::args().nth(1) else {
+        eprintln!("usage: probe RUN_DIR");
+        std::process::exit(2);
+    };
     let run = SavedRun::load(std::path::Path::new(&dir), None)?;
     let mut agent = run.agent()?;
     let map = Arc::new(run.map.clone());
@@ -20,9 +26,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut obs = vec![0.0f32; env.obs_dim()];
     let mut a = vec![0.0f32; 2];
     let (mut ok, mut n) = (0, 0);
-    for yi in (0..20).rev() {
+    let (nx, ny) = (map.width().ceil() as usize, map.height().ceil() as usize);
+    for yi in (0..ny).rev() {
         let mut line = String::new();
-        for xi in 0..20 {
+        for xi in 0..nx {
             let p = Point::new(xi as f64 + 0.5, yi as f64 + 0.5);
             if !map.point_free(p) {
                 line.push('#');

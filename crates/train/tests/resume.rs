@@ -86,7 +86,14 @@ fn trainer(algo: Algo, config: RunConfig, map: Arc<Map>) -> Trainer {
 /// A whole run in `dir`.
 fn run_in(dir: &Path, algo: Algo, config: &RunConfig, extra: &mut [&mut dyn Callback]) {
     let map = open_map();
-    let mut rd = RunDir::open(dir.to_path_buf(), algo, config, &map, 4).expect("run dir");
+    let mut rd = RunDir::open(
+        dir.to_path_buf(),
+        algo,
+        config,
+        &map,
+        config.observation.input_dim(),
+    )
+    .expect("run dir");
     let t = trainer(algo, config.clone(), map);
     let mut cbs: Vec<&mut dyn Callback> = vec![&mut rd];
     for c in extra.iter_mut() {
@@ -352,7 +359,14 @@ fn divergence_stops_training_naming_the_network_and_keeps_the_last_good_checkpoi
         ],
     );
     let map = open_map();
-    let mut rd = RunDir::open(dir.clone(), Algo::HerSac, &cfg, &map, 4).expect("run dir");
+    let mut rd = RunDir::open(
+        dir.clone(),
+        Algo::HerSac,
+        &cfg,
+        &map,
+        cfg.observation.input_dim(),
+    )
+    .expect("run dir");
     let t = trainer(Algo::HerSac, cfg, map);
     let e = {
         let mut cbs: [&mut dyn Callback; 1] = [&mut rd];
