@@ -638,7 +638,12 @@ impl SavedRun {
             path: ck.clone(),
             message,
         };
-        let (tensors, meta) = load_tensors_verified(&ck).map_err(|e| bad(e.to_string()))?;
+        let (tensors, meta) = load_tensors_verified(&ck).map_err(|e| {
+            // The error names the file already; `bad` names it once more.
+            let text = e.to_string();
+            let prefix = format!("{}: ", ck.display());
+            bad(text.strip_prefix(&prefix).unwrap_or(&text).to_string())
+        })?;
         if let Some(name) = tensors
             .iter()
             .find_map(|(n, (_, v))| v.iter().any(|x| !x.is_finite()).then_some(n))
