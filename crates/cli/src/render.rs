@@ -12,7 +12,7 @@ use plotters::prelude::{
     BitMapBackend, ChartBuilder, DrawingArea, DrawingAreaErrorKind, DrawingBackend,
     IntoDrawingArea, SVGBackend, SeriesLabelPosition,
 };
-use plotters::series::{DashedLineSeries, LineSeries};
+use plotters::series::DashedLineSeries;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::{Color, IntoFont, RGBColor, ShapeStyle, TextStyle, BLACK, WHITE};
 use rlpath_map::{polyline_length, segment_hits_open_rect, Map, Point, Rect};
@@ -458,11 +458,16 @@ impl<'a> Figure<'a> {
             let color = o.color;
             let line = color.stroke_width(PATH_WIDTH);
             let pts = o.points.iter().map(|p| (p.x, p.y));
-            let anno = if o.dashed {
-                chart.draw_series(DashedLineSeries::new(pts, DASH, DASH_GAP, line))?
-            } else {
-                chart.draw_series(LineSeries::new(pts, line))?
-            };
+            let anno =
+                if o.dashed {
+                    chart.draw_series(DashedLineSeries::new(pts, DASH, DASH_GAP, line))?
+                } else {
+                    // One element per segment: a thick polyline that doubles back on itself (a
+                    // policy dithering in place) gets miter joins that spike off the map.
+                    chart.draw_series(o.points.windows(2).filter(|w| w[0] != w[1]).map(|w| {
+                        PathElement::new(vec![(w[0].x, w[0].y), (w[1].x, w[1].y)], line)
+                    }))?
+                };
             let sample = LEGEND_SAMPLE as i32;
             anno.label(label.as_str());
             if o.dashed {

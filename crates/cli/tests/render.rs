@@ -206,3 +206,62 @@ fn renders_from_several_threads_at_once() {
         ["f0.png", "f1.svg", "f2.png", "f3.svg"]
     );
 }
+
+#[test]
+fn a_path_that_doubles_back_stays_inside_the_plot() {
+    // A greedy policy dithering in place: tiny back-and-forth steps. Drawn as one thick
+    // polyline, its miter joins spiked off across the map and past the axes.
+    let map = map1();
+    // (Waypoints of a DDPG run that drew such spikes.)
+    let mut points = vec![map.start(), Point::new(1.2573, 4.8349)];
+    let zigzag = [
+        (1.2475, 5.2403),
+        (1.4889, 4.7981),
+        (1.3792, 5.1722),
+        (1.5131, 4.8985),
+        (1.39, 5.2746),
+        (1.5686, 4.7955),
+        (1.4247, 5.1592),
+        (1.5191, 4.938),
+        (1.3974, 5.3094),
+        (1.5762, 4.8252),
+        (1.4282, 5.1894),
+        (1.5461, 4.8757),
+        (1.4095, 5.2464),
+        (1.5753, 4.7833),
+        (1.4289, 5.1455),
+        (1.5094, 4.9711),
+        (1.4074, 5.3271),
+    ];
+    points.extend(zigzag.iter().map(|&(x, y)| Point::new(x, y)));
+    let color = RGBColor(0, 200, 0);
+    let overlay = vec![PathOverlay {
+        label: "dither".into(),
+        points,
+        color,
+        dashed: false,
+    }];
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("dither.png");
+    render_map(&map, &overlay, &path).unwrap();
+    let decoder = png::Decoder::new(std::io::BufReader::new(fs::File::open(&path).unwrap()));
+    let mut reader = decoder.read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    let channels = info.color_type.samples();
+    let (w, h) = (info.width as usize, info.height as usize);
+    // Pixels of the path's colour: all of them near the dithering spot (x 1-1.6, y 1-5.5
+    // in map units, the left tenth and lower-middle of the plot), none in the lower part of
+    // the image below the axis nor to the right of x = 3 map units.
+    let mut stray = 0;
+    for y in 0..h {
+        for x in 0..w {
+            let p = &buf[(y * w + x) * channels..(y * w + x) * channels + 3];
+            let near = p[0] < 60 && p[1] > 160 && p[2] < 60;
+            if near && (y > h * 92 / 100 || x > w * 30 / 100) {
+                stray += 1;
+            }
+        }
+    }
+    assert_eq!(stray, 0, "{stray} path-coloured pixels off the path");
+}
