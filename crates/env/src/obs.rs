@@ -162,7 +162,7 @@ impl ObservationBuilder {
 
     /// Length of the goal-free observation.
     pub fn dim(&self) -> usize {
-        2 + self.rays.len() + 4 * self.frequencies
+        self.config.dim()
     }
 
     /// Writes the goal-free observation at `pos` into `out[..self.dim()]`.
@@ -180,7 +180,7 @@ impl ObservationBuilder {
     /// Length of the scaled goal as the agent sees it: `(gx, gy)`, then its Fourier
     /// features with [`ObservationConfig::Fourier`].
     pub fn goal_dim(&self) -> usize {
-        2 + 4 * self.frequencies
+        self.config.goal_dim()
     }
 
     /// Fourier features of the scaled point `(x, y)` into `out[..4 * frequencies]`.

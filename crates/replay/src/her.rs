@@ -157,7 +157,8 @@ impl HerBuffer {
         self.store.observation_dim()
     }
 
-    /// Length of a sampled agent input, `observation_dim + 2` (the batch's `obs_dim`).
+    /// Length of a sampled agent input: the observation, then the goal as the agent sees
+    /// it (`observation_dim + 2` with the plain position; the batch's `obs_dim`).
     pub fn obs_dim(&self) -> usize {
         self.store.observation_dim() + self.goals.goal_dim()
     }
