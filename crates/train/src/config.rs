@@ -72,7 +72,7 @@ impl Default for TrainConfig {
         Self {
             schedule: Schedule::PerEpisode,
             // rlpath's defaults: updates from episode 20 (paper: 200), 100 per episode
-            // (paper: 20), half the episodes from random starts (paper: none). See
+            // (paper: 20), 70 % of the episodes from random starts (paper: none). See
             // configs/default.toml and configs/paper/.
             minimal_episodes: 20,
             n_train: 100,
@@ -81,7 +81,7 @@ impl Default for TrainConfig {
             eval_every: 10,
             checkpoint_every: 100,
             warmup: Warmup::Policy,
-            random_start_fraction: 0.5,
+            random_start_fraction: 0.7,
             random_goal_fraction: 0.0,
         }
     }
