@@ -2,7 +2,7 @@
 //! leave readable, atomic files and an incomplete summary, exit with 130 / 143, and a
 //! rerun of the comparison resumes.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
@@ -10,23 +10,7 @@ use serde_json::Value;
 
 mod common;
 
-use common::{open_map, rlpath, TINY};
-
-fn binary() -> PathBuf {
-    assert_cmd::cargo::cargo_bin("rlpath")
-}
-
-/// Polls `cond` every 10 ms for up to a minute.
-fn wait_for(what: &str, mut cond: impl FnMut() -> bool) {
-    let t0 = Instant::now();
-    while !cond() {
-        assert!(
-            t0.elapsed() < Duration::from_secs(60),
-            "timed out waiting for {what}"
-        );
-        std::thread::sleep(Duration::from_millis(10));
-    }
-}
+use common::{binary, open_map, rlpath, wait_for, TINY};
 
 fn send(child: &Child, signal: &str) {
     let status = Command::new("kill")

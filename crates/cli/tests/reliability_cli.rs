@@ -12,23 +12,7 @@ use serde_json::Value;
 
 mod common;
 
-use common::{open_map, rlpath, TINY};
-
-fn binary() -> PathBuf {
-    assert_cmd::cargo::cargo_bin("rlpath")
-}
-
-/// Polls `cond` every 5 ms for up to a minute.
-fn wait_for(what: &str, mut cond: impl FnMut() -> bool) {
-    let t0 = Instant::now();
-    while !cond() {
-        assert!(
-            t0.elapsed() < Duration::from_secs(60),
-            "timed out waiting for {what}"
-        );
-        std::thread::sleep(Duration::from_millis(5));
-    }
-}
+use common::{binary, open_map, rlpath, wait_for, TINY};
 
 /// Waits for `child` (a minute at most) and returns its exit code and stderr.
 fn finish(mut child: Child) -> (Option<i32>, String) {

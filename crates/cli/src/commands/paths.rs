@@ -2,8 +2,8 @@
 
 use std::path::Path;
 
-use rlpath::figures::{color, paths::EXACT_COLOR};
-use rlpath::render::{render_map, PathOverlay};
+use rlpath::figures::{color, paths::render_with_exact};
+use rlpath::render::PathOverlay;
 use rlpath_map::{Map, Point};
 
 /// What a drawn path is.
@@ -19,7 +19,7 @@ pub fn draw_paths(
     exact: Option<&[Point]>,
     out: &Path,
 ) -> anyhow::Result<()> {
-    let mut overlays: Vec<PathOverlay> = paths
+    let overlays = paths
         .iter()
         .enumerate()
         .map(|(i, (kind, pts))| PathOverlay {
@@ -31,14 +31,6 @@ pub fn draw_paths(
             dashed: false,
         })
         .collect();
-    if let Some(e) = exact {
-        overlays.push(PathOverlay {
-            label: "exact shortest".into(),
-            points: e.to_vec(),
-            color: EXACT_COLOR,
-            dashed: true,
-        });
-    }
-    render_map(map, &overlays, out)?;
+    render_with_exact(map, overlays, exact, out)?;
     Ok(())
 }

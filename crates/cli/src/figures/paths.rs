@@ -45,7 +45,7 @@ pub fn render_paths(
     exact: Option<&[Point]>,
     out: &Path,
 ) -> Result<(), RenderError> {
-    let mut overlays: Vec<PathOverlay> = paths
+    let overlays = paths
         .iter()
         .map(|p| PathOverlay {
             label: p.label(),
@@ -54,6 +54,17 @@ pub fn render_paths(
             dashed: false,
         })
         .collect();
+    render_with_exact(map, overlays, exact, out)
+}
+
+/// Draws `overlays` over `map` and, when given, the exact shortest path dashed after them
+/// (`rlpath eval --plot`, `rlpath train`'s path.png and the comparison's paths figures).
+pub fn render_with_exact(
+    map: &Map,
+    mut overlays: Vec<PathOverlay>,
+    exact: Option<&[Point]>,
+    out: &Path,
+) -> Result<(), RenderError> {
     if let Some(e) = exact {
         overlays.push(PathOverlay {
             label: "exact shortest".into(),

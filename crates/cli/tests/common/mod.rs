@@ -38,3 +38,20 @@ pub const TINY: [&str; 14] = [
     "--set",
     "train.eval_every=3",
 ];
+
+/// The built `rlpath` binary, for tests that spawn it and signal it.
+pub fn binary() -> PathBuf {
+    assert_cmd::cargo::cargo_bin("rlpath")
+}
+
+/// Polls `cond` every 5 ms for up to a minute.
+pub fn wait_for(what: &str, mut cond: impl FnMut() -> bool) {
+    let t0 = std::time::Instant::now();
+    while !cond() {
+        assert!(
+            t0.elapsed() < std::time::Duration::from_secs(60),
+            "timed out waiting for {what}"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+}
