@@ -74,6 +74,12 @@ pub trait Agent: Send {
     /// The action for one input: exploring (stochastic policy or exploration noise) or
     /// greedy (the deterministic policy of evaluations).
     fn act(&mut self, obs: &[f32], explore: bool, rng: &mut AgentRng, out: &mut [f32]);
+    /// The exploring action for one input with the exploration's standard-normal draws
+    /// given (`noise`, one per action dimension) instead of drawn: the policy's sample
+    /// for SAC, the mean plus `exploration_noise` times `noise` for TD3 and DDPG. With
+    /// white noise drawn in order this is exactly `act(obs, true, ..)`; the trainer passes
+    /// temporally correlated (coloured) noise here ([`crate::noise::ColoredNoise`]).
+    fn act_with_noise(&mut self, obs: &[f32], noise: &[f32], out: &mut [f32]);
     /// One gradient update on `batch`.
     fn update(&mut self, batch: &Batch, rng: &mut AgentRng) -> Result<UpdateStats, AgentError>;
     /// Gradient updates done so far.

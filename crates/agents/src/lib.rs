@@ -5,6 +5,7 @@
 //! - [`Sac`] with [`SacForm::Paper`] (value network, the HER-SAC paper's equations) and
 //!   [`SacForm::Modern`] (twin target critics); [`Td3`], with DDPG as [`Td3Config::ddpg`].
 //! - [`Agent`]: the interface the trainer drives; [`UpdateStats`], [`AgentError`].
+//! - [`noise`]: coloured (temporally correlated) exploration noise, [`noise::ColoredNoise`].
 //! - [`squash`]: the tanh-squashed Gaussian head; [`Critics`]: one or two Q networks.
 
 // Numeric loops index several same-length buffers in lockstep; iterator chains over five
@@ -17,6 +18,7 @@ pub mod critics;
 pub mod losses;
 pub mod net;
 pub mod nn;
+pub mod noise;
 pub mod sac;
 pub mod squash;
 pub mod td3;

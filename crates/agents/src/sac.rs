@@ -434,6 +434,21 @@ impl Sac {
     }
 }
 
+impl Sac {
+    /// The squashed sample of the policy head in `self.head` with the draws in `self.eps`.
+    fn sample_head(&mut self, out: &mut [f32]) {
+        let a = self.act_dim;
+        squash::sample(
+            &self.head[..2 * a],
+            &self.eps[..a],
+            a,
+            self.bounds,
+            &mut out[..a],
+            &mut self.logp[..1],
+        );
+    }
+}
+
 impl Agent for Sac {
     fn name(&self) -> &'static str {
         match self.form {
@@ -458,17 +473,18 @@ impl Agent for Sac {
             for e in &mut self.eps[..a] {
                 *e = rng.sample(StandardNormal);
             }
-            squash::sample(
-                &self.head[..2 * a],
-                &self.eps[..a],
-                a,
-                self.bounds,
-                &mut out[..a],
-                &mut self.logp[..1],
-            );
+            self.sample_head(out);
         } else {
             squash::mode(&self.head[..2 * a], a, &mut out[..a]);
         }
+    }
+
+    fn act_with_noise(&mut self, obs: &[f32], noise: &[f32], out: &mut [f32]) {
+        let a = self.act_dim;
+        let head = self.actor.net.forward(obs, 1);
+        self.head[..2 * a].copy_from_slice(head);
+        self.eps[..a].copy_from_slice(&noise[..a]);
+        self.sample_head(out);
     }
 
     fn update(&mut self, batch: &Batch, rng: &mut AgentRng) -> Result<UpdateStats, AgentError> {

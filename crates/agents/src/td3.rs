@@ -212,6 +212,16 @@ impl Agent for Td3 {
         }
     }
 
+    fn act_with_noise(&mut self, obs: &[f32], noise: &[f32], out: &mut [f32]) {
+        let a = self.act_dim;
+        let mu = self.actor.net.forward(obs, 1);
+        out[..a].copy_from_slice(&mu[..a]);
+        let sigma = self.config.exploration_noise as f32;
+        for (o, &e) in out[..a].iter_mut().zip(&noise[..a]) {
+            *o = (*o + sigma * e).clamp(-1.0, 1.0);
+        }
+    }
+
     fn update(&mut self, batch: &Batch, rng: &mut AgentRng) -> Result<UpdateStats, AgentError> {
         let n = batch.size;
         let a = self.act_dim;

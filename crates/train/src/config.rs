@@ -65,6 +65,12 @@ pub struct TrainConfig {
     /// instead of the map's goal (0 is the paper's protocol). Evaluations always use the
     /// map's goal.
     pub random_goal_fraction: f64,
+    /// Colour of the exploration noise: its power spectrum falls as `1/f^noise_beta`.
+    /// 0 is white noise, independent at every step (the paper's and every SAC's); 1 is pink
+    /// noise (Eberhard et al., ICLR 2023), 2 red: correlated from step to step, so
+    /// exploring episodes travel further. SAC's policy samples and TD3/DDPG's Gaussian
+    /// noise both take it; evaluations are greedy and unaffected.
+    pub noise_beta: f64,
 }
 
 impl Default for TrainConfig {
@@ -83,6 +89,7 @@ impl Default for TrainConfig {
             warmup: Warmup::Policy,
             random_start_fraction: 0.7,
             random_goal_fraction: 0.0,
+            noise_beta: 0.0,
         }
     }
 }
@@ -341,6 +348,15 @@ impl RunConfig {
             return Err(invalid(
                 "train.random_start_fraction",
                 format!("must be in [0, 1], found {}", t.random_start_fraction),
+            ));
+        }
+        if !(t.noise_beta.is_finite() && (0.0..=4.0).contains(&t.noise_beta)) {
+            return Err(invalid(
+                "train.noise_beta",
+                format!(
+                    "must be in [0, 4] (0 white, 1 pink, 2 red), found {}",
+                    t.noise_beta
+                ),
             ));
         }
         if !(0.0..=1.0).contains(&t.random_goal_fraction) {

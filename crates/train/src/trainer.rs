@@ -16,6 +16,7 @@ use std::time::Instant;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
+use rlpath_agents::noise::ColoredNoise;
 use rlpath_agents::{Agent, AgentRng, LoadedTensors};
 use rlpath_env::{Env, GoalEnv, PathWorld};
 use rlpath_map::Map;
@@ -410,6 +411,11 @@ impl Trainer {
         let mut observation = vec![0.0f32; observation_dim];
         let mut a = vec![0.0f32; act_dim];
         let mut action = vec![0.0f64; act_dim];
+        // Coloured exploration noise, one sequence per episode; white noise (beta 0) is
+        // drawn by the agent itself, as it always was.
+        let mut colored = (cfg.train.noise_beta > 0.0)
+            .then(|| ColoredNoise::new(cfg.train.noise_beta, act_dim, cfg.env.max_steps as usize));
+        let mut eps = vec![0.0f32; act_dim];
         let mut complete = true;
         let mut episodes_done = first - 1;
 
@@ -436,12 +442,18 @@ impl Trainer {
                 let learning = buffer.num_episodes() >= cfg.train.minimal_episodes.max(1);
                 let mut ret = 0.0;
                 acc.start_episode();
+                if let Some(noise) = colored.as_mut() {
+                    noise.reset(&mut rng.act);
+                }
                 let reached = loop {
                     env.write_obs(&mut obs);
                     if !learning && cfg.train.warmup == Warmup::Uniform {
                         for v in a.iter_mut() {
                             *v = rng.act.random_range(-1.0f32..=1.0);
                         }
+                    } else if let Some(noise) = colored.as_mut() {
+                        noise.next(&mut rng.act, &mut eps);
+                        agent.act_with_noise(&obs, &eps, &mut a);
                     } else {
                         agent.act(&obs, true, &mut rng.act, &mut a);
                     }

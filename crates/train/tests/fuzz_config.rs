@@ -46,6 +46,7 @@ const KEYS: &[&str] = &[
     "train.warmup",
     "train.random_start_fraction",
     "train.random_goal_fraction",
+    "train.noise_beta",
     "replay.strategy",
     "replay.k",
     "replay.capacity",
@@ -174,6 +175,7 @@ fn typed(key: &'static str) -> BoxedStrategy<String> {
             || k.ends_with("fraction")
             || k.ends_with("noise")
             || k.ends_with("noise_clip")
+            || k.ends_with("noise_beta")
             || k.ends_with("alpha")
             || k.ends_with("entropy")
             || k.ends_with("log_std_min")

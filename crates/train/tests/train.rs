@@ -290,3 +290,40 @@ fn learning_options_run_reproducibly_and_keep_the_evaluation_task() {
         .expect_err("out of range");
     assert!(e.to_string().contains("train.random_goal_fraction"), "{e}");
 }
+
+#[test]
+fn coloured_exploration_noise_travels_further_reproducibly() {
+    // Before any update the SAC policy is the untrained one; what differs is only the
+    // noise. Red noise (beta 2) keeps each draw standard normal but correlates the steps,
+    // so the untrained robot drifts further and finds a far goal more often.
+    let map = open_map(10.0, [8.0, 8.0], vec![]);
+    let collect = |beta: f64, seed: u64| {
+        let config = tiny(300, seed)
+            .with_sets(&[
+                "train.minimal_episodes=1000".into(),
+                "env.max_steps=40".into(),
+                "train.random_start_fraction=0".into(),
+                format!("train.noise_beta={beta}"),
+            ])
+            .expect("sets");
+        train(Algo::HerSac, config, map.clone()).episodes
+    };
+    let reached = |beta: f64| {
+        (0..4)
+            .map(|seed| collect(beta, seed).iter().filter(|e| e.reached).count())
+            .sum::<usize>()
+    };
+    assert_eq!(collect(2.0, 1), collect(2.0, 1), "same seed, same episodes");
+    let (white, red) = (reached(0.0), reached(2.0));
+    assert!(
+        red >= 2 * white.max(1),
+        "red noise reached the goal in {red} of 1200 episodes, white in {white}"
+    );
+    for bad in ["-0.5", "5", "nan"] {
+        let e = tiny(2, 0)
+            .with_set(&format!("train.noise_beta={bad}"))
+            .and_then(|c| c.validate().map(|_| c))
+            .expect_err("out of range");
+        assert!(e.to_string().contains("train.noise_beta"), "{bad}: {e}");
+    }
+}
