@@ -65,6 +65,15 @@ pub struct TrainConfig {
     /// instead of the map's goal (0 is the paper's protocol). Evaluations always use the
     /// map's goal.
     pub random_goal_fraction: f64,
+    /// Fraction of training episodes that start near the goal: a uniformly random free
+    /// position within `goal_start_radius` of it and in its line of sight (0 is the
+    /// paper's protocol). On any map the goal is then reached early, which a policy that
+    /// has never reached it cannot learn from hindsight goals alone; the uniform starts
+    /// (`random_start_fraction`) spread what is learned there back over the map. The two
+    /// fractions together are at most 1; the rest start from the map's start.
+    pub goal_start_fraction: f64,
+    /// How far from the goal (world units) the `goal_start_fraction` episodes start.
+    pub goal_start_radius: f64,
     /// Colour of the exploration noise: its power spectrum falls as `1/f^noise_beta`.
     /// 0 is white noise, independent at every step (the paper's and every SAC's); 1 is pink
     /// noise (Eberhard et al., ICLR 2023), 2 red: correlated from step to step, so
@@ -89,6 +98,8 @@ impl Default for TrainConfig {
             warmup: Warmup::Policy,
             random_start_fraction: 0.7,
             random_goal_fraction: 0.0,
+            goal_start_fraction: 0.0,
+            goal_start_radius: 3.0,
             noise_beta: 0.0,
         }
     }
@@ -350,6 +361,33 @@ impl RunConfig {
                 format!("must be in [0, 1], found {}", t.random_start_fraction),
             ));
         }
+        if !(0.0..=1.0).contains(&t.goal_start_fraction) {
+            return Err(invalid(
+                "train.goal_start_fraction",
+                format!("must be in [0, 1], found {}", t.goal_start_fraction),
+            ));
+        }
+        if t.goal_start_fraction + t.random_start_fraction > 1.0 + 1e-12 {
+            return Err(invalid(
+                "train.goal_start_fraction",
+                format!(
+                    "with train.random_start_fraction = {} it must be at most {} (the two \
+                     fractions of the episodes add up to at most 1), found {}",
+                    t.random_start_fraction,
+                    1.0 - t.random_start_fraction,
+                    t.goal_start_fraction
+                ),
+            ));
+        }
+        if !(t.goal_start_radius.is_finite() && t.goal_start_radius > 0.0) {
+            return Err(invalid(
+                "train.goal_start_radius",
+                format!(
+                    "must be a positive number of world units, found {}",
+                    t.goal_start_radius
+                ),
+            ));
+        }
         if !(t.noise_beta.is_finite() && (0.0..=4.0).contains(&t.noise_beta)) {
             return Err(invalid(
                 "train.noise_beta",
@@ -424,6 +462,8 @@ mod tests {
             assert_eq!(c.observation, ObservationConfig::Position);
             assert_eq!(c.train.random_start_fraction, 0.0);
             assert_eq!(c.train.random_goal_fraction, 0.0);
+            assert_eq!(c.train.goal_start_fraction, 0.0);
+            assert_eq!(c.train.noise_beta, 0.0, "white noise: {}", path.display());
             let her = path
                 .file_name()
                 .is_some_and(|n| n.to_string_lossy().starts_with("her-"));

@@ -142,6 +142,22 @@ fn random_free_start(map: &Map, rng: &mut ChaCha8Rng) -> Option<rlpath_map::Poin
     None
 }
 
+/// A uniformly random free position within `radius` of the goal, outside its tolerance
+/// and in its line of sight (`None` after 10000 rejected draws: no such position).
+fn near_goal_start(map: &Map, radius: f64, rng: &mut ChaCha8Rng) -> Option<rlpath_map::Point> {
+    let g = map.goal();
+    for _ in 0..10_000 {
+        // Uniform in the disk: the distance goes as the square root of a uniform draw.
+        let (u, theta): (f64, f64) = (rng.random(), rng.random_range(0.0..std::f64::consts::TAU));
+        let d = radius * u.sqrt();
+        let p = rlpath_map::Point::new(g.x + d * theta.cos(), g.y + d * theta.sin());
+        if map.point_free(p) && p.dist(g) > map.goal_tolerance() && map.segment_free(p, g) {
+            return Some(p);
+        }
+    }
+    None
+}
+
 /// What a finished (or stopped) run leaves.
 pub struct Outcome {
     pub summary: Summary,
@@ -422,10 +438,20 @@ impl Trainer {
         let (start_pos, goal_pos) = (self.map.start(), self.map.goal());
         for episode in first..=cfg.episodes {
             let r = (|| -> Result<bool, TrainError> {
-                let start = if cfg.train.random_start_fraction > 0.0
-                    && rng.explore.random::<f64>() < cfg.train.random_start_fraction
-                {
-                    random_free_start(&self.map, &mut rng.explore).unwrap_or(start_pos)
+                let (near, uniform) = (
+                    cfg.train.goal_start_fraction,
+                    cfg.train.random_start_fraction,
+                );
+                let start = if near > 0.0 || uniform > 0.0 {
+                    let u = rng.explore.random::<f64>();
+                    if u < near {
+                        near_goal_start(&self.map, cfg.train.goal_start_radius, &mut rng.explore)
+                    } else if u < near + uniform {
+                        random_free_start(&self.map, &mut rng.explore)
+                    } else {
+                        None
+                    }
+                    .unwrap_or(start_pos)
                 } else {
                     start_pos
                 };
@@ -618,5 +644,55 @@ impl Trainer {
             agent,
             final_rollout,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rlpath_map::{MapSpec, ObstacleSpec, Point};
+
+    fn map(obstacles: Vec<ObstacleSpec>) -> Map {
+        Map::new(MapSpec {
+            name: "t".into(),
+            width: 10.0,
+            height: 10.0,
+            robot_radius: 0.25,
+            start: [1.0, 1.0],
+            goal: [5.0, 5.0],
+            goal_tolerance: 0.5,
+            obstacles,
+        })
+        .expect("valid map")
+    }
+
+    #[test]
+    fn near_goal_starts_are_free_close_in_sight_and_spread_over_the_disk() {
+        // A wall just left of the goal: the disk's left part is out of sight.
+        let m = map(vec![ObstacleSpec {
+            min: [3.5, 2.0],
+            max: [4.0, 8.0],
+        }]);
+        let mut rng = ChaCha8Rng::seed_from_u64(4);
+        let starts: Vec<Point> = (0..2000)
+            .map(|_| near_goal_start(&m, 3.0, &mut rng).expect("a start exists"))
+            .collect();
+        for p in &starts {
+            let d = p.dist(m.goal());
+            assert!(d <= 3.0 + 1e-9 && d > 0.5, "{p:?} at {d}");
+            assert!(m.point_free(*p) && m.segment_free(*p, m.goal()), "{p:?}");
+            assert!(p.x > 3.5, "{p:?} is behind the wall");
+        }
+        // Uniform over the area: about half the starts lie beyond 3 / sqrt(2) from the goal.
+        let far = starts
+            .iter()
+            .filter(|p| p.dist(m.goal()) > 3.0 / 2f64.sqrt())
+            .count();
+        assert!(
+            (800..1200).contains(&far),
+            "{far} of 2000 in the outer half"
+        );
+        // Nowhere to start inside the goal's own tolerance.
+        assert_eq!(near_goal_start(&m, 0.4, &mut rng), None);
     }
 }

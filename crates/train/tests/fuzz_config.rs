@@ -47,6 +47,8 @@ const KEYS: &[&str] = &[
     "train.random_start_fraction",
     "train.random_goal_fraction",
     "train.noise_beta",
+    "train.goal_start_fraction",
+    "train.goal_start_radius",
     "replay.strategy",
     "replay.k",
     "replay.capacity",
@@ -176,6 +178,7 @@ fn typed(key: &'static str) -> BoxedStrategy<String> {
             || k.ends_with("noise")
             || k.ends_with("noise_clip")
             || k.ends_with("noise_beta")
+            || k.ends_with("radius")
             || k.ends_with("alpha")
             || k.ends_with("entropy")
             || k.ends_with("log_std_min")

@@ -327,3 +327,51 @@ fn coloured_exploration_noise_travels_further_reproducibly() {
         assert!(e.to_string().contains("train.noise_beta"), "{bad}: {e}");
     }
 }
+
+#[test]
+fn goal_starts_reach_the_goal_before_any_learning_and_are_validated() {
+    // With no update yet, the untrained policy from the map's start almost never reaches
+    // a far goal; started near it, it often does.
+    let map = open_map(10.0, [8.0, 8.0], vec![]);
+    let collect = |sets: &[&str]| {
+        let mut all = vec![
+            "train.minimal_episodes=1000".to_string(),
+            "train.random_start_fraction=0".to_string(),
+        ];
+        all.extend(sets.iter().map(|s| s.to_string()));
+        let config = tiny(100, 5).with_sets(&all).expect("sets");
+        let eps = train(Algo::HerSac, config, map.clone()).episodes;
+        eps.iter().filter(|e| e.reached).count()
+    };
+    let from_start = collect(&[]);
+    let near = collect(&["train.goal_start_fraction=1", "train.goal_start_radius=1.5"]);
+    assert!(
+        near >= 30 && near >= 5 * from_start.max(1),
+        "near-goal starts reached the goal in {near} of 100 episodes, the map's start in {from_start}"
+    );
+    for (sets, field) in [
+        (
+            vec![
+                "train.goal_start_fraction=0.5",
+                "train.random_start_fraction=0.7",
+            ],
+            "train.goal_start_fraction",
+        ),
+        (
+            vec!["train.goal_start_fraction=-0.1"],
+            "train.goal_start_fraction",
+        ),
+        (vec!["train.goal_start_radius=0"], "train.goal_start_radius"),
+        (
+            vec!["train.goal_start_radius=inf"],
+            "train.goal_start_radius",
+        ),
+    ] {
+        let sets: Vec<String> = sets.into_iter().map(String::from).collect();
+        let e = tiny(2, 0)
+            .with_sets(&sets)
+            .and_then(|c| c.validate().map(|_| c))
+            .expect_err("invalid");
+        assert!(e.to_string().contains(field), "{sets:?}: {e}");
+    }
+}
