@@ -36,6 +36,26 @@ fn check_map_accepts_bundled_maps_and_prints_the_optimum() {
 }
 
 #[test]
+fn held_out_benchmark_maps_are_valid_and_reachable() {
+    // bench/heldout.py trains on these; each must be a map check-map accepts.
+    let mut n = 0;
+    for entry in std::fs::read_dir(root().join("bench/maps")).expect("bench/maps") {
+        let path = entry.expect("entry").path();
+        let out = rlpath()
+            .args(["check-map", "--json"])
+            .arg(&path)
+            .output()
+            .expect("runs");
+        assert!(out.status.success(), "{}", path.display());
+        let v = json_of(&out.stdout);
+        assert_eq!(v["valid"], true, "{}", path.display());
+        assert!(v["optimal_length"].as_f64().is_some_and(|l| l > 14.0));
+        n += 1;
+    }
+    assert_eq!(n, 8);
+}
+
+#[test]
 fn check_map_json_has_the_summary() {
     let out = rlpath()
         .args(["check-map", "--json"])

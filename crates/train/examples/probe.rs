@@ -2,7 +2,10 @@
 //! greedy policy reach the map's goal? Prints an ASCII map, top row first ('o' reached,
 //! '.' not, '#' centre inside a grown obstacle) and the count.
 //!
-//! `cargo run --release -p rlpath-train --example probe -- RUN_DIR`
+//! `cargo run --release -p rlpath-train --example probe -- RUN_DIR [X Y]`
+//!
+//! With `X Y`, also prints the greedy action at that position and ten exploring samples
+//! (is the policy undecided there, its samples spread while its mean stalls?).
 use std::sync::Arc;
 
 use rlpath_env::{Env, GoalEnv, PathWorld};
@@ -25,6 +28,20 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut rng = Streams::new(0).act;
     let mut obs = vec![0.0f32; env.obs_dim()];
     let mut a = vec![0.0f32; 2];
+    let args: Vec<f64> = std::env::args()
+        .skip(2)
+        .map(|v| v.parse())
+        .collect::<Result<_, _>>()?;
+    if let [x, y] = args[..] {
+        env.reset_to(Point::new(x, y), map.goal())?;
+        env.write_obs(&mut obs);
+        agent.act(&obs, false, &mut rng, &mut a);
+        println!("greedy action at ({x}, {y}): ({:.3}, {:.3})", a[0], a[1]);
+        for _ in 0..10 {
+            agent.act(&obs, true, &mut rng, &mut a);
+            println!("  sample ({:.3}, {:.3})", a[0], a[1]);
+        }
+    }
     let (mut ok, mut n) = (0, 0);
     let (nx, ny) = (map.width().ceil() as usize, map.height().ceil() as usize);
     for yi in (0..ny).rev() {
