@@ -87,8 +87,8 @@ impl Default for TrainConfig {
         Self {
             schedule: Schedule::PerEpisode,
             // rlpath's defaults: updates from episode 20 (paper: 200), 100 per episode
-            // (paper: 20), 70 % of the episodes from random starts (paper: none). See
-            // configs/default.toml and configs/paper/.
+            // (paper: 20), 70 % of the episodes from random starts and 10 % from near the
+            // goal (paper: none). See configs/default.toml and configs/paper/.
             minimal_episodes: 20,
             n_train: 100,
             utd_ratio: 1.0,
@@ -98,7 +98,7 @@ impl Default for TrainConfig {
             warmup: Warmup::Policy,
             random_start_fraction: 0.7,
             random_goal_fraction: 0.0,
-            goal_start_fraction: 0.0,
+            goal_start_fraction: 0.1,
             goal_start_radius: 3.0,
             noise_beta: 0.0,
         }

@@ -180,8 +180,11 @@ fn stopped_and_resumed_runs_end_as_uninterrupted_ones_for_every_learner() {
     let root = tempfile::tempdir().expect("tempdir");
     for (algo, extra) in [
         (Algo::HerSac, &[][..]),
-        (Algo::HerSacV1, &[][..]),
-        (Algo::Td3, &[][..]),
+        (
+            Algo::HerSacV1,
+            &["train.noise_beta=1.0", "train.goal_start_fraction=0.3"][..],
+        ),
+        (Algo::Td3, &["train.noise_beta=2.0"][..]),
         (
             Algo::HerDdpg,
             &[

@@ -218,10 +218,19 @@ fn per_step_schedule_makes_utd_ratio_updates_per_step_once_learning() {
 #[test]
 fn exploring_starts_change_training_but_not_the_evaluation_start() {
     let map = open_map(10.0, [8.0, 8.0], vec![]);
-    let plain = train(Algo::HerSac, tiny(6, 2), map.clone());
+    let plain = tiny(6, 2)
+        .with_sets(&[
+            "train.random_start_fraction=0".into(),
+            "train.goal_start_fraction=0".into(),
+        ])
+        .expect("sets");
+    let plain = train(Algo::HerSac, plain, map.clone());
     let config = tiny(6, 2)
-        .with_set("train.random_start_fraction=1.0")
-        .expect("set");
+        .with_sets(&[
+            "train.random_start_fraction=0.9".into(),
+            "train.goal_start_fraction=0.1".into(),
+        ])
+        .expect("sets");
     let optimal = validate_reachable(&map).expect("reachable").length;
     let trainer = Trainer::new(Algo::HerSac, config, map.clone(), optimal).expect("trainer");
     let mut rec = Recorder::default();
@@ -303,6 +312,7 @@ fn coloured_exploration_noise_travels_further_reproducibly() {
                 "train.minimal_episodes=1000".into(),
                 "env.max_steps=40".into(),
                 "train.random_start_fraction=0".into(),
+                "train.goal_start_fraction=0".into(),
                 format!("train.noise_beta={beta}"),
             ])
             .expect("sets");
@@ -337,6 +347,7 @@ fn goal_starts_reach_the_goal_before_any_learning_and_are_validated() {
         let mut all = vec![
             "train.minimal_episodes=1000".to_string(),
             "train.random_start_fraction=0".to_string(),
+            "train.goal_start_fraction=0".to_string(),
         ];
         all.extend(sets.iter().map(|s| s.to_string()));
         let config = tiny(100, 5).with_sets(&all).expect("sets");
