@@ -114,16 +114,10 @@ fn run_one(job: &Job, stop: &(dyn Fn() -> bool + Sync)) -> JobResult {
         return JobResult::Resumed(s);
     }
     let result = (|| -> Result<Summary, TrainError> {
-        let obs_dim = rlpath_env::PathWorld::with_observation(
-            job.map.clone(),
-            job.config.env.clone(),
-            job.config.observation.clone(),
-        )
-        .map(|e| rlpath_env::Env::obs_dim(&e))?;
         // Locks the directory; an interrupted attempt of the same run is resumed from its
         // last checkpoint, anything else there is cleared first.
         let (mut rundir, state) =
-            RunDir::open_or_resume(job.dir.clone(), job.algo, &job.config, &job.map, obs_dim)?;
+            RunDir::open_or_resume(job.dir.clone(), job.algo, &job.config, &job.map)?;
         let trainer = Trainer::new(
             job.algo,
             job.config.clone(),

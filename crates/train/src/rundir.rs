@@ -205,7 +205,6 @@ impl RunDir {
         algo: Algo,
         config: &RunConfig,
         map: &Map,
-        obs_dim: usize,
     ) -> Result<Self, TrainError> {
         std::fs::create_dir_all(out).map_err(io(out))?;
         let base = format!(
@@ -227,7 +226,7 @@ impl RunDir {
                 Err(e) => return Err(io(&dir)(e)),
             }
         }
-        Self::open(dir, algo, config, map, obs_dim)
+        Self::open(dir, algo, config, map)
     }
 
     /// Uses an existing (or new) directory for a run from its start: locks it, clears
@@ -237,8 +236,8 @@ impl RunDir {
         algo: Algo,
         config: &RunConfig,
         map: &Map,
-        obs_dim: usize,
     ) -> Result<Self, TrainError> {
+        let obs_dim = obs_dim_of(config, map)?;
         std::fs::create_dir_all(&dir).map_err(io(&dir))?;
         let lock = DirLock::acquire(&dir)?;
         Self::start_fresh(dir, lock, algo, config, map, obs_dim)
@@ -326,8 +325,8 @@ impl RunDir {
         algo: Algo,
         config: &RunConfig,
         map: &Map,
-        obs_dim: usize,
     ) -> Result<(Self, Option<TrainState<'static>>), TrainError> {
+        let obs_dim = obs_dim_of(config, map)?;
         std::fs::create_dir_all(&dir).map_err(io(&dir))?;
         let lock = DirLock::acquire(&dir)?;
         let full = RunConfig {

@@ -82,7 +82,6 @@ fn stopped_run(dir: &Path) -> Vec<u8> {
         Algo::HerSac,
         &config(),
         &open_map(),
-        config().observation.input_dim(),
     )
     .expect("dir");
     let mut cbs: [&mut dyn Callback; 2] = [&mut rd, &mut StopAt(5)];

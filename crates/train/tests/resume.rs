@@ -91,7 +91,6 @@ fn run_in(dir: &Path, algo: Algo, config: &RunConfig, extra: &mut [&mut dyn Call
         algo,
         config,
         &map,
-        config.observation.input_dim(),
     )
     .expect("run dir");
     let t = trainer(algo, config.clone(), map);
@@ -367,7 +366,6 @@ fn divergence_stops_training_naming_the_network_and_keeps_the_last_good_checkpoi
         Algo::HerSac,
         &cfg,
         &map,
-        cfg.observation.input_dim(),
     )
     .expect("run dir");
     let t = trainer(Algo::HerSac, cfg, map);

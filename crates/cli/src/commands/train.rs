@@ -6,7 +6,6 @@ use std::sync::Arc;
 
 use anyhow::Context;
 use rlpath::interrupt;
-use rlpath_env::{Env, PathWorld};
 use rlpath_planners::{load_validated_map, validate_reachable};
 use rlpath_train::{
     Algo, Callback, RunConfig, RunDir, StopWhen, Summary, TrainError, TrainState, Trainer,
@@ -98,11 +97,8 @@ fn prepare_new(args: &Args) -> anyhow::Result<Prepared> {
         .ok_or_else(|| UsageError("--map is required (unless --resume)".into()))?;
     let (map, optimal) = load_validated_map(map_path)?;
     let map = Arc::new(map);
-    let obs_dim =
-        PathWorld::with_observation(map.clone(), config.env.clone(), config.observation.clone())?
-            .obs_dim();
     // Before any training: an unwritable --out fails here.
-    let rundir = RunDir::create(&args.out, algo, &config, &map, obs_dim)
+    let rundir = RunDir::create(&args.out, algo, &config, &map)
         .with_context(|| format!("cannot create a run directory under {}", args.out.display()))?;
     let trainer = Trainer::new(algo, config, map.clone(), optimal.length)?;
     Ok(Prepared {
