@@ -77,13 +77,8 @@ fn trainer() -> Trainer {
 
 /// A run stopped after episode 5 of 6 in `dir`; returns its `state.bin` bytes.
 fn stopped_run(dir: &Path) -> Vec<u8> {
-    let mut rd = RunDir::open(
-        dir.to_path_buf(),
-        Algo::HerSac,
-        &config(),
-        &open_map(),
-    )
-    .expect("dir");
+    let mut rd =
+        RunDir::open(dir.to_path_buf(), Algo::HerSac, &config(), &open_map()).expect("dir");
     let mut cbs: [&mut dyn Callback; 2] = [&mut rd, &mut StopAt(5)];
     trainer().run(&mut cbs).expect("trains");
     std::fs::read(dir.join(STATE_FILE)).expect("state")

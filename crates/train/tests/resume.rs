@@ -86,13 +86,7 @@ fn trainer(algo: Algo, config: RunConfig, map: Arc<Map>) -> Trainer {
 /// A whole run in `dir`.
 fn run_in(dir: &Path, algo: Algo, config: &RunConfig, extra: &mut [&mut dyn Callback]) {
     let map = open_map();
-    let mut rd = RunDir::open(
-        dir.to_path_buf(),
-        algo,
-        config,
-        &map,
-    )
-    .expect("run dir");
+    let mut rd = RunDir::open(dir.to_path_buf(), algo, config, &map).expect("run dir");
     let t = trainer(algo, config.clone(), map);
     let mut cbs: Vec<&mut dyn Callback> = vec![&mut rd];
     for c in extra.iter_mut() {
@@ -128,6 +122,7 @@ fn assert_same_run(a: &Path, b: &Path) {
         "episodes.csv",
         "evals.csv",
         "checkpoint.json",
+        "checkpoint.safetensors",
         "config.toml",
     ] {
         assert!(
@@ -135,17 +130,6 @@ fn assert_same_run(a: &Path, b: &Path) {
             "{f} differs"
         );
     }
-    // The same tensors, bit for bit, and metadata (the header's key order may differ).
-    let ck = |d: &Path| {
-        let (t, m) =
-            rlpath_agents::nn::load_tensors(&d.join("checkpoint.safetensors")).expect("checkpoint");
-        let bits: Vec<(String, Vec<usize>, Vec<u32>)> = t
-            .into_iter()
-            .map(|(n, (s, v))| (n, s, v.iter().map(|x| x.to_bits()).collect()))
-            .collect();
-        (bits, m)
-    };
-    assert!(ck(a) == ck(b), "checkpoint.safetensors differs");
     let strip = |mut v: Value| {
         let o = v.as_object_mut().expect("object");
         o.remove("wall_seconds");
@@ -361,13 +345,7 @@ fn divergence_stops_training_naming_the_network_and_keeps_the_last_good_checkpoi
         ],
     );
     let map = open_map();
-    let mut rd = RunDir::open(
-        dir.clone(),
-        Algo::HerSac,
-        &cfg,
-        &map,
-    )
-    .expect("run dir");
+    let mut rd = RunDir::open(dir.clone(), Algo::HerSac, &cfg, &map).expect("run dir");
     let t = trainer(Algo::HerSac, cfg, map);
     let e = {
         let mut cbs: [&mut dyn Callback; 1] = [&mut rd];

@@ -128,8 +128,7 @@ fn run_directory_round_trips_through_eval() {
     let map = open_map(10.0, [8.0, 8.0], vec![]);
     let dir = tempfile::tempdir().expect("tempdir");
     let config = tiny(10, 3);
-    let mut rundir =
-        RunDir::create(dir.path(), Algo::HerTd3, &config, &map).expect("run dir");
+    let mut rundir = RunDir::create(dir.path(), Algo::HerTd3, &config, &map).expect("run dir");
     let optimal = validate_reachable(&map).expect("reachable").length;
     let trainer = Trainer::new(Algo::HerTd3, config, map, optimal).expect("trainer");
     let outcome = {

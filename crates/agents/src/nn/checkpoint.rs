@@ -81,8 +81,50 @@ pub fn serialize_tensors(
         views.push((*name, view));
     }
     let header_meta: HashMap<String, String> = meta.into_iter().collect();
-    safetensors::serialize(views, &Some(header_meta))
-        .map_err(|e| NnError::format(path, format!("cannot serialise: {e:?}")))
+    let mut buf = safetensors::serialize(views, &Some(header_meta))
+        .map_err(|e| NnError::format(path, format!("cannot serialise: {e:?}")))?;
+    canonical_header(&mut buf);
+    Ok(buf)
+}
+
+/// safetensors writes the metadata from a `HashMap`, so its keys come out in a different
+/// order each time; this rewrites the JSON header with every object's keys sorted, so the
+/// same tensors and metadata always give the same bytes. The content and so the length are
+/// unchanged (the header stays padded with spaces to a multiple of 8); anything unexpected
+/// leaves the buffer as it was.
+fn canonical_header(buf: &mut [u8]) {
+    fn sorted(v: serde_json::Value) -> serde_json::Value {
+        match v {
+            serde_json::Value::Object(m) => {
+                let by_key: BTreeMap<String, serde_json::Value> =
+                    m.into_iter().map(|(k, v)| (k, sorted(v))).collect();
+                serde_json::Value::Object(by_key.into_iter().collect())
+            }
+            serde_json::Value::Array(a) => {
+                serde_json::Value::Array(a.into_iter().map(sorted).collect())
+            }
+            other => other,
+        }
+    }
+    let Some(len) = buf.get(..8).and_then(|b| <[u8; 8]>::try_from(b).ok()) else {
+        return;
+    };
+    let Ok(n) = usize::try_from(u64::from_le_bytes(len)) else {
+        return;
+    };
+    let Some(header) = buf.get(8..8usize.saturating_add(n)) else {
+        return;
+    };
+    let used = header.iter().rposition(|&b| b != b' ').map_or(0, |i| i + 1);
+    let Ok(v) = serde_json::from_slice::<serde_json::Value>(&header[..used]) else {
+        return;
+    };
+    let Ok(text) = serde_json::to_vec(&sorted(v)) else {
+        return;
+    };
+    if text.len() == used {
+        buf[8..8 + used].copy_from_slice(&text);
+    }
 }
 
 /// Reads a file written by [`save_tensors`] (or any safetensors file of `f32` tensors).
@@ -315,6 +357,23 @@ mod tests {
             .expect("ls")
             .collect();
         assert_eq!(names.len(), 1);
+    }
+
+    #[test]
+    fn the_same_tensors_and_metadata_always_give_the_same_bytes() {
+        // Many metadata keys: a HashMap's order would differ between serialisations.
+        let (t, _) = sample();
+        let meta: BTreeMap<String, String> = (0..24)
+            .map(|i| (format!("key{i}"), format!("value {i}")))
+            .collect();
+        let path = Path::new("x.safetensors");
+        let first = serialize_tensors(path, &t, &meta).expect("serialise");
+        for _ in 0..20 {
+            assert_eq!(serialize_tensors(path, &t, &meta).expect("again"), first);
+        }
+        let (loaded, back) = parse_tensors(&first, path, true).expect("parses");
+        assert_eq!(back, meta);
+        assert_eq!(loaded.len(), t.len());
     }
 
     #[test]
