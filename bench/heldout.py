@@ -17,7 +17,7 @@ import json
 import os
 import subprocess
 import sys
-from concurrent.futures import ThreadPoolExecutor
+from concurrent.futures import ThreadPoolExecutor, as_completed
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 
@@ -49,8 +49,14 @@ def main():
     ap.add_argument("--rlpath", default=os.path.join(HERE, "..", "target", "release", "rlpath"))
     args = ap.parse_args(argv)
     jobs = [(m, s) for m in args.maps for s in args.seeds]
+    results = [None] * len(jobs)
     with ThreadPoolExecutor(args.jobs) as pool:
-        results = list(pool.map(lambda j: run(args.rlpath, args.algo, j[0], j[1], args.out, extra), jobs))
+        futures = {pool.submit(run, args.rlpath, args.algo, m, s, args.out, extra): i
+                   for i, (m, s) in enumerate(jobs)}
+        for done, f in enumerate(as_completed(futures), 1):
+            results[futures[f]] = r = f.result()
+            what = "error" if r[2] is None else f"solved_at {r[2]['solved_at']}"
+            print(f"[{done}/{len(jobs)}] {r[0]} seed {r[1]}: {what}", file=sys.stderr, flush=True)
     print("| map | seed | solved_at | final_success | path | optimal | path/optimal | seconds to solve | wall s |")
     print("|---|---|---|---|---|---|---|---|---|")
     solved = 0

@@ -150,11 +150,6 @@ impl fmt::Display for Error {
     }
 }
 
-impl std::error::Error for Error {
-    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
-        match &self.kind {
-            ErrorKind::Io(e) => Some(e),
-            _ => None,
-        }
-    }
-}
+/// No `source()`: the message already ends with the I/O error's text, and a chain printer
+/// (`anyhow`'s `{:#}`) would repeat it. The I/O error itself is in [`Error::kind`].
+impl std::error::Error for Error {}
