@@ -371,11 +371,12 @@ impl RunConfig {
             return Err(invalid(
                 "train.goal_start_fraction",
                 format!(
-                    "with train.random_start_fraction = {} it must be at most {} (the two \
-                     fractions of the episodes add up to at most 1), found {}",
+                    "{} and train.random_start_fraction = {} add up to more than 1 (they are \
+                     shares of the training episodes); lower one of them, e.g. \
+                     `--set train.goal_start_fraction={}`",
+                    t.goal_start_fraction,
                     t.random_start_fraction,
-                    1.0 - t.random_start_fraction,
-                    t.goal_start_fraction
+                    ((1.0 - t.random_start_fraction) * 1e6).round().max(0.0) / 1e6
                 ),
             ));
         }
