@@ -100,6 +100,7 @@ impl Algo {
         let h = vec![hidden, hidden];
         let sac = SacConfig {
             hidden: h.clone(),
+            tau: 0.005, // as bench/sac_update_torch.py (the paper's; rlpath's default is 0.01)
             ..SacConfig::default()
         };
         match self {

@@ -85,7 +85,9 @@ impl Default for SacConfig {
             critic_lr: 1e-3,
             alpha_lr: 1e-3,
             gamma: 0.98,
-            tau: 0.005,
+            // The paper's is 0.005 (configs/paper/); 0.01 let values spread back from the
+            // goal faster on held-out maps (BENCHMARKS.md, "Learning").
+            tau: 0.01,
             alpha: 1.0,
             learn_alpha: true,
             target_entropy: None,

@@ -457,6 +457,7 @@ mod tests {
             assert_eq!(c.train.n_train, 20);
             assert_eq!(c.train.batch_size, 256);
             assert_eq!(c.sac.hidden, vec![128, 128]);
+            assert_eq!((c.sac.tau, c.td3.tau, c.ddpg.tau), (0.005, 0.005, 0.005));
             assert_eq!(c.ddpg.exploration_noise, 0.1);
             // The paper's task, not rlpath's defaults: its observation, its starts and
             // goals, its relabelling.
