@@ -457,7 +457,13 @@ mod tests {
             assert_eq!(c.train.n_train, 20);
             assert_eq!(c.train.batch_size, 256);
             assert_eq!(c.sac.hidden, vec![128, 128]);
-            assert_eq!((c.sac.tau, c.td3.tau, c.ddpg.tau), (0.005, 0.005, 0.005));
+            let stem = path.file_stem().map(|n| n.to_string_lossy().into_owned());
+            let tau = match stem.as_deref().map(|n| n.trim_start_matches("her-")) {
+                Some(n) if n.starts_with("sac") => c.sac.tau,
+                Some("td3") => c.td3.tau,
+                _ => c.ddpg.tau,
+            };
+            assert_eq!(tau, 0.005, "{}", path.display());
             assert_eq!(c.ddpg.exploration_noise, 0.1);
             // The paper's task, not rlpath's defaults: its observation, its starts and
             // goals, its relabelling.
