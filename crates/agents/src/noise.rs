@@ -83,13 +83,8 @@ impl ColoredNoise {
     }
 
     /// Steps per drawn sequence.
-    pub fn len(&self) -> usize {
+    pub fn sequence_len(&self) -> usize {
         self.len
-    }
-
-    /// Always false: a sequence has at least two steps.
-    pub fn is_empty(&self) -> bool {
-        false
     }
 
     /// Starts new sequences (call at the start of each episode).
@@ -217,7 +212,7 @@ mod tests {
         let run = || {
             let mut rng = ChaCha8Rng::seed_from_u64(11);
             let mut noise = ColoredNoise::new(1.0, 2, 5000);
-            assert_eq!(noise.len(), MAX_LEN);
+            assert_eq!(noise.sequence_len(), MAX_LEN);
             noise.reset(&mut rng);
             let mut x = [0.0f32; 2];
             let mut all = Vec::new();

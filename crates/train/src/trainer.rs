@@ -126,36 +126,42 @@ fn goal_circle_is_free(map: &Map) -> bool {
     })
 }
 
-/// A uniformly random free position of `map` outside the goal's tolerance (`None` after
-/// 10000 rejected draws, on maps with almost no free space).
+/// The first of up to 10000 positions drawn by `draw` that is free, outside the goal's
+/// tolerance and passes `also` (`None` when none does: almost no such space).
+fn draw_start(
+    map: &Map,
+    rng: &mut ChaCha8Rng,
+    mut draw: impl FnMut(&mut ChaCha8Rng) -> rlpath_map::Point,
+    also: impl Fn(rlpath_map::Point) -> bool,
+) -> Option<rlpath_map::Point> {
+    (0..10_000)
+        .map(|_| draw(rng))
+        .find(|&p| map.point_free(p) && p.dist(map.goal()) > map.goal_tolerance() && also(p))
+}
+
+/// A uniformly random free position of `map` outside the goal's tolerance.
 fn random_free_start(map: &Map, rng: &mut ChaCha8Rng) -> Option<rlpath_map::Point> {
     let b = map.bounds();
-    for _ in 0..10_000 {
-        let p = rlpath_map::Point::new(
+    let draw = |rng: &mut ChaCha8Rng| {
+        rlpath_map::Point::new(
             rng.random_range(b.min.x..=b.max.x),
             rng.random_range(b.min.y..=b.max.y),
-        );
-        if map.point_free(p) && p.dist(map.goal()) > map.goal_tolerance() {
-            return Some(p);
-        }
-    }
-    None
+        )
+    };
+    draw_start(map, rng, draw, |_| true)
 }
 
 /// A uniformly random free position within `radius` of the goal, outside its tolerance
-/// and in its line of sight (`None` after 10000 rejected draws: no such position).
+/// and in its line of sight.
 fn near_goal_start(map: &Map, radius: f64, rng: &mut ChaCha8Rng) -> Option<rlpath_map::Point> {
     let g = map.goal();
-    for _ in 0..10_000 {
+    let draw = |rng: &mut ChaCha8Rng| {
         // Uniform in the disk: the distance goes as the square root of a uniform draw.
         let (u, theta): (f64, f64) = (rng.random(), rng.random_range(0.0..std::f64::consts::TAU));
         let d = radius * u.sqrt();
-        let p = rlpath_map::Point::new(g.x + d * theta.cos(), g.y + d * theta.sin());
-        if map.point_free(p) && p.dist(g) > map.goal_tolerance() && map.segment_free(p, g) {
-            return Some(p);
-        }
-    }
-    None
+        rlpath_map::Point::new(g.x + d * theta.cos(), g.y + d * theta.sin())
+    };
+    draw_start(map, rng, draw, |p| map.segment_free(p, g))
 }
 
 /// What a finished (or stopped) run leaves.
