@@ -24,7 +24,6 @@ pub const MAX_LEN: usize = 1024;
 /// action dimension.
 #[derive(Clone, Debug)]
 pub struct ColoredNoise {
-    beta: f64,
     dims: usize,
     len: usize,
     /// `dims` sequences of `len` draws, dimension-major.
@@ -65,7 +64,6 @@ impl ColoredNoise {
             *s /= norm;
         }
         Self {
-            beta,
             dims,
             len,
             seq: vec![0.0; dims * len],
@@ -75,11 +73,6 @@ impl ColoredNoise {
             amp,
             acc: vec![0.0; len],
         }
-    }
-
-    /// The spectrum's exponent.
-    pub fn beta(&self) -> f64 {
-        self.beta
     }
 
     /// Steps per drawn sequence.

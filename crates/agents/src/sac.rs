@@ -437,6 +437,13 @@ impl Sac {
 }
 
 impl Sac {
+    /// The actor's output (means and log-stds) for one input, into `self.head`.
+    fn policy_head(&mut self, obs: &[f32]) {
+        let a = self.act_dim;
+        let head = self.actor.net.forward(obs, 1);
+        self.head[..2 * a].copy_from_slice(head);
+    }
+
     /// The squashed sample of the policy head in `self.head` with the draws in `self.eps`.
     fn sample_head(&mut self, out: &mut [f32]) {
         let a = self.act_dim;
@@ -469,8 +476,7 @@ impl Agent for Sac {
 
     fn act(&mut self, obs: &[f32], explore: bool, rng: &mut AgentRng, out: &mut [f32]) {
         let a = self.act_dim;
-        let head = self.actor.net.forward(obs, 1);
-        self.head[..2 * a].copy_from_slice(head);
+        self.policy_head(obs);
         if explore {
             for e in &mut self.eps[..a] {
                 *e = rng.sample(StandardNormal);
@@ -483,8 +489,7 @@ impl Agent for Sac {
 
     fn act_with_noise(&mut self, obs: &[f32], noise: &[f32], out: &mut [f32]) {
         let a = self.act_dim;
-        let head = self.actor.net.forward(obs, 1);
-        self.head[..2 * a].copy_from_slice(head);
+        self.policy_head(obs);
         self.eps[..a].copy_from_slice(&noise[..a]);
         self.sample_head(out);
     }
