@@ -502,8 +502,8 @@ fn truncated_bit_flipped_wrong_algorithm_and_wrong_shape_checkpoints_say_which()
     edit(&d, "hidden = [16, 16]", "hidden = [8, 8]");
     let e = eval_err(&d);
     assert!(
-        e.contains("wrong shape: network `actor` has layers [4, 16, 16, 4] in the checkpoint")
-            && e.contains("builds [4, 8, 8, 4]"),
+        e.contains("wrong shape: network `actor` has layers [12, 16, 16, 4] in the checkpoint")
+            && e.contains("builds [12, 8, 8, 4]"),
         "{e}"
     );
 }

@@ -33,8 +33,18 @@ pub enum ObservationConfig {
     Position,
     /// `(x, y)` scaled, then `rays` range readings evenly spaced over the full circle
     /// (the first along +x), each the free distance to the nearest grown obstacle or
-    /// border, capped at `max_range` and scaled to [-1, 1].
-    RangeSensors { rays: u32, max_range: f64 },
+    /// border, capped at `max_range` and scaled to [-1, 1]; then, with `frequencies`
+    /// above 0, the Fourier features of [`ObservationConfig::Fourier`].
+    RangeSensors {
+        rays: u32,
+        max_range: f64,
+        /// Fourier octaves of the position and goal after the readings (0: none).
+        #[serde(default)]
+        frequencies: u32,
+        /// Whether the actor sees the Fourier features too (it always sees the readings).
+        #[serde(default)]
+        actor_features: bool,
+    },
     /// `(x, y)` scaled, then Fourier features of the scaled position:
     /// `sin(pi 2^k x), cos(pi 2^k x), sin(pi 2^k y), cos(pi 2^k y)` for `k < frequencies`
     /// (Tancik et al. 2020: a low-dimensional input so encoded lets a small network learn
@@ -52,7 +62,19 @@ pub enum ObservationConfig {
 impl ObservationConfig {
     /// Checks the fields.
     pub fn validate(&self) -> Result<(), Error> {
-        if let ObservationConfig::RangeSensors { rays, max_range } = self {
+        if let ObservationConfig::RangeSensors {
+            rays,
+            max_range,
+            frequencies,
+            ..
+        } = self
+        {
+            if *frequencies > 16 {
+                return Err(Error::config(
+                    "observation.frequencies",
+                    format!("must be between 0 and 16 with range sensors, found {frequencies}"),
+                ));
+            }
             if *rays == 0 || *rays > 360 {
                 return Err(Error::config(
                     "observation.rays",
@@ -81,32 +103,51 @@ impl ObservationConfig {
     pub fn dim(&self) -> usize {
         match self {
             ObservationConfig::Position => 2,
-            ObservationConfig::RangeSensors { rays, .. } => 2 + *rays as usize,
-            ObservationConfig::Fourier { frequencies, .. } => 2 + 4 * *frequencies as usize,
+            ObservationConfig::RangeSensors { rays, .. } => {
+                2 + *rays as usize + 4 * self.frequencies()
+            }
+            ObservationConfig::Fourier { .. } => 2 + 4 * self.frequencies(),
+        }
+    }
+
+    /// Fourier octaves of the position and of the goal (0 without features).
+    pub fn frequencies(&self) -> usize {
+        match self {
+            ObservationConfig::Position => 0,
+            ObservationConfig::RangeSensors { frequencies, .. }
+            | ObservationConfig::Fourier { frequencies, .. } => *frequencies as usize,
+        }
+    }
+
+    /// Range readings in the observation (0 without sensors).
+    pub fn rays(&self) -> usize {
+        match self {
+            ObservationConfig::RangeSensors { rays, .. } => *rays as usize,
+            _ => 0,
         }
     }
 
     /// Length of the goal as the agent sees it (`(gx, gy)`, plus its Fourier features).
     pub fn goal_dim(&self) -> usize {
-        match self {
-            ObservationConfig::Fourier { frequencies, .. } => 2 + 4 * *frequencies as usize,
-            _ => 2,
-        }
+        2 + 4 * self.frequencies()
     }
 
-    /// The input columns an actor sees, when not all of them: with Fourier features the
-    /// critics' privilege unless `actor_features`, so the bare position and goal.
+    /// The input columns an actor sees, when not all of them: Fourier features are the
+    /// critics' privilege unless `actor_features`, so the actor gets the bare position,
+    /// the range readings if any, and the bare goal.
     pub fn actor_columns(&self) -> Option<Vec<usize>> {
-        match self {
-            ObservationConfig::Fourier {
-                actor_features: false,
-                ..
-            } => {
-                let od = self.dim();
-                Some(vec![0, 1, od, od + 1])
-            }
-            _ => None,
+        let actor_features = match self {
+            ObservationConfig::Position => return None,
+            ObservationConfig::RangeSensors { actor_features, .. }
+            | ObservationConfig::Fourier { actor_features, .. } => *actor_features,
+        };
+        if actor_features || self.frequencies() == 0 {
+            return None;
         }
+        let od = self.dim();
+        let mut cols: Vec<usize> = (0..2 + self.rays()).collect();
+        cols.extend([od, od + 1]);
+        Some(cols)
     }
 
     /// Length of the agent's whole input: observation, then goal.
@@ -131,7 +172,9 @@ impl ObservationBuilder {
         config.validate()?;
         let (rays, max_range) = match &config {
             ObservationConfig::Position | ObservationConfig::Fourier { .. } => (Vec::new(), 1.0),
-            ObservationConfig::RangeSensors { rays, max_range } => {
+            ObservationConfig::RangeSensors {
+                rays, max_range, ..
+            } => {
                 let n = *rays as usize;
                 let dirs = (0..n)
                     .map(|k| {
@@ -142,10 +185,7 @@ impl ObservationBuilder {
                 (dirs, *max_range)
             }
         };
-        let frequencies = match &config {
-            ObservationConfig::Fourier { frequencies, .. } => *frequencies as usize,
-            _ => 0,
-        };
+        let frequencies = config.frequencies();
         Ok(Self {
             config,
             frequencies,
@@ -220,12 +260,65 @@ mod tests {
         let c = ObservationConfig::RangeSensors {
             rays: 0,
             max_range: 5.0,
+            frequencies: 0,
+            actor_features: false,
         };
         assert!(c
             .validate()
             .unwrap_err()
             .to_string()
             .contains("observation.rays"));
+    }
+
+    #[test]
+    fn range_sensors_with_fourier_features() {
+        let map = rlpath_map::parse_map(
+            "width = 20.0\nheight = 20.0\nrobot_radius = 0.25\ngoal_tolerance = 0.5\n\
+             start = [1.0, 1.0]\ngoal = [15.0, 5.0]\n",
+            None,
+        )
+        .unwrap();
+        let cfg = |frequencies, actor_features| ObservationConfig::RangeSensors {
+            rays: 4,
+            max_range: 3.0,
+            frequencies,
+            actor_features,
+        };
+        // Position, 4 readings, 2 octaves of 4 features; the goal and its 8 features.
+        let c = cfg(2, false);
+        assert_eq!((c.dim(), c.goal_dim(), c.input_dim()), (14, 10, 24));
+        // The actor: position, readings, bare goal; never the features.
+        assert_eq!(c.actor_columns(), Some(vec![0, 1, 2, 3, 4, 5, 14, 15]));
+        assert_eq!(cfg(2, true).actor_columns(), None);
+        assert_eq!(cfg(0, false).actor_columns(), None, "nothing to hide");
+        assert_eq!(cfg(0, false).input_dim(), 8);
+
+        let b = ObservationBuilder::new(c.clone(), &map).unwrap();
+        let mut o = vec![0.0f32; 14];
+        b.write_observation(&map, Point::new(1.0, 10.0), &mut o);
+        // +x: free for 3 (capped) -> 1; -x: the border 0.75 away.
+        assert_eq!(o[2], 1.0);
+        assert!((o[4] - (2.0 * 0.75 / 3.0 - 1.0) as f32).abs() < 1e-6);
+        let f = ObservationBuilder::new(
+            ObservationConfig::Fourier {
+                frequencies: 2,
+                actor_features: false,
+            },
+            &map,
+        )
+        .unwrap();
+        let mut fo = vec![0.0f32; 10];
+        f.write_observation(&map, Point::new(1.0, 10.0), &mut fo);
+        assert_eq!(&o[..2], &fo[..2]);
+        assert_eq!(&o[6..], &fo[2..], "the same features, after the readings");
+        let (mut g, mut fg) = (vec![0.0f32; 10], vec![0.0f32; 10]);
+        b.write_goal(Point::new(15.0, 5.0), &mut g);
+        f.write_goal(Point::new(15.0, 5.0), &mut fg);
+        assert_eq!(g, fg);
+
+        let too_many = cfg(17, false).validate().unwrap_err().to_string();
+        assert!(too_many.contains("observation.frequencies"), "{too_many}");
+        assert!(cfg(0, false).validate().is_ok() && cfg(16, true).validate().is_ok());
     }
 
     #[test]

@@ -263,6 +263,8 @@ fn range_sensors_see_the_border() {
     let cfg = ObservationConfig::RangeSensors {
         rays: 4,
         max_range: 5.0,
+        frequencies: 0,
+        actor_features: false,
     };
     let env = PathWorld::with_observation(map1(), EnvConfig::default(), cfg).unwrap();
     assert_eq!(env.obs_dim(), 8);

@@ -138,14 +138,16 @@ impl Default for RunConfig {
         Self {
             algo: None,
             // rlpath's defaults (configs/default.toml says why each differs from the
-            // paper's protocol in configs/paper/): 500 episodes (paper: 1000), Fourier
-            // features of positions and goals (paper: (x, y, gx, gy) alone), HER with
+            // paper's protocol in configs/paper/): 500 episodes (paper: 1000), 8 range
+            // readings beside the position (paper: (x, y, gx, gy) alone), HER with
             // k = 1 (paper: 4).
             episodes: 500,
             seed: 0,
             env: EnvConfig::default(),
-            observation: ObservationConfig::Fourier {
-                frequencies: 4,
+            observation: ObservationConfig::RangeSensors {
+                rays: 8,
+                max_range: 3.0,
+                frequencies: 0,
                 actor_features: false,
             },
             train: TrainConfig::default(),
@@ -521,18 +523,43 @@ mod tests {
             c.observation,
             ObservationConfig::RangeSensors {
                 rays: 8,
-                max_range: 5.0
+                max_range: 5.0,
+                frequencies: 0,
+                actor_features: false,
             }
         );
-        let e = RunConfig::default().with_sets(&sets[..2]).unwrap_err();
+        let fourier = RunConfig {
+            observation: ObservationConfig::Fourier {
+                frequencies: 4,
+                actor_features: false,
+            },
+            ..RunConfig::default()
+        };
+        // From another kind, the readings' fields must come with the new kind.
+        let e = fourier.clone().with_sets(&sets[..2]).unwrap_err();
         assert_eq!(e.key.as_deref(), Some("observation.kind"), "{e}");
-        // Back to the bare position from the Fourier default: its `frequencies` goes too.
+        // Back to the bare position from the range-sensor default: its fields go too.
         let c = RunConfig::default()
             .with_set("observation.kind=position")
             .unwrap();
         assert_eq!(c.observation, ObservationConfig::Position);
         // The same kind again keeps its fields.
         let c = RunConfig::default()
+            .with_sets(&[
+                "observation.frequencies=2".into(),
+                "observation.kind=range_sensors".into(),
+            ])
+            .unwrap();
+        assert_eq!(
+            c.observation,
+            ObservationConfig::RangeSensors {
+                rays: 8,
+                max_range: 3.0,
+                frequencies: 2,
+                actor_features: false,
+            }
+        );
+        let c = fourier
             .with_sets(&[
                 "observation.frequencies=5".into(),
                 "observation.kind=fourier".into(),

@@ -252,6 +252,15 @@ mod tests {
         let path = planner_record_path(dir.path(), "cup", PlannerKind::Prm, 2);
         assert!(path.ends_with("planners/cup__prm__2.json"));
         assert_eq!(PlannerRecord::load(&path).unwrap(), a);
+        // Floats come back exactly (serde_json's `float_roundtrip`: without it, one time in
+        // a few this one read back 1 ulp off).
+        let timed = PlannerRecord {
+            planning_ms: 24.324835999999998,
+            ..a.clone()
+        };
+        timed.write(&path).unwrap();
+        assert_eq!(PlannerRecord::load(&path).unwrap(), timed);
+        a.write(&path).unwrap();
         let (b, reused) = plan_or_resume(dir.path(), &map, 10.0, PlannerKind::Prm, 0.1, 2).unwrap();
         assert!(reused);
         assert_eq!(a, b);
