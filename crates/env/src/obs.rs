@@ -101,13 +101,7 @@ impl ObservationConfig {
 
     /// Length of the goal-free observation.
     pub fn dim(&self) -> usize {
-        match self {
-            ObservationConfig::Position => 2,
-            ObservationConfig::RangeSensors { rays, .. } => {
-                2 + *rays as usize + 4 * self.frequencies()
-            }
-            ObservationConfig::Fourier { .. } => 2 + 4 * self.frequencies(),
-        }
+        2 + self.rays() + 4 * self.frequencies()
     }
 
     /// Fourier octaves of the position and of the goal (0 without features).
@@ -270,14 +264,21 @@ mod tests {
             .contains("observation.rays"));
     }
 
-    #[test]
-    fn range_sensors_with_fourier_features() {
-        let map = rlpath_map::parse_map(
-            "width = 20.0\nheight = 20.0\nrobot_radius = 0.25\ngoal_tolerance = 0.5\n\
-             start = [1.0, 1.0]\ngoal = [15.0, 5.0]\n",
+    /// An obstacle-free map 20 wide and `height` high, start (1, 1), goal (15, 5).
+    fn empty_map(height: f64) -> Map {
+        rlpath_map::parse_map(
+            &format!(
+                "width = 20.0\nheight = {height:?}\nrobot_radius = 0.25\ngoal_tolerance = 0.5\n\
+                 start = [1.0, 1.0]\ngoal = [15.0, 5.0]\n"
+            ),
             None,
         )
-        .unwrap();
+        .unwrap()
+    }
+
+    #[test]
+    fn range_sensors_with_fourier_features() {
+        let map = empty_map(20.0);
         let cfg = |frequencies, actor_features| ObservationConfig::RangeSensors {
             rays: 4,
             max_range: 3.0,
@@ -323,12 +324,7 @@ mod tests {
 
     #[test]
     fn fourier_features_encode_position_and_goal() {
-        let map = rlpath_map::parse_map(
-            "width = 20.0\nheight = 10.0\nrobot_radius = 0.25\ngoal_tolerance = 0.5\n\
-             start = [1.0, 1.0]\ngoal = [15.0, 5.0]\n",
-            None,
-        )
-        .unwrap();
+        let map = empty_map(10.0);
         let b = ObservationBuilder::new(
             ObservationConfig::Fourier {
                 frequencies: 3,
