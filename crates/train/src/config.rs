@@ -86,11 +86,11 @@ impl Default for TrainConfig {
     fn default() -> Self {
         Self {
             schedule: Schedule::PerEpisode,
-            // rlpath's defaults: updates from episode 20 (paper: 200), 100 per episode
+            // rlpath's defaults: updates from episode 20 (paper: 200), 50 per episode
             // (paper: 20), 70 % of the episodes from random starts and 10 % from near the
             // goal (paper: none). See configs/default.toml and configs/paper/.
             minimal_episodes: 20,
-            n_train: 100,
+            n_train: 50,
             utd_ratio: 1.0,
             batch_size: 256,
             eval_every: 10,
