@@ -63,18 +63,9 @@ impl ObservationConfig {
     /// Checks the fields.
     pub fn validate(&self) -> Result<(), Error> {
         if let ObservationConfig::RangeSensors {
-            rays,
-            max_range,
-            frequencies,
-            ..
+            rays, max_range, ..
         } = self
         {
-            if *frequencies > 16 {
-                return Err(Error::config(
-                    "observation.frequencies",
-                    format!("must be between 0 and 16 with range sensors, found {frequencies}"),
-                ));
-            }
             if *rays == 0 || *rays > 360 {
                 return Err(Error::config(
                     "observation.rays",
@@ -88,13 +79,18 @@ impl ObservationConfig {
                 ));
             }
         }
-        if let ObservationConfig::Fourier { frequencies, .. } = self {
-            if *frequencies == 0 || *frequencies > 16 {
-                return Err(Error::config(
-                    "observation.frequencies",
-                    format!("must be between 1 and 16, found {frequencies}"),
-                ));
-            }
+        // Fourier features are the point of the `fourier` kind; range sensors may go without.
+        let min = match self {
+            ObservationConfig::Position => return Ok(()),
+            ObservationConfig::RangeSensors { .. } => 0,
+            ObservationConfig::Fourier { .. } => 1,
+        };
+        let f = self.frequencies();
+        if !(min..=16).contains(&f) {
+            return Err(Error::config(
+                "observation.frequencies",
+                format!("must be between {min} and 16, found {f}"),
+            ));
         }
         Ok(())
     }
@@ -212,7 +208,7 @@ impl ObservationBuilder {
     }
 
     /// Length of the scaled goal as the agent sees it: `(gx, gy)`, then its Fourier
-    /// features with [`ObservationConfig::Fourier`].
+    /// features when the configuration has any (`frequencies` above 0).
     pub fn goal_dim(&self) -> usize {
         self.config.goal_dim()
     }
