@@ -353,6 +353,52 @@ fn paper_preset_names_the_papers_algorithms_maps_and_configs() {
 }
 
 #[test]
+fn paper_plus_preset_runs_the_papers_experiment_with_the_paper_plus_configs() {
+    // Two episodes of every run (no updates: they start at episode 200), one seed.
+    let dir = tempfile::tempdir().expect("tempdir");
+    rlpath()
+        .current_dir(root())
+        .args([
+            "compare",
+            "--preset",
+            "paper-plus",
+            "--episodes",
+            "2",
+            "--seeds",
+            "1",
+        ])
+        .arg("--out")
+        .arg(dir.path())
+        .assert()
+        .success();
+    let manifest: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.path().join("compare.json")).expect("compare.json"),
+    )
+    .expect("compare.json is JSON");
+    assert_eq!(manifest["preset"], "paper-plus");
+    assert_eq!(manifest["config_dir"], "configs/paper-plus");
+    for algo in ["ddpg", "sac-v1", "her-sac-v1"] {
+        for map in ["map1", "map2"] {
+            let config = dir
+                .path()
+                .join(format!("runs/{map}__{algo}__0/config.toml"));
+            let text = std::fs::read_to_string(&config).expect("the run's config.toml");
+            assert!(
+                text.contains("kind = \"range_sensors\""),
+                "{}",
+                config.display()
+            );
+            assert!(
+                text.contains("random_start_fraction = 0.7"),
+                "{}",
+                config.display()
+            );
+            assert!(text.contains("n_train = 20"), "{}", config.display());
+        }
+    }
+}
+
+#[test]
 fn compare_without_algorithms_or_with_a_missing_config_is_a_usage_error() {
     let dir = tempfile::tempdir().expect("tempdir");
     rlpath()

@@ -484,6 +484,49 @@ mod tests {
         assert_eq!(n, 8);
     }
 
+    /// configs/paper-plus/ is configs/paper/ with exactly two additions: the range readings
+    /// and the exploring starts. Everything else, every protocol hyperparameter among it,
+    /// must stay equal, file by file.
+    #[test]
+    fn bundled_paper_plus_configs_are_the_paper_configs_with_two_additions() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs");
+        let mut n = 0;
+        for entry in std::fs::read_dir(root.join("paper")).unwrap() {
+            let paper_path = entry.unwrap().path();
+            let plus_path = root
+                .join("paper-plus")
+                .join(paper_path.file_name().unwrap());
+            let paper = RunConfig::resolve(Some(&paper_path), &[]).unwrap();
+            let plus = RunConfig::resolve(Some(&plus_path), &[]).unwrap();
+            assert_eq!(
+                plus.observation,
+                ObservationConfig::RangeSensors {
+                    rays: 8,
+                    max_range: 3.0,
+                    frequencies: 0,
+                    actor_features: false,
+                },
+                "{}",
+                plus_path.display()
+            );
+            assert_eq!(plus.train.random_start_fraction, 0.7);
+            assert_eq!(plus.train.goal_start_fraction, 0.1);
+            assert_eq!(plus.train.goal_start_radius, 3.0);
+            let mut back = plus.clone();
+            back.observation = paper.observation.clone();
+            back.train.random_start_fraction = paper.train.random_start_fraction;
+            back.train.goal_start_fraction = paper.train.goal_start_fraction;
+            back.train.goal_start_radius = paper.train.goal_start_radius;
+            assert_eq!(back, paper, "{}", plus_path.display());
+            n += 1;
+        }
+        assert_eq!(n, 8);
+        assert_eq!(
+            std::fs::read_dir(root.join("paper-plus")).unwrap().count(),
+            8
+        );
+    }
+
     #[test]
     fn defaults_round_trip_through_toml() {
         let c = RunConfig::default();

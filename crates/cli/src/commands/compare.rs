@@ -27,6 +27,27 @@ pub enum Preset {
     /// maps/map1.toml and maps/map2.toml with configs/paper (paths from the working
     /// directory: run it from the repository's root). `--algos` adds algorithms beside them.
     Paper,
+    /// The same experiment with configs/paper-plus: the paper's protocol with rlpath's range
+    /// readings and exploring starts added.
+    PaperPlus,
+}
+
+impl Preset {
+    /// The name written to the manifest, as given on the command line.
+    fn name(self) -> &'static str {
+        match self {
+            Preset::Paper => "paper",
+            Preset::PaperPlus => "paper-plus",
+        }
+    }
+
+    /// The bundled configuration directory of the preset.
+    fn config_dir(self) -> &'static str {
+        match self {
+            Preset::Paper => "configs/paper",
+            Preset::PaperPlus => "configs/paper-plus",
+        }
+    }
 }
 
 #[derive(Debug, clap::Args)]
@@ -76,7 +97,7 @@ pub struct Args {
 
 pub fn run(mut args: Args) -> anyhow::Result<ExitCode> {
     let argv: Vec<String> = std::env::args().collect();
-    if args.preset == Some(Preset::Paper) {
+    if let Some(preset) = args.preset {
         let mut algos = vec![Algo::Ddpg, Algo::SacV1, Algo::HerSacV1];
         algos.extend(
             args.algos
@@ -89,7 +110,7 @@ pub fn run(mut args: Args) -> anyhow::Result<ExitCode> {
             args.maps = vec!["maps/map1.toml".into(), "maps/map2.toml".into()];
         }
         if args.config_dir.is_none() {
-            args.config_dir = Some("configs/paper".into());
+            args.config_dir = Some(preset.config_dir().into());
         }
     }
     if args.algos.is_empty() || args.maps.is_empty() || args.seeds == 0 {
@@ -168,7 +189,7 @@ pub fn run(mut args: Args) -> anyhow::Result<ExitCode> {
         started: timestamp(),
         working_directory: std::env::current_dir()
             .map_or_else(|_| String::new(), |d| d.display().to_string()),
-        preset: args.preset.map(|_| "paper".to_string()),
+        preset: args.preset.map(|p| p.name().to_string()),
         algos: args.algos.iter().map(|a| a.name().to_string()).collect(),
         maps: maps
             .iter()
