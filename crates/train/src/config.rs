@@ -171,12 +171,17 @@ pub struct ConfigError {
     pub line: Option<usize>,
     /// The key (`train.batch_size`), when known.
     pub key: Option<String>,
+    /// The `--set key=value` override the problem came from, when it came from one.
+    pub set: Option<String>,
     pub message: String,
 }
 
 impl fmt::Display for ConfigError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let mut parts = Vec::new();
+        if let Some(set) = &self.set {
+            parts.push(format!("--set `{set}`"));
+        }
         if let Some(p) = &self.file {
             parts.push(p.display().to_string());
         }
@@ -226,11 +231,50 @@ fn insert(doc: &mut toml::Value, key: &str, value: toml::Value) -> Result<(), Co
     Ok(())
 }
 
+/// The line (from 1) of a TOML text where `key` (`train.batch_size`) is given: as
+/// `batch_size = ...` under `[train]`, as a dotted `train.batch_size = ...`, or inside an
+/// inline table (`capacity = { episodes = 0 }` for `replay.capacity.episodes`).
+fn key_line(src: &str, key: &str) -> Option<usize> {
+    let mut section = String::new();
+    for (i, line) in src.lines().enumerate() {
+        let line = line.split('#').next().unwrap_or("").trim();
+        if let Some(header) = line.strip_prefix('[') {
+            section = header.trim_end_matches(']').trim().to_string();
+            continue;
+        }
+        let Some((lhs, _)) = line.split_once('=') else {
+            continue;
+        };
+        let lhs: String = lhs
+            .chars()
+            .filter(|c| !c.is_whitespace() && *c != '"')
+            .collect();
+        let full = if section.is_empty() {
+            lhs
+        } else {
+            format!("{section}.{lhs}")
+        };
+        if full == key || key.starts_with(&format!("{full}.")) {
+            return Some(i + 1);
+        }
+    }
+    None
+}
+
+/// `section.field`, unless `field` already starts with the section.
+fn qualify(section: &str, field: &str) -> String {
+    match field.strip_prefix(section) {
+        Some(rest) if rest.starts_with('.') => field.to_string(),
+        _ => format!("{section}.{field}"),
+    }
+}
+
 fn invalid(key: &str, message: impl Into<String>) -> ConfigError {
     ConfigError {
         file: None,
         line: None,
         key: Some(key.to_string()),
+        set: None,
         message: message.into(),
     }
 }
@@ -248,6 +292,7 @@ impl RunConfig {
                     + 1
             }),
             key: None,
+            set: None,
             message: e.message().trim().replace('\n', "; "),
         })
     }
@@ -259,21 +304,43 @@ impl RunConfig {
 
     /// Defaults, overridden by `file`, overridden by `sets` (`key=value`, the value in TOML
     /// syntax, or a bare string), then validated.
+    ///
+    /// A value that fails validation is traced to where it was given: the last `--set` of
+    /// its key (or of its section), else the file, with the key's line when it is there.
     pub fn resolve(file: Option<&Path>, sets: &[String]) -> Result<Self, ConfigError> {
-        let mut config = match file {
-            None => RunConfig::default(),
+        let (mut config, src) = match file {
+            None => (RunConfig::default(), None),
             Some(path) => {
                 let src = std::fs::read_to_string(path).map_err(|e| ConfigError {
                     file: Some(path.to_path_buf()),
                     line: None,
                     key: None,
+                    set: None,
                     message: format!("cannot read the config file: {e}"),
                 })?;
-                RunConfig::from_toml(&src, Some(path))?
+                (RunConfig::from_toml(&src, Some(path))?, Some(src))
             }
         };
         config = config.with_sets(sets)?;
-        config.validate()?;
+        config.validate().map_err(|mut e| {
+            let Some(key) = e.key.clone() else { return e };
+            let related = |other: &str| {
+                other == key
+                    || key.starts_with(&format!("{other}."))
+                    || other.starts_with(&format!("{key}."))
+            };
+            let from_set = sets
+                .iter()
+                .rev()
+                .find(|set| set.split_once('=').is_some_and(|(k, _)| related(k.trim())));
+            if let Some(set) = from_set {
+                e.set = Some(set.clone());
+            } else if let (Some(path), Some(src)) = (file, &src) {
+                e.file = Some(path.to_path_buf());
+                e.line = key_line(src, &key);
+            }
+            e
+        })?;
         Ok(config)
     }
 
@@ -406,21 +473,34 @@ impl RunConfig {
                 format!("must be in [0, 1], found {}", t.random_goal_fraction),
             ));
         }
-        self.env
-            .validate()
-            .map_err(|e| invalid("env", e.to_string()))?;
+        let env_error = |section: &str, e: rlpath_env::Error| match e.kind() {
+            rlpath_env::ErrorKind::InvalidConfig { field, reason } => {
+                invalid(&qualify(section, field), reason.clone())
+            }
+            _ => invalid(section, e.to_string()),
+        };
+        self.env.validate().map_err(|e| env_error("env", e))?;
         self.observation
             .validate()
-            .map_err(|e| invalid("observation", e.to_string()))?;
-        self.replay
-            .validate()
-            .map_err(|e| invalid("replay", e.to_string()))?;
+            .map_err(|e| env_error("observation", e))?;
+        self.replay.validate().map_err(|e| match e.kind() {
+            rlpath_replay::ErrorKind::InvalidConfig { field, reason } => {
+                invalid(&qualify("replay", field), reason.clone())
+            }
+            _ => invalid("replay", e.to_string()),
+        })?;
         for (name, r) in [
             ("sac", self.sac.validate()),
             ("td3", self.td3.validate()),
             ("ddpg", self.ddpg.validate()),
         ] {
-            r.map_err(|e| invalid(name, e))?;
+            // The learners name their field first, in backticks: "`tau` must be ...".
+            r.map_err(
+                |e| match e.strip_prefix('`').and_then(|r| r.split_once('`')) {
+                    Some((field, rest)) => invalid(&qualify(name, field), rest.trim_start()),
+                    None => invalid(name, e),
+                },
+            )?;
         }
         Ok(())
     }
@@ -525,6 +605,54 @@ mod tests {
             std::fs::read_dir(root.join("paper-plus")).unwrap().count(),
             8
         );
+    }
+
+    /// A value that fails validation is named once, by its full key, with where it was
+    /// given: the file and line, or the `--set` that gave it.
+    #[test]
+    fn validation_errors_name_the_full_key_and_where_it_was_given() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("bad.toml");
+        std::fs::write(
+            &path,
+            "episodes = 10\n[observation]\nkind = \"range_sensors\"\nrays = 8\n\
+             max_range = 3.0\nfrequencies = 40   # too many\n[replay]\n\
+             capacity = { episodes = 10 }\n",
+        )
+        .unwrap();
+        let e = RunConfig::resolve(Some(&path), &[]).unwrap_err();
+        assert_eq!(e.key.as_deref(), Some("observation.frequencies"));
+        assert_eq!(e.file.as_deref(), Some(path.as_path()));
+        assert_eq!(e.line, Some(6));
+        assert_eq!(e.set, None);
+        let text = e.to_string();
+        assert!(
+            text.contains("line 6, key `observation.frequencies`: must be"),
+            "{text}"
+        );
+        assert_eq!(text.matches("observation").count(), 1, "{text}");
+
+        // The file's bad value overridden by a bad --set: the --set is named, not the file.
+        let sets = [
+            "observation.frequencies=2".to_string(),
+            "sac.tau=2".to_string(),
+        ];
+        let e = RunConfig::resolve(Some(&path), &sets).unwrap_err();
+        assert_eq!(e.key.as_deref(), Some("sac.tau"));
+        assert_eq!(e.set.as_deref(), Some("sac.tau=2"));
+        assert_eq!(e.file, None);
+        assert!(e
+            .to_string()
+            .starts_with("--set `sac.tau=2`, key `sac.tau`: must be"));
+
+        // Keys of every section are named in full: an inline table's line is found.
+        std::fs::write(&path, "[replay]\ncapacity = { episodes = 0 }\n").unwrap();
+        let e = RunConfig::resolve(Some(&path), &[]).unwrap_err();
+        assert_eq!(e.key.as_deref(), Some("replay.capacity.episodes"));
+        assert_eq!(e.line, Some(2));
+        let e = RunConfig::resolve(None, &["env.max_steps=0".to_string()]).unwrap_err();
+        assert_eq!(e.key.as_deref(), Some("env.max_steps"));
+        assert_eq!(e.set.as_deref(), Some("env.max_steps=0"));
     }
 
     #[test]
