@@ -206,6 +206,9 @@ const MAX_TICKS: usize = 11;
 const START_RADIUS: i32 = 8;
 const GOAL_RADIUS: i32 = 8;
 const MARKER_RADIUS: i32 = 3;
+/// Paths with more points than this are drawn without a marker at each (a greedy
+/// episode has at most 101 points at the default 100 steps).
+const MAX_MARKERS: usize = 150;
 const PATH_WIDTH: u32 = 2;
 const DASH: u32 = 10;
 const DASH_GAP: u32 = 6;
@@ -483,11 +486,15 @@ impl<'a> Figure<'a> {
                         + Circle::new((sample / 2, 0), MARKER_RADIUS, color.filled())
                 });
             }
-            chart.draw_series(
-                o.points
-                    .iter()
-                    .map(|p| Circle::new((p.x, p.y), MARKER_RADIUS, color.filled())),
-            )?;
+            // A marker at every point, unless they would merge into a thick line (the
+            // potential-field planner's hundreds of short steps).
+            if o.points.len() <= MAX_MARKERS {
+                chart.draw_series(
+                    o.points
+                        .iter()
+                        .map(|p| Circle::new((p.x, p.y), MARKER_RADIUS, color.filled())),
+                )?;
+            }
         }
 
         // Start and goal on top of the paths that begin and end there.

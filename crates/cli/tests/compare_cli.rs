@@ -143,6 +143,13 @@ fn check_report_files(out: &Path, md: &str) {
     assert!(reward.contains("(a) HER-SAC, open10") && reward.contains("(b) HER-TD3, open10"));
     let paths = std::fs::read_to_string(out.join("paths_open10.svg")).expect("svg");
     assert!(paths.contains("seed 0") && paths.contains("exact shortest"));
+    // The planners' paths beside the learned ones; the exact planner's is the reference.
+    assert!(paths.contains("apf, length"), "the apf planner's path");
+    assert_eq!(
+        paths.matches("exact").count(),
+        1,
+        "the exact path drawn once"
+    );
 
     // The manifest: the command line and the resolved experiment.
     let m: Value = serde_json::from_str(

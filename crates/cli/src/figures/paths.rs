@@ -1,6 +1,7 @@
 //! The final greedy path of every algorithm over a map (the paper's Figure 4), each
-//! labelled with the seed it comes from and whether it succeeded, and the exact shortest
-//! path dashed for reference; drawn by [`crate::render::render_map`].
+//! labelled with the seed it comes from and whether it succeeded, the classical planners'
+//! paths of the comparison dashed beside them, and the exact shortest path dashed in grey
+//! for reference; drawn by [`crate::render::render_map`].
 
 use std::path::Path;
 
@@ -37,24 +38,49 @@ impl GreedyPath {
     }
 }
 
-/// Draws `paths` over `map`, with the exact shortest path dashed when given, to `out`
-/// (.png or .svg).
+/// One classical planner's path on the map.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlannerPath {
+    /// The planner as `--planners` names it (`astar`, `rrt-star`, ...).
+    pub planner: String,
+    /// The seed, for the sampling planners (rrt-star, prm).
+    pub seed: Option<u64>,
+    pub color: RGBColor,
+    pub points: Vec<Point>,
+}
+
+impl PlannerPath {
+    /// The legend text (the figure appends the length).
+    pub fn label(&self) -> String {
+        match self.seed {
+            Some(seed) => format!("{}, seed {seed}", self.planner),
+            None => self.planner.clone(),
+        }
+    }
+}
+
+/// Draws `paths` over `map`, the planners' paths dashed, and the exact shortest path
+/// dashed in grey when given, to `out` (.png or .svg).
 pub fn render_paths(
     map: &Map,
     paths: &[GreedyPath],
+    planners: &[PlannerPath],
     exact: Option<&[Point]>,
     out: &Path,
 ) -> Result<(), RenderError> {
-    let overlays = paths
-        .iter()
-        .map(|p| PathOverlay {
-            label: p.label(),
-            points: p.points.clone(),
-            color: p.color,
-            dashed: false,
-        })
-        .collect();
-    render_with_exact(map, overlays, exact, out)
+    let greedy = paths.iter().map(|p| PathOverlay {
+        label: p.label(),
+        points: p.points.clone(),
+        color: p.color,
+        dashed: false,
+    });
+    let planned = planners.iter().map(|p| PathOverlay {
+        label: p.label(),
+        points: p.points.clone(),
+        color: p.color,
+        dashed: true,
+    });
+    render_with_exact(map, greedy.chain(planned).collect(), exact, out)
 }
 
 /// Draws `overlays` over `map` and, when given, the exact shortest path dashed after them
@@ -92,5 +118,19 @@ mod tests {
         assert_eq!(p.label(), "HER-SAC, seed 2");
         p.success = false;
         assert_eq!(p.label(), "HER-SAC, seed 2 (fails)");
+    }
+
+    #[test]
+    fn planner_labels_name_the_seed_of_sampling_planners_only() {
+        let mut p = PlannerPath {
+            planner: "rrt-star".into(),
+            seed: Some(3),
+            color: super::super::color(0),
+            points: vec![],
+        };
+        assert_eq!(p.label(), "rrt-star, seed 3");
+        p.planner = "astar".into();
+        p.seed = None;
+        assert_eq!(p.label(), "astar");
     }
 }

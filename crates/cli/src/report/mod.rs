@@ -13,6 +13,7 @@ pub mod manifest;
 
 use std::path::{Path, PathBuf};
 
+use rlpath_map::Point;
 use rlpath_planners::{exact_shortest_path, PlannerKind};
 use rlpath_train::{
     load_results, planner_rows, planner_seeds, saved_run_rollout, table, write_table, Algo,
@@ -21,7 +22,7 @@ use rlpath_train::{
 
 use crate::figures::color;
 use crate::figures::episodes::{render_episode_figure, Cell, EpisodeFigure};
-use crate::figures::paths::{render_paths, GreedyPath};
+use crate::figures::paths::{render_paths, GreedyPath, PlannerPath};
 use crate::figures::success::{render_success_figure, SuccessCurve, SuccessFigure};
 use crate::render::RenderError;
 use manifest::{Manifest, ManifestError};
@@ -457,15 +458,30 @@ fn draw_figures(
         }
         let Some(map) = map else { continue };
         let exact = exact_shortest_path(&map).ok().map(|p| p.waypoints);
+        // Each classical planner's path from its first seed that found one (the exact
+        // planner's is the grey reference already), coloured after the algorithms.
+        let mut planned: Vec<PlannerPath> = Vec::new();
+        for r in sel.planners.iter().filter(|r| r.map == *m && r.success) {
+            if r.planner == "exact" || planned.iter().any(|p| p.planner == r.planner) {
+                continue;
+            }
+            planned.push(PlannerPath {
+                planner: r.planner.clone(),
+                seed: r.seeded.then_some(r.seed),
+                color: color(sel.algos.len() + planned.len()),
+                points: r.waypoints.iter().map(|&[x, y]| Point::new(x, y)).collect(),
+            });
+        }
         let (png, svg) = both(out, &format!("paths_{}", file_stem(m)));
-        render_paths(&map, &paths, exact.as_deref(), &png)?;
-        render_paths(&map, &paths, exact.as_deref(), &svg)?;
+        render_paths(&map, &paths, &planned, exact.as_deref(), &png)?;
+        render_paths(&map, &paths, &planned, exact.as_deref(), &svg)?;
         figures.push(FigureFile {
             title: format!("Final greedy paths on {m}"),
             caption: format!(
                 "The final greedy policy of each algorithm on {m}, from the first seed that \
                  succeeded (else seed 0), named in the legend with the path's length; the \
-                 exact shortest path dashed."
+                 paths of the classical planners dashed (from the first seed that found \
+                 one); the exact shortest path dashed in grey."
             ),
             png,
             svg,
