@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Regenerate the held-out maps in bench/maps/ (unseen1.toml ... unseen8.toml).
+"""Regenerate the held-out maps in bench/maps/ (unseen1.toml ... unseen24.toml).
 
     python3 bench/make_heldout_maps.py [--rlpath target/release/rlpath] [SEED ...]
 
@@ -8,7 +8,10 @@ Maps no default was tuned on, to test rlpath's defaults on layouts they have nev
 1-2.5 units, either way round), a random start and goal at least 14 apart, robot radius
 0.25, goal tolerance 0.5; a draw is kept once `rlpath check-map` finds it valid (start and
 goal free, the goal reachable). Python's `random.Random(seed)` makes it repeatable; seeds
-1-8 give the bundled files. Standard library only.
+1-24 give the bundled files. Seeds 1-8 were drawn first and the defaults were later chosen
+with them in view; seeds 9-16 were drawn on 2026-12-12 at 20:28, after that, and the
+target entropy was then chosen with them in view too; seeds 17-24 were drawn at 20:58,
+after that (BENCHMARKS.md, "Held-out maps"). Standard library only.
 """
 
 import argparse
@@ -67,7 +70,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--rlpath", default=os.path.join(HERE, "..", "target", "release", "rlpath"))
     ap.add_argument("--out", default=os.path.join(HERE, "maps"))
-    ap.add_argument("seeds", nargs="*", type=int, default=list(range(1, 9)))
+    ap.add_argument("seeds", nargs="*", type=int, default=list(range(1, 25)))
     args = ap.parse_args()
     os.makedirs(args.out, exist_ok=True)
     for s in args.seeds:

@@ -90,7 +90,10 @@ impl Default for SacConfig {
             tau: 0.01,
             alpha: 1.0,
             learn_alpha: true,
-            target_entropy: None,
+            // The usual -|A| is -2 here (configs/paper/); -1 keeps the policy a little wider
+            // for longer: on 58 runs over map1, map2 and 14 held-out maps it solved all
+            // (57 with -2), with paths as close (BENCHMARKS.md, "Learning").
+            target_entropy: Some(-1.0),
             log_std_min: -20.0,
             log_std_max: 2.0,
         }

@@ -52,7 +52,7 @@ fn held_out_benchmark_maps_are_valid_and_reachable() {
         assert!(v["optimal_length"].as_f64().is_some_and(|l| l > 14.0));
         n += 1;
     }
-    assert_eq!(n, 8);
+    assert_eq!(n, 24, "unseen1-24");
 }
 
 #[test]

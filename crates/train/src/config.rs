@@ -547,6 +547,9 @@ mod tests {
             };
             assert_eq!(tau, 0.005, "{}", path.display());
             assert_eq!(c.ddpg.exploration_noise, 0.1);
+            if stem.as_deref().is_some_and(|n| n.contains("sac")) {
+                assert_eq!(c.sac.target_entropy, Some(-2.0), "-|A|: {}", path.display());
+            }
             // The paper's task, not rlpath's defaults: its observation, its starts and
             // goals, its relabelling.
             assert_eq!(c.observation, ObservationConfig::Position);
