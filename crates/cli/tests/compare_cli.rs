@@ -332,6 +332,43 @@ fn apf_caught_in_a_cup_is_a_failure_in_the_table() {
 }
 
 #[test]
+fn a_planner_record_with_a_waypoint_off_the_map_is_left_out_of_the_paths_figure() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let out = dir.path().join("res");
+    rlpath()
+        .args(["compare", "--algos", "her-sac", "--seeds", "1", "--episodes", "2"])
+        .args(["--planners", "astar"])
+        .arg("--maps")
+        .arg(open_map())
+        .arg("--out")
+        .arg(&out)
+        .args(TINY)
+        .assert()
+        .success();
+    let figure = out.join("paths_open10.svg");
+    let svg = std::fs::read_to_string(&figure).expect("svg");
+    assert!(svg.contains("astar, length"), "the astar path is drawn");
+
+    // A damaged record (still valid JSON): the report is written without that path.
+    let record = out.join("planners/open10__astar__0.json");
+    let mut rec: Value =
+        serde_json::from_str(&std::fs::read_to_string(&record).expect("record")).expect("json");
+    rec["waypoints"] = serde_json::json!([[1.0, 1.0], [100.0, 100.0]]);
+    std::fs::write(&record, rec.to_string()).expect("write");
+    rlpath()
+        .arg("report")
+        .arg(&out)
+        .assert()
+        .success()
+        .stderr(predicate::str::contains(
+            "no astar path on open10 in the paths figure",
+        ));
+    let svg = std::fs::read_to_string(&figure).expect("svg");
+    assert!(!svg.contains("astar, length"), "the damaged path is left out");
+    assert!(svg.contains("exact shortest"));
+}
+
+#[test]
 fn report_of_a_directory_without_runs_fails_naming_it() {
     let dir = tempfile::tempdir().expect("tempdir");
     rlpath()

@@ -68,18 +68,18 @@ pub fn render_paths(
     exact: Option<&[Point]>,
     out: &Path,
 ) -> Result<(), RenderError> {
-    let greedy = paths.iter().map(|p| PathOverlay {
-        label: p.label(),
-        points: p.points.clone(),
-        color: p.color,
-        dashed: false,
-    });
-    let planned = planners.iter().map(|p| PathOverlay {
-        label: p.label(),
-        points: p.points.clone(),
-        color: p.color,
-        dashed: true,
-    });
+    let overlay = |label: String, points: &[Point], color: RGBColor, dashed: bool| PathOverlay {
+        label,
+        points: points.to_vec(),
+        color,
+        dashed,
+    };
+    let greedy = paths
+        .iter()
+        .map(|p| overlay(p.label(), &p.points, p.color, false));
+    let planned = planners
+        .iter()
+        .map(|p| overlay(p.label(), &p.points, p.color, true));
     render_with_exact(map, greedy.chain(planned).collect(), exact, out)
 }
 

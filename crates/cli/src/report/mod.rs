@@ -461,8 +461,19 @@ fn draw_figures(
         // Each classical planner's path from its first seed that found one (the exact
         // planner's is the grey reference already), coloured after the algorithms.
         let mut planned: Vec<PlannerPath> = Vec::new();
+        let inside = |&[x, y]: &[f64; 2]| {
+            (0.0..=map.width()).contains(&x) && (0.0..=map.height()).contains(&y)
+        };
         for r in sel.planners.iter().filter(|r| r.map == *m && r.success) {
             if r.planner == "exact" || planned.iter().any(|p| p.planner == r.planner) {
+                continue;
+            }
+            if !r.waypoints.iter().all(inside) {
+                warnings.push(format!(
+                    "no {} path on {m} in the paths figure: its record (seed {}) has a \
+                     waypoint outside the map",
+                    r.planner, r.seed
+                ));
                 continue;
             }
             planned.push(PlannerPath {
