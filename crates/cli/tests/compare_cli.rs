@@ -336,7 +336,15 @@ fn a_planner_record_with_a_waypoint_off_the_map_is_left_out_of_the_paths_figure(
     let dir = tempfile::tempdir().expect("tempdir");
     let out = dir.path().join("res");
     rlpath()
-        .args(["compare", "--algos", "her-sac", "--seeds", "1", "--episodes", "2"])
+        .args([
+            "compare",
+            "--algos",
+            "her-sac",
+            "--seeds",
+            "1",
+            "--episodes",
+            "2",
+        ])
         .args(["--planners", "astar"])
         .arg("--maps")
         .arg(open_map())
@@ -364,7 +372,10 @@ fn a_planner_record_with_a_waypoint_off_the_map_is_left_out_of_the_paths_figure(
             "no astar path on open10 in the paths figure",
         ));
     let svg = std::fs::read_to_string(&figure).expect("svg");
-    assert!(!svg.contains("astar, length"), "the damaged path is left out");
+    assert!(
+        !svg.contains("astar, length"),
+        "the damaged path is left out"
+    );
     assert!(svg.contains("exact shortest"));
 }
 
