@@ -3,6 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
+use assert_cmd::Command;
 use predicates::prelude::*;
 use serde_json::Value;
 
@@ -122,6 +123,19 @@ fn compare_writes_runs_and_a_table_that_matches_them_and_resumes() {
             assert_eq!(a[key], b[key], "{key}");
         }
     }
+}
+
+/// `rlpath compare` of her-sac on `map`, seed 0 only, `episodes` each, with `planners`.
+fn her_sac_one_seed(map: &Path, episodes: &str, planners: &str, out: &Path) -> Command {
+    let mut cmd = rlpath();
+    cmd.args(["compare", "--algos", "her-sac", "--seeds", "1"])
+        .args(["--episodes", episodes, "--planners", planners])
+        .arg("--maps")
+        .arg(map)
+        .arg("--out")
+        .arg(out)
+        .args(TINY);
+    cmd
 }
 
 fn summary(out: &Path, run: &str) -> Value {
@@ -281,23 +295,7 @@ fn apf_caught_in_a_cup_is_a_failure_in_the_table() {
     let dir = tempfile::tempdir().expect("tempdir");
     let out = dir.path().join("cup");
     let cup: PathBuf = root().join("tests/maps/cup10.toml");
-    let output = rlpath()
-        .args([
-            "compare",
-            "--algos",
-            "her-sac",
-            "--seeds",
-            "1",
-            "--episodes",
-            "3",
-            "--planners",
-            "apf,exact",
-        ])
-        .arg("--maps")
-        .arg(&cup)
-        .arg("--out")
-        .arg(&out)
-        .args(TINY)
+    let output = her_sac_one_seed(&cup, "3", "apf,exact", &out)
         .output()
         .expect("runs");
     assert!(
@@ -335,22 +333,7 @@ fn apf_caught_in_a_cup_is_a_failure_in_the_table() {
 fn a_planner_record_with_a_waypoint_off_the_map_is_left_out_of_the_paths_figure() {
     let dir = tempfile::tempdir().expect("tempdir");
     let out = dir.path().join("res");
-    rlpath()
-        .args([
-            "compare",
-            "--algos",
-            "her-sac",
-            "--seeds",
-            "1",
-            "--episodes",
-            "2",
-        ])
-        .args(["--planners", "astar"])
-        .arg("--maps")
-        .arg(open_map())
-        .arg("--out")
-        .arg(&out)
-        .args(TINY)
+    her_sac_one_seed(&open_map(), "2", "astar", &out)
         .assert()
         .success();
     let figure = out.join("paths_open10.svg");
