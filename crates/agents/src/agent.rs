@@ -90,6 +90,31 @@ pub trait Agent: Send {
     fn load_tensors(&mut self, tensors: &LoadedTensors) -> Result<(), NnError>;
 }
 
+/// A learner setting that cannot be used: the field, named as in its configuration section
+/// (`tau`, `actor_lr`), and why.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FieldError {
+    pub field: &'static str,
+    pub reason: String,
+}
+
+impl FieldError {
+    pub(crate) fn new(field: &'static str, reason: impl Into<String>) -> Self {
+        Self {
+            field,
+            reason: reason.into(),
+        }
+    }
+}
+
+impl fmt::Display for FieldError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "`{}` {}", self.field, self.reason)
+    }
+}
+
+impl std::error::Error for FieldError {}
+
 /// Returns an error naming `network` when one of its parameters is NaN or infinite.
 pub(crate) fn finite_params(
     params: &[f32],

@@ -23,7 +23,7 @@ pub mod sac;
 pub mod squash;
 pub mod td3;
 
-pub use agent::{Agent, AgentError, AgentRng, LoadedTensors, Tensors, UpdateStats};
+pub use agent::{Agent, AgentError, AgentRng, FieldError, LoadedTensors, Tensors, UpdateStats};
 pub use critics::Critics;
 pub use sac::{Sac, SacConfig, SacForm};
 pub use td3::{Td3, Td3Config};

@@ -24,7 +24,8 @@ use rand_distr::StandardNormal;
 use serde::{Deserialize, Serialize};
 
 use crate::agent::{
-    finite, finite_params, Agent, AgentError, AgentRng, LoadedTensors, Tensors, UpdateStats,
+    finite, finite_params, Agent, AgentError, AgentRng, FieldError, LoadedTensors, Tensors,
+    UpdateStats,
 };
 use crate::checkpoint::{count, load_trained, save_net, save_trained, tensor};
 use crate::critics::Critics;
@@ -102,7 +103,7 @@ impl Default for SacConfig {
 
 impl SacConfig {
     /// Checks every field; the error names the first bad one.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), FieldError> {
         check_common(&self.hidden, self.gamma, self.tau)?;
         for (name, v) in [
             ("actor_lr", self.actor_lr),
@@ -111,23 +112,30 @@ impl SacConfig {
             ("alpha", self.alpha),
         ] {
             if !(v.is_finite() && v > 0.0) {
-                return Err(format!(
-                    "`{name}` must be a positive finite number, found {v}"
+                return Err(FieldError::new(
+                    name,
+                    format!("must be a positive finite number, found {v}"),
                 ));
             }
         }
         if let Some(h) = self.target_entropy {
             if !h.is_finite() {
-                return Err(format!("`target_entropy` must be finite, found {h}"));
+                return Err(FieldError::new(
+                    "target_entropy",
+                    format!("must be finite, found {h}"),
+                ));
             }
         }
         if !(self.log_std_min.is_finite()
             && self.log_std_max.is_finite()
             && self.log_std_min < self.log_std_max)
         {
-            return Err(format!(
-                "`log_std_min` ({}) must be below `log_std_max` ({}), both finite",
-                self.log_std_min, self.log_std_max
+            return Err(FieldError::new(
+                "log_std_min",
+                format!(
+                    "must be below `log_std_max`, both finite; found {} and {}",
+                    self.log_std_min, self.log_std_max
+                ),
             ));
         }
         Ok(())
@@ -135,17 +143,24 @@ impl SacConfig {
 }
 
 /// Checks the fields every algorithm has.
-pub(crate) fn check_common(hidden: &[usize], gamma: f64, tau: f64) -> Result<(), String> {
+pub(crate) fn check_common(hidden: &[usize], gamma: f64, tau: f64) -> Result<(), FieldError> {
     if hidden.is_empty() || hidden.len() > 16 || hidden.iter().any(|&h| h == 0 || h > 4096) {
-        return Err(format!(
-            "`hidden` must list 1 to 16 layer sizes in 1..=4096, found {hidden:?}"
+        return Err(FieldError::new(
+            "hidden",
+            format!("must list 1 to 16 layer sizes in 1..=4096, found {hidden:?}"),
         ));
     }
     if !(gamma.is_finite() && (0.0..=1.0).contains(&gamma)) {
-        return Err(format!("`gamma` must be in [0, 1], found {gamma}"));
+        return Err(FieldError::new(
+            "gamma",
+            format!("must be in [0, 1], found {gamma}"),
+        ));
     }
     if !(tau.is_finite() && tau > 0.0 && tau <= 1.0) {
-        return Err(format!("`tau` must be in (0, 1], found {tau}"));
+        return Err(FieldError::new(
+            "tau",
+            format!("must be in (0, 1], found {tau}"),
+        ));
     }
     Ok(())
 }

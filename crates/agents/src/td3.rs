@@ -14,7 +14,8 @@ use rand_distr::StandardNormal;
 use serde::{Deserialize, Serialize};
 
 use crate::agent::{
-    finite, finite_params, Agent, AgentError, AgentRng, LoadedTensors, Tensors, UpdateStats,
+    finite, finite_params, Agent, AgentError, AgentRng, FieldError, LoadedTensors, Tensors,
+    UpdateStats,
 };
 use crate::checkpoint::{count, load_trained, save_net, save_trained};
 use crate::critics::Critics;
@@ -84,12 +85,13 @@ impl Td3Config {
     }
 
     /// Checks every field; the error names the first bad one.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), FieldError> {
         check_common(&self.hidden, self.gamma, self.tau)?;
         for (name, v) in [("actor_lr", self.actor_lr), ("critic_lr", self.critic_lr)] {
             if !(v.is_finite() && v > 0.0) {
-                return Err(format!(
-                    "`{name}` must be a positive finite number, found {v}"
+                return Err(FieldError::new(
+                    name,
+                    format!("must be a positive finite number, found {v}"),
                 ));
             }
         }
@@ -99,19 +101,20 @@ impl Td3Config {
             ("exploration_noise", self.exploration_noise),
         ] {
             if !(v.is_finite() && v >= 0.0) {
-                return Err(format!(
-                    "`{name}` must be a non-negative finite number, found {v}"
+                return Err(FieldError::new(
+                    name,
+                    format!("must be a non-negative finite number, found {v}"),
                 ));
             }
         }
         if !(1..=2).contains(&self.n_critics) {
-            return Err(format!(
-                "`n_critics` must be 1 or 2, found {}",
-                self.n_critics
+            return Err(FieldError::new(
+                "n_critics",
+                format!("must be 1 or 2, found {}", self.n_critics),
             ));
         }
         if self.policy_delay == 0 {
-            return Err("`policy_delay` must be at least 1".into());
+            return Err(FieldError::new("policy_delay", "must be at least 1"));
         }
         Ok(())
     }

@@ -261,6 +261,19 @@ fn key_line(src: &str, key: &str) -> Option<usize> {
     None
 }
 
+/// An error of a section's own validation, by the full key of its `field` when it names one
+/// (`observation.rays`, `sac.tau`), else by the section with the whole message.
+fn section_error(
+    section: &str,
+    field: Option<(&str, String)>,
+    whole: &dyn fmt::Display,
+) -> ConfigError {
+    match field {
+        Some((field, reason)) => invalid(&qualify(section, field), reason),
+        None => invalid(section, whole.to_string()),
+    }
+}
+
 /// `section.field`, unless `field` already starts with the section.
 fn qualify(section: &str, field: &str) -> String {
     match field.strip_prefix(section) {
@@ -473,34 +486,34 @@ impl RunConfig {
                 format!("must be in [0, 1], found {}", t.random_goal_fraction),
             ));
         }
-        let env_error = |section: &str, e: rlpath_env::Error| match e.kind() {
+        // Each section's own validation names its field; the error names the full key.
+        let env_field = |e: &rlpath_env::Error| match e.kind() {
             rlpath_env::ErrorKind::InvalidConfig { field, reason } => {
-                invalid(&qualify(section, field), reason.clone())
+                Some((*field, reason.clone()))
             }
-            _ => invalid(section, e.to_string()),
+            _ => None,
         };
-        self.env.validate().map_err(|e| env_error("env", e))?;
+        self.env
+            .validate()
+            .map_err(|e| section_error("env", env_field(&e), &e))?;
         self.observation
             .validate()
-            .map_err(|e| env_error("observation", e))?;
-        self.replay.validate().map_err(|e| match e.kind() {
-            rlpath_replay::ErrorKind::InvalidConfig { field, reason } => {
-                invalid(&qualify("replay", field), reason.clone())
-            }
-            _ => invalid("replay", e.to_string()),
+            .map_err(|e| section_error("observation", env_field(&e), &e))?;
+        self.replay.validate().map_err(|e| {
+            let field = match e.kind() {
+                rlpath_replay::ErrorKind::InvalidConfig { field, reason } => {
+                    Some((*field, reason.clone()))
+                }
+                _ => None,
+            };
+            section_error("replay", field, &e)
         })?;
         for (name, r) in [
             ("sac", self.sac.validate()),
             ("td3", self.td3.validate()),
             ("ddpg", self.ddpg.validate()),
         ] {
-            // The learners name their field first, in backticks: "`tau` must be ...".
-            r.map_err(
-                |e| match e.strip_prefix('`').and_then(|r| r.split_once('`')) {
-                    Some((field, rest)) => invalid(&qualify(name, field), rest.trim_start()),
-                    None => invalid(name, e),
-                },
-            )?;
+            r.map_err(|e| section_error(name, Some((e.field, e.reason.clone())), &e))?;
         }
         Ok(())
     }
