@@ -13,12 +13,13 @@ cd "$(dirname "$0")/.."
 secs=${1:-60}
 export RLPATH_FUZZ_SECONDS=$secs
 status=0
-for target in "rlpath-planners fuzz_map" "rlpath-train fuzz_config" \
-              "rlpath-agents fuzz_checkpoint" "rlpath-train fuzz_state"; do
+# Each crate's integration tests are one binary, `it`; a fuzz module is a filter on it.
+for target in "rlpath-planners fuzz_map::" "rlpath-train fuzz_config::" \
+              "rlpath-train fuzz_checkpoint::" "rlpath-train fuzz_state::"; do
   set -- $target
-  echo "== $1 --test $2 ($secs s per fuzz test)"
+  echo "== $1 --test it $2 ($secs s per fuzz test)"
   rc=0
-  out=$(cargo test -q -p "$1" --test "$2" -- --nocapture --test-threads 1 2>&1) || rc=$?
+  out=$(cargo test -q -p "$1" --test it "$2" -- --nocapture --test-threads 1 2>&1) || rc=$?
   # libtest prints "test NAME ... " before a test's own lines: match anywhere in a line.
   grep -oE "fuzz [a-z_]+: .*|panicked.*|minimal failing input.*|test result.*" <<<"$out" || true
   if [ "$rc" != 0 ]; then

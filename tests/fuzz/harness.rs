@@ -1,4 +1,4 @@
-//! The fuzz harness shared by the fuzz targets (`crates/*/tests/fuzz_*.rs`, included with
+//! The fuzz harness shared by the fuzz targets (`crates/*/tests/it/fuzz_*.rs`, included with
 //! `#[path]`): proptest generating inputs, run a bounded number of cases.
 //!
 //! In the test suite each target runs its `default_cases` from a fixed seed (the same

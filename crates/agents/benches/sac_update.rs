@@ -66,7 +66,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rlpath_agents::nn::alloc_audit;
 use rlpath_agents::{Agent, Sac, SacConfig, SacForm, Td3, Td3Config};
-use rlpath_replay::Batch;
+use rlpath_core::Batch;
 
 const OBS: usize = 4;
 const ACT: usize = 2;

@@ -1,21 +1,12 @@
 //! The [`Agent`] interface the trainer drives, and what an update reports.
 
-use std::collections::BTreeMap;
-use std::fmt;
-
 use rand_chacha::ChaCha8Rng;
-use rlpath_replay::Batch;
+use rlpath_core::{Batch, Tensor, TensorMap};
 
 use crate::nn::NnError;
 
 /// The random number generator agents draw from (explicitly seeded by the trainer).
 pub type AgentRng = ChaCha8Rng;
-
-/// Named tensors as saved in a checkpoint: name, shape, values.
-pub type Tensors = Vec<(String, Vec<usize>, Vec<f32>)>;
-
-/// Tensors as loaded from a checkpoint.
-pub type LoadedTensors = BTreeMap<String, (Vec<usize>, Vec<f32>)>;
 
 /// Losses and statistics of one gradient update (for logs and numerical guards).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -33,34 +24,20 @@ pub struct UpdateStats {
 }
 
 /// A training failure that stops the run.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum AgentError {
     /// A loss, a Q-value or a network's parameter became NaN or infinite (`what` is
     /// `loss`, `q_value` or `parameter`; `update` the update that produced it, from 1).
+    #[error(
+        "non-finite {what} in network `{network}` at update {update}: training diverged (try a \
+         smaller learning rate)"
+    )]
     NonFinite {
         network: &'static str,
         what: &'static str,
         update: u64,
     },
 }
-
-impl fmt::Display for AgentError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            AgentError::NonFinite {
-                network,
-                what,
-                update,
-            } => write!(
-                f,
-                "non-finite {what} in network `{network}` at update {update}: training \
-                 diverged (try a smaller learning rate)"
-            ),
-        }
-    }
-}
-
-impl std::error::Error for AgentError {}
 
 /// An off-policy agent with actions in `[-1, 1]^act_dim` (the trainer scales them to the
 /// environment's range).
@@ -84,36 +61,12 @@ pub trait Agent: Send {
     fn update(&mut self, batch: &Batch, rng: &mut AgentRng) -> Result<UpdateStats, AgentError>;
     /// Gradient updates done so far.
     fn updates(&self) -> u64;
-    /// Every parameter and optimiser state, named (the actor's first, as `actor.*`).
-    fn tensors(&self) -> Tensors;
+    /// Every parameter and optimiser state, named (the actor's first, as `actor.*`; see
+    /// [`crate::tensors`] for the names).
+    fn tensors(&self) -> Vec<Tensor>;
     /// Restores what [`Agent::tensors`] saved; a missing or misshapen tensor is an error.
-    fn load_tensors(&mut self, tensors: &LoadedTensors) -> Result<(), NnError>;
+    fn load_tensors(&mut self, tensors: &TensorMap) -> Result<(), NnError>;
 }
-
-/// A learner setting that cannot be used: the field, named as in its configuration section
-/// (`tau`, `actor_lr`), and why.
-#[derive(Clone, Debug, PartialEq)]
-pub struct FieldError {
-    pub field: &'static str,
-    pub reason: String,
-}
-
-impl FieldError {
-    pub(crate) fn new(field: &'static str, reason: impl Into<String>) -> Self {
-        Self {
-            field,
-            reason: reason.into(),
-        }
-    }
-}
-
-impl fmt::Display for FieldError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "`{}` {}", self.field, self.reason)
-    }
-}
-
-impl std::error::Error for FieldError {}
 
 /// Returns an error naming `network` when one of its parameters is NaN or infinite.
 pub(crate) fn finite_params(

@@ -3,11 +3,13 @@
 
 use rand::Rng;
 
-use crate::agent::{finite_params, AgentError, LoadedTensors, Tensors};
-use crate::checkpoint::{load_trained, save_net, save_trained};
+use rlpath_core::{Tensor, TensorMap};
+
+use crate::agent::{finite_params, AgentError};
 use crate::losses::mse;
 use crate::net::{Net, Trained};
 use crate::nn::{Activation, NnError};
+use crate::tensors::{load_mlp, load_trained, save_net, save_trained};
 
 /// The critics and (optionally) their Polyak-averaged targets.
 pub struct Critics {
@@ -184,7 +186,7 @@ impl Critics {
     }
 
     /// Named tensors: `q1.*`, `q2.*`, `q1_target.*`, ... and their optimiser states.
-    pub fn save(&self, out: &mut Tensors) {
+    pub fn save(&self, out: &mut Vec<Tensor>) {
         for (i, c) in self.online.iter().enumerate() {
             save_trained(&format!("q{}", i + 1), c, out);
         }
@@ -194,12 +196,12 @@ impl Critics {
     }
 
     /// Restores what [`Critics::save`] wrote.
-    pub fn load(&mut self, t: &LoadedTensors) -> Result<(), NnError> {
+    pub fn load(&mut self, t: &TensorMap) -> Result<(), NnError> {
         for (i, c) in self.online.iter_mut().enumerate() {
             load_trained(&format!("q{}", i + 1), c, t)?;
         }
         for (i, n) in self.target.iter_mut().enumerate() {
-            n.mlp.load_from(t, &format!("q{}_target", i + 1))?;
+            load_mlp(&mut n.mlp, t, &format!("q{}_target", i + 1))?;
         }
         Ok(())
     }

@@ -5,8 +5,12 @@
 //!   SAC's value network 0.5).
 //! - [`temperature`]: SAC's `J(log alpha) = -mean_b log alpha (logp_b + H_target)`
 //!   (arXiv:1812.05905 eq. 18), differentiated in `log alpha`.
-//! - [`policy_weights`]: the per-sample weights of SAC's actor loss
-//!   `mean_b (alpha logp_b - min Q_b)`.
+//! - [`actor_loss`]: SAC's actor loss `mean_b (alpha logp_b - min Q_b)` and the weights its
+//!   gradient carries back.
+//! - [`bellman_targets`]: the critics' target `r + gamma^h (1 - terminated) V(s')`, the one
+//!   place every algorithm forms it.
+
+use rlpath_core::Batch;
 
 use crate::nn::Scalar;
 
@@ -36,7 +40,7 @@ pub fn temperature<T: Scalar>(log_alpha: T, logp: &[T], target_entropy: T) -> (T
 /// SAC's actor loss `mean_b (alpha logp_b - min_q_b)` with its gradients:
 /// `d/d logp_b = alpha / B` into `grad_logp`, and the weight `-1 / B` that `d/d min_q_b`
 /// carries back through the critics (returned with the loss).
-pub fn policy_weights<T: Scalar>(alpha: T, logp: &[T], min_q: &[T], grad_logp: &mut [T]) -> (T, T) {
+pub fn actor_loss<T: Scalar>(alpha: T, logp: &[T], min_q: &[T], grad_logp: &mut [T]) -> (T, T) {
     let n = T::from_f64(logp.len() as f64);
     let mut loss = T::ZERO;
     for ((l, q), g) in logp.iter().zip(min_q).zip(grad_logp.iter_mut()) {
@@ -44,6 +48,19 @@ pub fn policy_weights<T: Scalar>(alpha: T, logp: &[T], min_q: &[T], grad_logp: &
         *g = alpha / n;
     }
     (loss, -T::ONE / n)
+}
+
+/// The Bellman targets of the first `values.len()` rows of `batch`, in place:
+/// `values[b]` holds the value of the next state (`V_target(s')`, `min Q_target(s', a')`, or
+/// its soft form) on entry and
+/// `r_b + gamma^{horizon_b} (1 - terminated_b) values[b]` on return. Only `terminated` cuts
+/// the bootstrap: a time-out bootstraps. `horizon` is 1 for one-step transitions and up
+/// to `n` for n-step returns.
+pub fn bellman_targets(batch: &Batch, gamma: f32, values: &mut [f32]) {
+    for (b, v) in values.iter_mut().enumerate() {
+        *v = batch.reward[b]
+            + gamma.powi(batch.horizon[b] as i32) * (1.0 - batch.terminated[b]) * *v;
+    }
 }
 
 #[cfg(test)]
@@ -84,16 +101,27 @@ mod tests {
     }
 
     #[test]
-    fn policy_weights_match_finite_differences() {
+    fn bellman_targets_cut_only_at_termination_and_discount_by_horizon() {
+        let mut batch = Batch::new(3, 1, 1);
+        batch.reward.copy_from_slice(&[1.0, -1.0, 0.5]);
+        batch.terminated.copy_from_slice(&[0.0, 1.0, 0.0]);
+        batch.horizon.copy_from_slice(&[1.0, 1.0, 3.0]);
+        let mut v = [2.0f32, 100.0, 4.0];
+        bellman_targets(&batch, 0.5, &mut v);
+        assert_eq!(v, [1.0 + 0.5 * 2.0, -1.0, 0.5 + 0.125 * 4.0]);
+    }
+
+    #[test]
+    fn actor_loss_gradients_match_finite_differences() {
         let logp = [-1.0, 0.5];
         let min_q = [2.0, -3.0];
         let alpha = 0.2;
         let mut g = [0.0; 2];
-        let (_, wq) = policy_weights(alpha, &logp, &min_q, &mut g);
+        let (_, wq) = actor_loss(alpha, &logp, &min_q, &mut g);
         for k in 0..2 {
-            let f = |x: &[f64]| policy_weights(alpha, x, &min_q, &mut [0.0; 2]).0;
+            let f = |x: &[f64]| actor_loss(alpha, x, &min_q, &mut [0.0; 2]).0;
             assert!((fd(f, &logp, k) - g[k]).abs() < 1e-8);
-            let f = |x: &[f64]| policy_weights(alpha, &logp, x, &mut [0.0; 2]).0;
+            let f = |x: &[f64]| actor_loss(alpha, &logp, x, &mut [0.0; 2]).0;
             assert!((fd(f, &min_q, k) - wq).abs() < 1e-8);
         }
     }

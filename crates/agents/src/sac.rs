@@ -23,17 +23,14 @@ use rand::Rng;
 use rand_distr::StandardNormal;
 use serde::{Deserialize, Serialize};
 
-use crate::agent::{
-    finite, finite_params, Agent, AgentError, AgentRng, FieldError, LoadedTensors, Tensors,
-    UpdateStats,
-};
-use crate::checkpoint::{count, load_trained, save_net, save_trained, tensor};
+use crate::agent::{finite, finite_params, Agent, AgentError, AgentRng, UpdateStats};
 use crate::critics::Critics;
-use crate::losses::{mse, policy_weights, temperature};
+use crate::losses::{actor_loss, bellman_targets, mse, temperature};
 use crate::net::{Net, Trained};
 use crate::nn::{Activation, Adam, AdamConfig, NnError};
 use crate::squash::{self, LogStdBounds};
-use rlpath_replay::Batch;
+use crate::tensors::{count, load_mlp, load_trained, save_net, save_trained, tensor};
+use rlpath_core::{Batch, FieldError, Tensor, TensorMap};
 
 /// Which SAC.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -45,7 +42,9 @@ pub enum SacForm {
     Modern,
 }
 
-/// SAC hyperparameters. Defaults are the HER-SAC paper's protocol (PATHWORLD.md).
+/// SAC hyperparameters. Defaults are rlpath's: the HER-SAC paper's protocol (PATHWORLD.md,
+/// "The paper's protocol") but for `tau` (0.01; the paper's 0.005) and `target_entropy`
+/// (-1; the paper's and the usual `-|A|`, -2), as `configs/paper/` restores.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct SacConfig {
@@ -331,7 +330,7 @@ impl Sac {
     /// actor's forward cache of the last `sample_policy(obs)`. Returns the loss.
     fn step_actor(&mut self, batch: usize, alpha: f32) -> f64 {
         let a = self.act_dim;
-        let (loss, _) = policy_weights(
+        let (loss, _) = actor_loss(
             alpha,
             &self.logp[..batch],
             &self.min_q[..batch],
@@ -364,10 +363,9 @@ impl Sac {
         self.critics
             .target_min(&batch.next_obs, &self.next_act, n, &mut self.y);
         for b in 0..n {
-            let soft = self.y[b] - alpha * self.next_logp[b];
-            self.y[b] = batch.reward[b]
-                + gamma.powi(batch.horizon[b] as i32) * (1.0 - batch.terminated[b]) * soft;
+            self.y[b] -= alpha * self.next_logp[b];
         }
+        bellman_targets(batch, gamma, &mut self.y[..n]);
         // Policy sample at s (kept for the actor step), then the temperature.
         self.sample_policy(&batch.obs, n, rng, false);
         self.step_alpha(n);
@@ -428,10 +426,8 @@ impl Sac {
         value.v.step(&self.grad_v[..n]);
         // Q towards r + gamma (1 - terminated) V_target(s') (eqs. 7-8).
         let vt = value.v_target.forward(&batch.next_obs, n);
-        for b in 0..n {
-            self.y[b] = batch.reward[b]
-                + gamma.powi(batch.horizon[b] as i32) * (1.0 - batch.terminated[b]) * vt[b];
-        }
+        self.y[..n].copy_from_slice(&vt[..n]);
+        bellman_targets(batch, gamma, &mut self.y[..n]);
         let (critic_loss, q_mean) =
             self.critics
                 .regress(&batch.obs, &batch.action, &self.y, n, 0.5);
@@ -538,7 +534,7 @@ impl Agent for Sac {
         self.updates
     }
 
-    fn tensors(&self) -> Tensors {
+    fn tensors(&self) -> Vec<Tensor> {
         let mut out = Vec::new();
         save_trained("actor", &self.actor, &mut out);
         self.critics.save(&mut out);
@@ -546,21 +542,21 @@ impl Agent for Sac {
             save_trained("v", &v.v, &mut out);
             save_net("v_target", &v.v_target, &mut out);
         }
-        out.push(("log_alpha".into(), vec![1], vec![self.log_alpha]));
+        out.push(Tensor::scalar("log_alpha", self.log_alpha));
         let (m, v, t) = self.alpha_adam.state();
-        out.push(("optim.log_alpha.m".into(), vec![1], m.to_vec()));
-        out.push(("optim.log_alpha.v".into(), vec![1], v.to_vec()));
-        out.push(("optim.log_alpha.t".into(), vec![1], vec![t as f32]));
-        out.push(("updates".into(), vec![1], vec![self.updates as f32]));
+        out.push(Tensor::flat("optim.log_alpha.m", m.to_vec()));
+        out.push(Tensor::flat("optim.log_alpha.v", v.to_vec()));
+        out.push(Tensor::scalar("optim.log_alpha.t", t as f32));
+        out.push(Tensor::scalar("updates", self.updates as f32));
         out
     }
 
-    fn load_tensors(&mut self, t: &LoadedTensors) -> Result<(), NnError> {
+    fn load_tensors(&mut self, t: &TensorMap) -> Result<(), NnError> {
         load_trained("actor", &mut self.actor, t)?;
         self.critics.load(t)?;
         if let Some(v) = &mut self.value {
             load_trained("v", &mut v.v, t)?;
-            v.v_target.mlp.load_from(t, "v_target")?;
+            load_mlp(&mut v.v_target.mlp, t, "v_target")?;
         }
         self.log_alpha = tensor(t, "log_alpha", 1)?[0];
         let m = tensor(t, "optim.log_alpha.m", 1)?;

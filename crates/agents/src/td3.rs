@@ -13,16 +13,14 @@ use rand::Rng;
 use rand_distr::StandardNormal;
 use serde::{Deserialize, Serialize};
 
-use crate::agent::{
-    finite, finite_params, Agent, AgentError, AgentRng, FieldError, LoadedTensors, Tensors,
-    UpdateStats,
-};
-use crate::checkpoint::{count, load_trained, save_net, save_trained};
+use crate::agent::{finite, finite_params, Agent, AgentError, AgentRng, UpdateStats};
 use crate::critics::Critics;
+use crate::losses::bellman_targets;
 use crate::net::{Net, Trained};
 use crate::nn::{Activation, NnError};
 use crate::sac::check_common;
-use rlpath_replay::Batch;
+use crate::tensors::{count, load_mlp, load_trained, save_net, save_trained};
+use rlpath_core::{Batch, FieldError, Tensor, TensorMap};
 
 /// TD3 / DDPG hyperparameters. `Default` is TD3 with the HER-SAC paper's protocol.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -133,7 +131,9 @@ pub struct Td3 {
     next_act: Vec<f32>,
     act: Vec<f32>,
     y: Vec<f32>,
-    min_q: Vec<f32>,
+    /// The weight `-1 / B` of each Q value in the actor's loss `-mean Q_1(s, mu(s))`: the
+    /// output gradient sent back through `Q_1`.
+    q_weights: Vec<f32>,
     grad_act: Vec<f32>,
 }
 
@@ -179,7 +179,7 @@ impl Td3 {
             next_act: vec![0.0; b * act_dim],
             act: vec![0.0; b * act_dim],
             y: vec![0.0; b],
-            min_q: vec![0.0; b],
+            q_weights: vec![0.0; b],
             grad_act: vec![0.0; b * act_dim],
         }
     }
@@ -244,10 +244,7 @@ impl Agent for Td3 {
         }
         self.critics
             .target_min(&batch.next_obs, &self.next_act, n, &mut self.y);
-        for b in 0..n {
-            self.y[b] = batch.reward[b]
-                + gamma.powi(batch.horizon[b] as i32) * (1.0 - batch.terminated[b]) * self.y[b];
-        }
+        bellman_targets(batch, gamma, &mut self.y[..n]);
         let (critic_loss, q_mean) =
             self.critics
                 .regress(&batch.obs, &batch.action, &self.y, n, 1.0);
@@ -265,8 +262,8 @@ impl Agent for Td3 {
             let q1 = &mut self.critics.online[0].net;
             let q = q1.forward_pair(&batch.obs, self.obs_dim, &self.act, a, n);
             let loss = -q.iter().map(|&v| f64::from(v)).sum::<f64>() / n as f64;
-            self.min_q[..n].fill(-1.0 / n as f32);
-            let gin = q1.input_grad(&self.min_q[..n], n);
+            self.q_weights[..n].fill(-1.0 / n as f32);
+            let gin = q1.input_grad(&self.q_weights[..n], n);
             let w = self.obs_dim + a;
             for b in 0..n {
                 for j in 0..a {
@@ -295,18 +292,18 @@ impl Agent for Td3 {
         self.updates
     }
 
-    fn tensors(&self) -> Tensors {
+    fn tensors(&self) -> Vec<Tensor> {
         let mut out = Vec::new();
         save_trained("actor", &self.actor, &mut out);
         save_net("actor_target", &self.actor_target, &mut out);
         self.critics.save(&mut out);
-        out.push(("updates".into(), vec![1], vec![self.updates as f32]));
+        out.push(Tensor::scalar("updates", self.updates as f32));
         out
     }
 
-    fn load_tensors(&mut self, t: &LoadedTensors) -> Result<(), NnError> {
+    fn load_tensors(&mut self, t: &TensorMap) -> Result<(), NnError> {
         load_trained("actor", &mut self.actor, t)?;
-        self.actor_target.mlp.load_from(t, "actor_target")?;
+        load_mlp(&mut self.actor_target.mlp, t, "actor_target")?;
         self.critics.load(t)?;
         self.updates = count(t, "updates")?;
         Ok(())

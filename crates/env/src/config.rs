@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::Error;
+use rlpath_core::FieldError;
 
 /// How an action is limited before it moves the robot.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -69,9 +69,9 @@ impl Default for EnvConfig {
 
 impl EnvConfig {
     /// Checks every field; the first bad one is named in the error.
-    pub fn validate(&self) -> Result<(), Error> {
+    pub fn validate(&self) -> Result<(), FieldError> {
         if self.max_steps == 0 {
-            return Err(Error::config("max_steps", "must be at least 1"));
+            return Err(FieldError::new("max_steps", "must be at least 1"));
         }
         for (field, v) in [
             ("r_goal", self.r_goal),
@@ -79,11 +79,11 @@ impl EnvConfig {
             ("r_step", self.r_step),
         ] {
             if !v.is_finite() {
-                return Err(Error::config(field, format!("must be finite, found {v}")));
+                return Err(FieldError::new(field, format!("must be finite, found {v}")));
             }
         }
         if !(self.max_action.is_finite() && self.max_action > 0.0) {
-            return Err(Error::config(
+            return Err(FieldError::new(
                 "max_action",
                 format!(
                     "must be a positive finite number, found {}",

@@ -1,18 +1,23 @@
 //! The environment crate's error type.
 
-use std::fmt;
+use rlpath_core::FieldError;
 
 /// An error from configuring or stepping an environment.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error(transparent)]
 pub struct Error {
     kind: ErrorKind,
 }
 
 /// What went wrong.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum ErrorKind {
     /// An action component is NaN or infinite (never silently clipped).
+    #[error(
+        "non-finite action component {component} = {value} (environment {instance}); actions \
+         must be finite numbers"
+    )]
     NonFiniteAction {
         /// Index of the environment instance (0 for a single environment).
         instance: usize,
@@ -21,12 +26,19 @@ pub enum ErrorKind {
         value: f64,
     },
     /// The action has the wrong number of components.
+    #[error("action has {found} components, expected {expected}")]
     ActionShape { expected: usize, found: usize },
     /// `step` was called on an episode that has already terminated or been truncated.
+    #[error("step called after the episode ended (terminated or truncated): call reset first")]
     EpisodeOver,
-    /// A configuration field is invalid.
-    InvalidConfig { field: &'static str, reason: String },
+    /// A setting is invalid (a configuration field or a constructor argument).
+    #[error("invalid environment setting `{}`: {}", .0.field, .0.reason)]
+    InvalidConfig(FieldError),
     /// A start or goal passed to `reset_to` is not a free position of the map.
+    #[error(
+        "{what} ({x}, {y}) is not a free position of the map (outside the shrunk world or \
+         inside a grown obstacle)"
+    )]
     InvalidPosition { what: &'static str, x: f64, y: f64 },
 }
 
@@ -40,42 +52,12 @@ impl Error {
     }
 
     pub(crate) fn config(field: &'static str, reason: impl Into<String>) -> Self {
-        Self::new(ErrorKind::InvalidConfig {
-            field,
-            reason: reason.into(),
-        })
+        Self::new(ErrorKind::InvalidConfig(FieldError::new(field, reason)))
     }
 }
 
-impl fmt::Display for Error {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match &self.kind {
-            ErrorKind::NonFiniteAction {
-                instance,
-                component,
-                value,
-            } => write!(
-                f,
-                "non-finite action component {component} = {value} (environment {instance}); \
-                 actions must be finite numbers"
-            ),
-            ErrorKind::ActionShape { expected, found } => {
-                write!(f, "action has {found} components, expected {expected}")
-            }
-            ErrorKind::EpisodeOver => write!(
-                f,
-                "step called after the episode ended (terminated or truncated): call reset first"
-            ),
-            ErrorKind::InvalidConfig { field, reason } => {
-                write!(f, "invalid environment setting `{field}`: {reason}")
-            }
-            ErrorKind::InvalidPosition { what, x, y } => write!(
-                f,
-                "{what} ({x}, {y}) is not a free position of the map (outside the shrunk \
-                 world or inside a grown obstacle)"
-            ),
-        }
+impl From<FieldError> for Error {
+    fn from(e: FieldError) -> Self {
+        Self::new(ErrorKind::InvalidConfig(e))
     }
 }
-
-impl std::error::Error for Error {}

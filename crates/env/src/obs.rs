@@ -10,6 +10,8 @@ use serde::{Deserialize, Serialize};
 
 use rlpath_map::{Map, Point};
 
+use rlpath_core::FieldError;
+
 use crate::error::Error;
 
 /// Scales a coordinate in `[0, size]` to `[-1, 1]`.
@@ -61,19 +63,19 @@ pub enum ObservationConfig {
 
 impl ObservationConfig {
     /// Checks the fields.
-    pub fn validate(&self) -> Result<(), Error> {
+    pub fn validate(&self) -> Result<(), FieldError> {
         if let ObservationConfig::RangeSensors {
             rays, max_range, ..
         } = self
         {
             if *rays == 0 || *rays > 360 {
-                return Err(Error::config(
+                return Err(FieldError::new(
                     "observation.rays",
                     format!("must be between 1 and 360, found {rays}"),
                 ));
             }
             if !(max_range.is_finite() && *max_range > 0.0) {
-                return Err(Error::config(
+                return Err(FieldError::new(
                     "observation.max_range",
                     format!("must be a positive finite number, found {max_range}"),
                 ));
@@ -87,7 +89,7 @@ impl ObservationConfig {
         };
         let f = self.frequencies();
         if !(min..=16).contains(&f) {
-            return Err(Error::config(
+            return Err(FieldError::new(
                 "observation.frequencies",
                 format!("must be between {min} and 16, found {f}"),
             ));

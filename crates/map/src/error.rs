@@ -1,43 +1,84 @@
 //! The map crate's error: what went wrong, and where (file, field, line).
 
-use std::fmt;
 use std::path::{Path, PathBuf};
 
 /// An error from loading, validating or querying a map.
 ///
 /// Carries where the problem is as precisely as known: the file, the field
-/// (`obstacles[2].min`, `goal`, ...) and the 1-based line in the file.
-#[derive(Debug)]
+/// (`obstacles[2].min`, `goal`, ...) and the 1-based line in the file; its message is
+/// `file, line N, field `f`: what` with the parts known.
+#[derive(Debug, thiserror::Error)]
+#[error("{}{kind}", location(.file, .line, .field))]
 pub struct Error {
+    #[source]
     kind: ErrorKind,
     file: Option<PathBuf>,
     field: Option<String>,
     line: Option<usize>,
 }
 
+/// `file, line N, field `f`: ` with the parts known (empty when none is).
+fn location(file: &Option<PathBuf>, line: &Option<usize>, field: &Option<String>) -> String {
+    let mut parts = Vec::new();
+    if let Some(file) = file {
+        parts.push(file.display().to_string());
+    }
+    if let Some(line) = line {
+        parts.push(format!("line {line}"));
+    }
+    if let Some(field) = field {
+        parts.push(format!("field `{field}`"));
+    }
+    if parts.is_empty() {
+        String::new()
+    } else {
+        format!("{}: ", parts.join(", "))
+    }
+}
+
 /// What went wrong.
-#[derive(Debug)]
+#[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum ErrorKind {
     /// The file could not be read.
-    Io(std::io::Error),
+    #[error("cannot read the map file: {0}")]
+    Io(#[source] std::io::Error),
     /// TOML syntax or schema error (unknown field, wrong type, missing field).
+    #[error("{0}")]
     Parse(String),
+    /// A point or corner that is not exactly two numbers `[x, y]`.
+    #[error("expected exactly 2 numbers `[x, y]`, found {found} (nothing is dropped or guessed)")]
+    PointLength { found: usize },
     /// A number is NaN or infinite.
+    #[error("expected a finite number, found {value}")]
     NonFinite { value: f64 },
     /// A number that must be non-negative (or positive) is not.
+    #[error("expected {expected}, found {value}")]
     OutOfRange { value: f64, expected: &'static str },
     /// An obstacle whose min corner is not strictly below its max corner.
+    #[error("obstacle min {min:?} must be strictly below max {max:?} in both x and y")]
     EmptyObstacle { min: [f64; 2], max: [f64; 2] },
     /// An obstacle that does not overlap the world at all.
+    #[error("obstacle from {min:?} to {max:?} lies wholly outside the world")]
     ObstacleOutsideWorld { min: [f64; 2], max: [f64; 2] },
     /// A point outside the world shrunk by the robot's clearance.
+    #[error(
+        "{point:?} is outside the world shrunk by the robot's clearance, x in [{}, {}], y in \
+         [{}, {}]",
+        bounds[0], bounds[2], bounds[1], bounds[3]
+    )]
     OutsideWorld { point: [f64; 2], bounds: [f64; 4] },
     /// A point strictly inside the grown obstacle with this index.
+    #[error("{point:?} is inside obstacle {obstacle} grown by the robot's clearance")]
     InsideObstacle { point: [f64; 2], obstacle: usize },
     /// The start is already within `goal_tolerance` of the goal.
+    #[error(
+        "the start is already within goal_tolerance {tolerance} of the goal (distance \
+         {distance:.3}): there is nothing to learn"
+    )]
     StartAtGoal { distance: f64, tolerance: f64 },
     /// No collision-free path joins start and goal.
+    #[error("no collision-free path joins the start and the goal: the goal is unreachable")]
     Unreachable,
 }
 
@@ -90,66 +131,3 @@ impl Error {
         self.line
     }
 }
-
-impl fmt::Display for Error {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let mut wrote = false;
-        if let Some(file) = &self.file {
-            write!(f, "{}", file.display())?;
-            wrote = true;
-        }
-        if let Some(line) = self.line {
-            write!(f, "{}line {line}", if wrote { ", " } else { "" })?;
-            wrote = true;
-        }
-        if let Some(field) = &self.field {
-            write!(f, "{}field `{field}`", if wrote { ", " } else { "" })?;
-            wrote = true;
-        }
-        if wrote {
-            write!(f, ": ")?;
-        }
-        match &self.kind {
-            ErrorKind::Io(e) => write!(f, "cannot read the map file: {e}"),
-            ErrorKind::Parse(msg) => write!(f, "{msg}"),
-            ErrorKind::NonFinite { value } => write!(f, "expected a finite number, found {value}"),
-            ErrorKind::OutOfRange { value, expected } => {
-                write!(f, "expected {expected}, found {value}")
-            }
-            ErrorKind::EmptyObstacle { min, max } => write!(
-                f,
-                "obstacle min {min:?} must be strictly below max {max:?} in both x and y"
-            ),
-            ErrorKind::ObstacleOutsideWorld { min, max } => write!(
-                f,
-                "obstacle from {min:?} to {max:?} lies wholly outside the world"
-            ),
-            ErrorKind::OutsideWorld { point, bounds } => write!(
-                f,
-                "{point:?} is outside the world shrunk by the robot's clearance, \
-                 x in [{}, {}], y in [{}, {}]",
-                bounds[0], bounds[2], bounds[1], bounds[3]
-            ),
-            ErrorKind::InsideObstacle { point, obstacle } => write!(
-                f,
-                "{point:?} is inside obstacle {obstacle} grown by the robot's clearance"
-            ),
-            ErrorKind::StartAtGoal {
-                distance,
-                tolerance,
-            } => write!(
-                f,
-                "the start is already within goal_tolerance {tolerance} of the goal \
-                 (distance {distance:.3}): there is nothing to learn"
-            ),
-            ErrorKind::Unreachable => write!(
-                f,
-                "no collision-free path joins the start and the goal: the goal is unreachable"
-            ),
-        }
-    }
-}
-
-/// No `source()`: the message already ends with the I/O error's text, and a chain printer
-/// (`anyhow`'s `{:#}`) would repeat it. The I/O error itself is in [`Error::kind`].
-impl std::error::Error for Error {}

@@ -24,11 +24,13 @@ use crate::map::{
     Field, Map, MapSpec, ObstacleSpec, DEFAULT_GOAL_TOLERANCE, DEFAULT_ROBOT_RADIUS, DEFAULT_SIZE,
 };
 
+/// Points are read as lists and checked for their length here, with the field named: serde
+/// would read `[1, 2, 3]` as the point `[1, 2]` (toml drops the rest silently).
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawObstacle {
-    min: Spanned<[f64; 2]>,
-    max: Spanned<[f64; 2]>,
+    min: Spanned<Vec<f64>>,
+    max: Spanned<Vec<f64>>,
 }
 
 #[derive(Deserialize)]
@@ -38,8 +40,8 @@ struct RawMap {
     width: Option<Spanned<f64>>,
     height: Option<Spanned<f64>>,
     robot_radius: Option<Spanned<f64>>,
-    start: Spanned<[f64; 2]>,
-    goal: Spanned<[f64; 2]>,
+    start: Spanned<Vec<f64>>,
+    goal: Spanned<Vec<f64>>,
     goal_tolerance: Option<Spanned<f64>>,
     #[serde(default)]
     obstacles: Vec<Spanned<RawObstacle>>,
@@ -69,9 +71,21 @@ impl RawMap {
         }
     }
 
-    fn to_spec(&self, default_name: &str) -> MapSpec {
+    fn to_spec(&self, default_name: &str) -> Result<MapSpec, (Field, ErrorKind)> {
         let or = |s: &Option<Spanned<f64>>, d: f64| s.as_ref().map_or(d, |v| *v.get_ref());
-        MapSpec {
+        let point = |field: Field, v: &Spanned<Vec<f64>>| match v.get_ref().as_slice() {
+            &[x, y] => Ok([x, y]),
+            other => Err((field, ErrorKind::PointLength { found: other.len() })),
+        };
+        let mut obstacles = Vec::with_capacity(self.obstacles.len());
+        for (i, o) in self.obstacles.iter().enumerate() {
+            let o = o.get_ref();
+            obstacles.push(ObstacleSpec {
+                min: point(Field::ObstacleMin(i), &o.min)?,
+                max: point(Field::ObstacleMax(i), &o.max)?,
+            });
+        }
+        Ok(MapSpec {
             name: self
                 .name
                 .clone()
@@ -80,17 +94,10 @@ impl RawMap {
             height: or(&self.height, DEFAULT_SIZE),
             robot_radius: or(&self.robot_radius, DEFAULT_ROBOT_RADIUS),
             goal_tolerance: or(&self.goal_tolerance, DEFAULT_GOAL_TOLERANCE),
-            start: *self.start.get_ref(),
-            goal: *self.goal.get_ref(),
-            obstacles: self
-                .obstacles
-                .iter()
-                .map(|o| ObstacleSpec {
-                    min: *o.get_ref().min.get_ref(),
-                    max: *o.get_ref().max.get_ref(),
-                })
-                .collect(),
-        }
+            start: point(Field::Start, &self.start)?,
+            goal: point(Field::Goal, &self.goal)?,
+            obstacles,
+        })
     }
 }
 
@@ -116,14 +123,15 @@ pub fn parse_map(src: &str, origin: Option<&Path>) -> Result<Map, Error> {
     let default_name = origin
         .and_then(|p| p.file_stem())
         .map_or("map".into(), |s| s.to_string_lossy().into_owned());
-    let spec = raw.to_spec(&default_name);
-    spec.check().map_err(|(field, kind)| {
+    let at = |(field, kind): (Field, ErrorKind)| {
         let mut err = Error::new(kind).with_field(field.path());
         if let Some(span) = raw.span(field) {
             err = err.with_line(line_of(src, span.start));
         }
         locate(err)
-    })?;
+    };
+    let spec = raw.to_spec(&default_name).map_err(at)?;
+    spec.check().map_err(at)?;
     let map = Map::new(spec).map_err(locate)?;
     Ok(match origin {
         Some(p) => map.with_source(p),
@@ -168,6 +176,38 @@ mod tests {
         let m = parse_map(GOOD, None).unwrap();
         let again = parse_map(&m.spec().to_toml(), None).unwrap();
         assert_eq!(m.spec(), again.spec());
+    }
+
+    /// Issue 13: a third number was silently dropped, a missing one is named too.
+    #[test]
+    fn regression_13_points_of_another_length_are_errors_naming_file_line_and_field() {
+        let cases = [
+            ("start = [1, 1, 5]", "start", 1, 3),
+            ("goal = [9.0]", "goal", 2, 1),
+            ("min = [4, 0, 0]", "obstacles[0].min", 6, 3),
+            ("max = []", "obstacles[0].max", 7, 0),
+        ];
+        for (line, field, at, found) in cases {
+            let key = line.split(' ').next().unwrap_or_default();
+            let good_line = GOOD
+                .lines()
+                .find(|l| l.starts_with(&format!("{key} =")))
+                .unwrap_or_default();
+            let src = GOOD.replace(good_line, line);
+            let e = parse_map(&src, Some(Path::new("three.toml"))).unwrap_err();
+            assert_eq!(e.field(), Some(field), "{line}: {e}");
+            assert_eq!(e.line(), Some(at), "{line}: {e}");
+            assert!(
+                matches!(e.kind(), ErrorKind::PointLength { found: f } if *f == found),
+                "{line}: {e}"
+            );
+            assert!(
+                e.to_string().starts_with(&format!(
+                    "three.toml, line {at}, field `{field}`: expected exactly 2 numbers"
+                )),
+                "{e}"
+            );
+        }
     }
 
     #[test]

@@ -1,4 +1,4 @@
-//! rlpath-map: the geometry of PathWorld (see `shared/PATHWORLD.md`, "World").
+//! rlpath-map: the geometry of PathWorld (see `docs/PATHWORLD.md`, "World").
 //!
 //! - [`Map`]: a validated map (world size, robot clearance, start, goal, obstacles and
 //!   their grown form) with the collision queries every other crate uses:
@@ -9,12 +9,8 @@
 //! - [`Rect`], [`Point`]: the small geometric vocabulary; [`segment_hits_open_rect`] is
 //!   the slab test behind every collision check.
 //!
-//! - [`write_atomic`]: temp file + rename, for every result file the project writes
-//!   ([`write_atomic_with`] streams a large one).
-//!
 //! Reachability of the goal needs a planner and lives in `rlpath-planners`.
 
-pub mod atomic;
 pub mod error;
 pub mod file;
 pub mod map;
@@ -23,7 +19,6 @@ pub mod ray_rect;
 pub mod rect;
 pub mod segment_rect;
 
-pub use atomic::{is_atomic_temp, write_atomic, write_atomic_with};
 pub use error::{Error, ErrorKind};
 pub use file::{load_map, parse_map};
 pub use map::{Field, Map, MapSpec, ObstacleSpec};

@@ -1,7 +1,7 @@
 //! [`MapSpec`] (what a map file says) and [`Map`] (a validated map with its grown obstacles
 //! and the collision queries of PATHWORLD.md).
 
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 use std::path::{Path, PathBuf};
 
 use crate::error::{Error, ErrorKind};
@@ -17,9 +17,9 @@ pub const DEFAULT_ROBOT_RADIUS: f64 = 0.25;
 /// Default goal tolerance (Euclidean).
 pub const DEFAULT_GOAL_TOLERANCE: f64 = 0.5;
 
-/// One obstacle as written in a map file.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+/// One obstacle as written in a map file (read by [`crate::parse_map`], which checks every
+/// point's length; serialised by [`MapSpec::to_toml`]).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct ObstacleSpec {
     /// Lower-left corner `[x_min, y_min]`.
     pub min: [f64; 2],
@@ -27,9 +27,9 @@ pub struct ObstacleSpec {
     pub max: [f64; 2],
 }
 
-/// A map as written in a TOML file, before validation. Serialises back to the same format.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+/// A map as written in a TOML file, before validation. Serialises back to the same format;
+/// files are read by [`crate::parse_map`] (with every field and line named in errors).
+#[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct MapSpec {
     /// A short name used in run directory names and plots.
     pub name: String,
@@ -46,7 +46,6 @@ pub struct MapSpec {
     /// The goal is reached within this Euclidean distance.
     pub goal_tolerance: f64,
     /// Static axis-aligned rectangular obstacles.
-    #[serde(default)]
     pub obstacles: Vec<ObstacleSpec>,
 }
 
@@ -302,6 +301,19 @@ impl Map {
     /// The world shrunk by the clearance: where the point robot may be.
     pub fn bounds(&self) -> Rect {
         self.bounds
+    }
+
+    /// No grown obstacle reaches strictly inside the goal's tolerance circle (so the
+    /// shortest path to the goal region is the shortest path to the goal less the
+    /// tolerance).
+    pub fn goal_region_is_free(&self) -> bool {
+        let g = self.goal;
+        let tol = self.goal_tolerance();
+        self.grown.iter().all(|r| {
+            let dx = (r.min.x - g.x).max(0.0).max(g.x - r.max.x);
+            let dy = (r.min.y - g.y).max(0.0).max(g.y - r.max.y);
+            dx * dx + dy * dy >= tol * tol
+        })
     }
 
     /// Length of the straight line from start to goal (a lower bound on any path).

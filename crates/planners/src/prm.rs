@@ -147,7 +147,9 @@ mod tests {
 
     #[test]
     fn bundled_plans_are_valid_near_optimal_and_seeded() {
-        check_seeded_planner(Prm::with_seed, Prm::NAME);
+        check_seeded_planner(Prm::with_seed, Prm::NAME, |m| {
+            crate::exact::exact_shortest_path(m).unwrap().length
+        });
     }
 
     #[test]

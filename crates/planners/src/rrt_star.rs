@@ -241,7 +241,9 @@ mod tests {
 
     #[test]
     fn bundled_plans_are_valid_near_optimal_and_seeded() {
-        check_seeded_planner(RrtStar::with_seed, RrtStar::NAME);
+        check_seeded_planner(RrtStar::with_seed, RrtStar::NAME, |m| {
+            crate::exact::exact_shortest_path(m).unwrap().length
+        });
     }
 
     #[test]

@@ -42,12 +42,16 @@ pub(crate) fn corner_gap(overlap: f64, start: [f64; 2], goal: [f64; 2]) -> Map {
 }
 
 /// A seeded planner on both bundled maps, seeds 0-2: every plan is valid, no shorter than
-/// the exact optimum and at most 1.5 times it; the same seed gives the same plan and
-/// another seed another one (on `map2`, seeds 3 and 4).
-pub(crate) fn check_seeded_planner<P: crate::Planner>(make: impl Fn(u64) -> P, name: &str) {
+/// the optimum (`optimum(map)`: the exact planner's length) and at most 1.5 times it; the
+/// same seed gives the same plan and another seed another one (on `map2`, seeds 3 and 4).
+pub(crate) fn check_seeded_planner<P: crate::plan::Planner>(
+    make: impl Fn(u64) -> P,
+    name: &str,
+    optimum: impl Fn(&Map) -> f64,
+) {
     for map_name in ["map1", "map2"] {
         let map = bundled(map_name);
-        let optimum = crate::exact_shortest_path(&map).unwrap().length;
+        let optimum = optimum(&map);
         for seed in 0..3 {
             let plan = make(seed).plan(&map).unwrap();
             assert!(plan.is_valid_on(&map), "{map_name} seed {seed}: {plan:?}");

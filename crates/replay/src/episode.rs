@@ -66,8 +66,10 @@ impl Episode {
 #[serde(deny_unknown_fields)]
 pub struct StoredEpisode {
     id: u64,
+    #[serde(deserialize_with = "rlpath_core::exact::array")]
     desired_goal: [f64; 2],
     observations: Vec<f32>,
+    #[serde(deserialize_with = "rlpath_core::exact::vec_of_arrays")]
     achieved: Vec<[f64; 2]>,
     actions: Vec<f32>,
     collided: Vec<bool>,

@@ -2,6 +2,8 @@
 //! bad setting, sampling an empty buffer, a corrupt saved state) is an [`Error`], never a
 //! panic.
 
+use rlpath_core::{BatchError, FieldError};
+
 /// An error from building, filling, sampling or restoring a replay buffer.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error(transparent)]
@@ -13,13 +15,10 @@ pub struct Error {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum ErrorKind {
-    /// A configuration field (or constructor argument) is invalid.
-    #[error("invalid replay setting `{field}`: {reason}")]
-    InvalidConfig {
-        /// The field, named as in the configuration file (`her.k`, `capacity`, ...).
-        field: &'static str,
-        reason: String,
-    },
+    /// A configuration field (or constructor argument) is invalid; the field is named as
+    /// in the configuration file (`k`, `capacity.episodes`, ...).
+    #[error("invalid replay setting `{}`: {}", .0.field, .0.reason)]
+    InvalidConfig(FieldError),
     /// A slice handed to the buffer has the wrong length.
     #[error("`{what}` has length {found}, expected {expected}")]
     Length {
@@ -74,10 +73,7 @@ impl Error {
     }
 
     pub(crate) fn config(field: &'static str, reason: impl Into<String>) -> Self {
-        Self::new(ErrorKind::InvalidConfig {
-            field,
-            reason: reason.into(),
-        })
+        Self::new(ErrorKind::InvalidConfig(FieldError::new(field, reason)))
     }
 
     pub(crate) fn length(what: &'static str, expected: usize, found: usize) -> Self {
@@ -96,6 +92,31 @@ impl Error {
 impl From<ErrorKind> for Error {
     fn from(kind: ErrorKind) -> Self {
         Self::new(kind)
+    }
+}
+
+impl From<FieldError> for Error {
+    fn from(e: FieldError) -> Self {
+        Self::new(ErrorKind::InvalidConfig(e))
+    }
+}
+
+impl From<BatchError> for Error {
+    fn from(e: BatchError) -> Self {
+        match e {
+            BatchError::Shape {
+                field,
+                expected,
+                found,
+            } => Self::new(ErrorKind::BatchShape {
+                field,
+                expected,
+                found,
+            }),
+            BatchError::Overflow { field, size } => {
+                Self::config(field, format!("batch of {size} rows overflows usize"))
+            }
+        }
     }
 }
 

@@ -18,15 +18,11 @@ use rand::Rng;
 use rlpath_env::{ObservationBuilder, RewardFn};
 use rlpath_map::Point;
 
-use crate::batch::Batch;
 use crate::episode::{Episode, StoredEpisode};
 use crate::error::{Error, ErrorKind};
 pub use crate::her_config::{Capacity, GoalStrategy, HerConfig};
 use crate::store::EpisodeStore;
-
-/// Length of the scaled goal `(gx, gy)` (the goal part of an input is longer with Fourier
-/// features: see `ObservationBuilder::goal_dim`).
-pub const GOAL_DIM: usize = 2;
+use rlpath_core::Batch;
 
 /// Where the goal of one sampled transition came from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -61,17 +57,19 @@ pub struct HerBuffer {
     store: EpisodeStore,
     reward: RewardFn,
     goals: ObservationBuilder,
-    /// The agent's discount, for n-step returns (`None` until [`HerBuffer::set_discount`]).
-    gamma: Option<f64>,
+    /// The agent's discount, for n-step returns.
+    gamma: f64,
 }
 
 impl HerBuffer {
     /// An empty buffer for episodes of `observation_dim` goal-free observations and
-    /// `act_dim` actions. `reward` is the environment's reward function and `goals`
-    /// scales goals as the agent sees them ([`ObservationBuilder::write_goal`]); sampled
-    /// inputs have `observation_dim + 2` components.
+    /// `act_dim` actions. `discount` is the agent's `gamma`, which n-step returns sum with
+    /// (unused with `n_step = 1`); `reward` is the environment's reward function and
+    /// `goals` scales goals as the agent sees them ([`ObservationBuilder::write_goal`]);
+    /// sampled inputs have `observation_dim + goals.goal_dim()` components.
     pub fn new(
         config: HerConfig,
+        discount: f64,
         observation_dim: usize,
         act_dim: usize,
         reward: RewardFn,
@@ -79,19 +77,26 @@ impl HerBuffer {
     ) -> Result<Self, Error> {
         config.validate()?;
         let store = EpisodeStore::new(config.capacity, observation_dim, act_dim)?;
-        Self::from_store(config, store, reward, goals)
+        Self::from_store(config, discount, store, reward, goals)
     }
 
     /// A buffer around a restored store (see [`HerBuffer::store`]: the store serializes,
-    /// the reward function and goal scaling come from the environment again).
+    /// the discount, reward function and goal scaling come from the run again).
     /// `config.capacity` must equal the store's.
     pub fn from_store(
         config: HerConfig,
+        discount: f64,
         store: EpisodeStore,
         reward: RewardFn,
         goals: ObservationBuilder,
     ) -> Result<Self, Error> {
         config.validate()?;
+        if !(discount.is_finite() && (0.0..=1.0).contains(&discount)) {
+            return Err(Error::config(
+                "gamma",
+                format!("the discount must be in [0, 1], found {discount}"),
+            ));
+        }
         if config.capacity != store.capacity() {
             return Err(Error::config(
                 "capacity",
@@ -107,21 +112,13 @@ impl HerBuffer {
             store,
             reward,
             goals,
-            gamma: None,
+            gamma: discount,
         })
     }
 
-    /// The discount n-step returns sum with (the agent's `gamma`); needed when
-    /// `n_step > 1`, unused otherwise.
-    pub fn set_discount(&mut self, gamma: f64) -> Result<(), Error> {
-        if !(gamma.is_finite() && (0.0..=1.0).contains(&gamma)) {
-            return Err(Error::config(
-                "gamma",
-                format!("must be in [0, 1], found {gamma}"),
-            ));
-        }
-        self.gamma = Some(gamma);
-        Ok(())
+    /// The discount n-step returns sum with.
+    pub fn discount(&self) -> f64 {
+        self.gamma
     }
 
     /// Stores a finished episode, evicting the oldest whole episodes when over capacity.
@@ -212,16 +209,7 @@ impl HerBuffer {
         }
         let k = self.config.k;
         let n = self.config.n_step.max(1) as usize;
-        let gamma = match (n, self.gamma) {
-            (1, _) => 1.0,
-            (_, Some(g)) => g,
-            (_, None) => {
-                return Err(Error::config(
-                    "n_step",
-                    "n-step returns need the agent's discount (HerBuffer::set_discount)",
-                ))
-            }
-        };
+        let gamma = if n == 1 { 1.0 } else { self.gamma };
         for i in 0..batch.size {
             let Some((e, t)) = self.store.sample_transition(rng) else {
                 return Err(Error::new(ErrorKind::EmptyBuffer));

@@ -9,7 +9,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::Error;
+use rlpath_core::FieldError;
 
 /// Where a relabelled goal comes from (Andrychowicz et al. 2017, "Hindsight Experience
 /// Replay", section 4.5; names as in Stable-Baselines3). For a sampled transition
@@ -43,12 +43,15 @@ pub enum Capacity {
 impl Capacity {
     /// Checks that the capacity is at least 1 (the error names
     /// `capacity.transitions` or `capacity.episodes`).
-    pub fn validate(&self) -> Result<(), Error> {
+    pub fn validate(&self) -> Result<(), FieldError> {
         match self {
-            Capacity::Transitions(0) => {
-                Err(Error::config("capacity.transitions", "must be at least 1"))
+            Capacity::Transitions(0) => Err(FieldError::new(
+                "capacity.transitions",
+                "must be at least 1",
+            )),
+            Capacity::Episodes(0) => {
+                Err(FieldError::new("capacity.episodes", "must be at least 1"))
             }
-            Capacity::Episodes(0) => Err(Error::config("capacity.episodes", "must be at least 1")),
             _ => Ok(()),
         }
     }
@@ -93,9 +96,9 @@ impl Default for HerConfig {
 
 impl HerConfig {
     /// Checks every field; the first bad one is named in the error.
-    pub fn validate(&self) -> Result<(), Error> {
+    pub fn validate(&self) -> Result<(), FieldError> {
         if !(1..=100).contains(&self.n_step) {
-            return Err(Error::config(
+            return Err(FieldError::new(
                 "n_step",
                 format!("must be in 1..=100, found {}", self.n_step),
             ));

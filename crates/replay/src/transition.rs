@@ -1,5 +1,12 @@
-//! [`ReplayBuffer`]: a uniform ring buffer of single transitions (for SAC, TD3 and DDPG
-//! without hindsight relabelling).
+//! [`ReplayBuffer`]: a uniform ring buffer of single transitions, the plain experience
+//! replay of Stable-Baselines3 and CleanRL.
+//!
+//! Where it is used: the hindsight-sampling benchmark (`benches/her_sample.rs`) measures
+//! [`crate::HerBuffer`] against it on the same transitions, and its tests pin uniform
+//! sampling. The trainer does not use it: every algorithm replays whole episodes from a
+//! [`crate::HerBuffer`], with `k = 0` (real goals only, the same uniform transition
+//! sampling) for those without hindsight relabelling, so that resuming, n-step returns and
+//! the replay capacity in episodes work alike for all of them.
 //!
 //! Storage is struct-of-arrays: one flat `Vec<f32>` per field, grown on demand up to
 //! `capacity` rows and then overwritten oldest first. `sample` draws `batch.size` rows
@@ -8,7 +15,8 @@
 use rand::Rng;
 use serde::{Deserialize, Serialize};
 
-use crate::batch::Batch;
+use rlpath_core::Batch;
+
 use crate::error::{check_finite_f32, check_len, Error, ErrorKind};
 
 /// One transition as the trainer records it (borrowed, so pushing copies once into the

@@ -1,14 +1,9 @@
-//! The algorithms `rlpath train --algo` accepts, and how each is built.
+//! The algorithms `rlpath train --algo` accepts (how each is built: [`crate::learner`]).
 
 use std::fmt;
 use std::str::FromStr;
 
-use rand::Rng;
 use serde::{Deserialize, Serialize};
-
-use rlpath_agents::{Agent, Sac, SacConfig, SacForm, Td3, Td3Config};
-
-use crate::config::RunConfig;
 
 /// An algorithm: a learner, with or without hindsight experience replay.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -64,44 +59,6 @@ impl Algo {
             self,
             Algo::HerDdpg | Algo::HerTd3 | Algo::HerSac | Algo::HerSacV1
         )
-    }
-
-    /// The discount of this algorithm's agent under `config`.
-    pub fn gamma(self, config: &RunConfig) -> f64 {
-        match self {
-            Algo::Sac | Algo::HerSac | Algo::SacV1 | Algo::HerSacV1 => config.sac.gamma,
-            Algo::Td3 | Algo::HerTd3 => config.td3.gamma,
-            Algo::Ddpg | Algo::HerDdpg => config.ddpg.gamma,
-        }
-    }
-
-    /// The agent for inputs of `obs_dim`, 2-D actions, batches up to `max_batch`.
-    pub fn build(self, config: &RunConfig, obs_dim: usize, rng: &mut impl Rng) -> Box<dyn Agent> {
-        let b = config.train.batch_size;
-        let name = self.name();
-        let actor_inputs = config.observation.actor_columns();
-        let sac = SacConfig {
-            actor_inputs: actor_inputs.clone(),
-            ..config.sac.clone()
-        };
-        let td3 = Td3Config {
-            actor_inputs: actor_inputs.clone(),
-            ..config.td3.clone()
-        };
-        let ddpg = Td3Config {
-            actor_inputs,
-            ..config.ddpg.clone()
-        };
-        match self {
-            Algo::Sac | Algo::HerSac => {
-                Box::new(Sac::new(SacForm::Modern, sac.clone(), obs_dim, 2, b, rng))
-            }
-            Algo::SacV1 | Algo::HerSacV1 => {
-                Box::new(Sac::new(SacForm::Paper, sac.clone(), obs_dim, 2, b, rng))
-            }
-            Algo::Td3 | Algo::HerTd3 => Box::new(Td3::new(name, td3, obs_dim, 2, b, rng)),
-            Algo::Ddpg | Algo::HerDdpg => Box::new(Td3::new(name, ddpg, obs_dim, 2, b, rng)),
-        }
     }
 }
 

@@ -3,11 +3,11 @@
 
 use std::ops::ControlFlow;
 
-use serde::{Deserialize, Serialize};
+use rlpath_agents::Agent;
+use rlpath_core::Tensor;
 
-use rlpath_agents::{Agent, Tensors};
-
-use crate::records::{EpisodeRecord, EvalRecord, History, Summary};
+use crate::error::TrainError;
+use crate::records::{EpisodeRecord, EvalRecord, History, Summary, UpdateInfo};
 use crate::state::TrainState;
 
 /// Facts about a run, given once at its start.
@@ -20,31 +20,15 @@ pub struct RunStart<'a> {
     pub optimal_path_length: f64,
 }
 
-/// Statistics of the updates since the last episode, for progress displays and logs.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct UpdateInfo {
-    /// Updates done so far in the run.
-    pub updates: u64,
-    /// Updates per second of wall time so far.
-    pub updates_per_second: f64,
-    /// Mean critic loss of this episode's updates (NaN when there were none).
-    pub critic_loss: f64,
-    /// The SAC temperature, when there is one.
-    pub alpha: Option<f64>,
-    /// Wall seconds of the run so far, after this episode's updates (across resumes).
-    #[serde(default)]
-    pub elapsed_seconds: f64,
-}
-
-/// What a checkpoint hands to [`Callback::on_checkpoint`]: the agent, its tensors and the
-/// whole training state, consistent with each other, after `episode` episodes.
-pub struct Checkpoint<'a> {
+/// What the trainer hands to [`Callback::on_checkpoint`]: the agent, its tensors and the
+/// whole training state, consistent with each other, after `episode` episodes (a run
+/// directory saves them as `checkpoint.safetensors` and `state.bin`).
+pub struct Snapshot<'a> {
     pub agent: &'a dyn Agent,
     /// Training episodes done.
     pub episode: usize,
     /// `agent.tensors()` (also in `state.agent`).
-    pub tensors: &'a Tensors,
+    pub tensors: &'a [Tensor],
     /// What `rlpath train --resume` goes on from.
     pub state: &'a TrainState<'a>,
 }
@@ -65,10 +49,10 @@ pub trait Callback {
     fn on_eval(&mut self, _record: &EvalRecord) {}
     /// Every `train.checkpoint_every` episodes and after the last episode (finished or
     /// stopped): a moment to save the agent and the training state.
-    fn on_checkpoint(&mut self, _checkpoint: &Checkpoint<'_>) {}
+    fn on_checkpoint(&mut self, _snapshot: &Snapshot<'_>) {}
     /// When training fails (it diverged, or the environment or buffer refused), before the
     /// error is returned; no checkpoint is made after it.
-    fn on_failure(&mut self, _error: &crate::TrainError) {}
+    fn on_failure(&mut self, _error: &TrainError) {}
     /// At the end, finished or not.
     fn on_end(&mut self, _summary: &Summary) {}
 }

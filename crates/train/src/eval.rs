@@ -9,8 +9,8 @@ use rlpath_env::{Env, PathWorld};
 use rlpath_map::Point;
 
 use crate::error::TrainError;
-use crate::rundir::SavedRun;
-use crate::trainer::Streams;
+use crate::files::SavedRun;
+use crate::streams::Streams;
 
 /// One greedy episode.
 #[derive(Clone, Debug, PartialEq)]

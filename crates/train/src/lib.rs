@@ -1,49 +1,49 @@
-//! rlpath-train: the off-policy training loop and everything a run writes.
+//! rlpath-train: one training run, and every file it writes.
 //!
-//! - [`Trainer`]: one loop for every [`Algo`] (collect an episode, store it, update on the
-//!   paper's per-episode schedule or per step, evaluate greedily every `eval_every`).
-//! - [`RunConfig`]: the whole configuration (TOML; defaults < file < `--set`).
+//! - [`Trainer`]: the one off-policy loop for every [`Algo`], in named steps (restore,
+//!   collect, learn, evaluate, checkpoint, summarise; see [`trainer`]); [`Outcome`].
+//! - [`RunConfig`]: the whole configuration (TOML; defaults < file < `--set`, see
+//!   [`config`]), always with its algorithm; [`ConfigError`].
+//! - [`learner`]: the agent a configuration builds, and its discount.
 //! - [`Callback`]: where records go ([`RunDir`] writes a run directory; [`Recorder`] keeps
-//!   them in memory); [`EpisodeRecord`], [`EvalRecord`], [`Summary`], [`History`].
-//! - [`TrainState`]: the loop's whole state at a checkpoint (`state.bin`), which
-//!   [`Trainer::resume`] goes on from bit for bit; [`DirLock`]: one writer per directory.
+//!   them in memory; [`StopWhen`] stops a run); [`EpisodeRecord`], [`EvalRecord`],
+//!   [`UpdateInfo`], [`Summary`], [`History`].
+//! - [`TrainState`]: the loop's whole state at a checkpoint, which [`Trainer::resume`]
+//!   goes on from bit for bit; [`Streams`]: the run's five random streams.
+//! - [`files`]: a run directory's files in one home ([`RunDir`], [`SavedRun`],
+//!   `checkpoint.safetensors`, `state.bin`, the record files), each headed by the same
+//!   [`RunIdentity`] and checked by [`RunIdentity::check`]; [`DirLock`]: one writer per
+//!   directory.
 //! - [`metrics`]: `solved_at`, `convergence_start`, `eventual_convergence`.
-//! - [`greedy_rollout`]: the evaluation episode; [`SavedRun`]: a run directory read back,
-//!   [`saved_run_rollout`]: its checkpoint's greedy episode.
-//! - [`compare`]: many runs in parallel, resumable and stoppable ([`run_jobs`]);
-//!   [`planner_runs`]: timed classical-planner runs kept as [`PlannerRecord`]s;
-//!   [`table`]: the comparison table ([`Row`]); [`results`]: a results directory read
-//!   back ([`load_results`]).
+//! - [`greedy_rollout`]: the evaluation episode; [`saved_run_rollout`]: a saved run's
+//!   greedy episode.
+//!
+//! Many runs (comparisons, tables, planners beside them) are `rlpath-experiment`'s.
 
 pub mod algo;
 pub mod callback;
-pub mod compare;
 pub mod config;
 pub mod error;
 pub mod eval;
+pub mod files;
+pub mod identity;
+pub mod learner;
 pub mod lock;
 pub mod metrics;
-pub mod planner_runs;
 pub mod records;
-pub mod results;
-pub mod rundir;
 pub mod state;
-pub mod table;
+pub mod streams;
 pub mod trainer;
 
 pub use algo::Algo;
-pub use callback::{Callback, Checkpoint, Recorder, RunStart, StopWhen, UpdateInfo};
-pub use compare::{finished, job_dir, run_jobs, Job, JobResult};
+pub use callback::{Callback, Recorder, RunStart, Snapshot, StopWhen};
 pub use config::{ConfigError, RunConfig, Schedule, TrainConfig, Warmup};
 pub use error::TrainError;
 pub use eval::{greedy_rollout, saved_run_rollout, Rollout};
+pub use files::{finished, timestamp, Resume, RunDir, SavedRun, StateError, STATE_FILE};
+pub use identity::{RunFile, RunIdentity};
 pub use lock::{DirLock, LOCK_FILE};
-pub use planner_runs::{
-    plan_or_resume, planner_record_path, planner_seeds, run_planner, PlannerRecord,
-};
-pub use records::{EpisodeRecord, EvalRecord, History, Summary};
-pub use results::{load_results, load_run, LoadedRun, Results};
-pub use rundir::{CheckpointInfo, Resume, RunDir, SavedRun, CHECKPOINT_FORMAT};
-pub use state::{StateError, TrainState, STATE_FILE, STATE_FORMAT};
-pub use table::{planner_rows, table, table_markdown, write_table, Row, RowKind, TABLE_HEADER};
-pub use trainer::{Outcome, Streams, Trainer};
+pub use records::{EpisodeRecord, EvalRecord, History, Summary, UpdateInfo};
+pub use state::TrainState;
+pub use streams::Streams;
+pub use trainer::{Outcome, Trainer};

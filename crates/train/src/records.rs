@@ -1,12 +1,30 @@
-//! What a run reports: one [`EpisodeRecord`] per training episode, one [`EvalRecord`] per
-//! greedy evaluation, and the [`Summary`] at the end (`summary.json`).
+//! What a run reports: one [`EpisodeRecord`] per training episode (with the
+//! [`UpdateInfo`] of its updates), one [`EvalRecord`] per greedy evaluation, and the
+//! [`Summary`] at the end (`summary.json`). Read back, each refuses a field it does not
+//! know rather than ignore it.
 
 use serde::{Deserialize, Serialize};
 
-use crate::callback::UpdateInfo;
+/// Statistics of the updates since the last episode, for progress displays and logs.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct UpdateInfo {
+    /// Updates done so far in the run.
+    pub updates: u64,
+    /// Updates per second of wall time so far.
+    pub updates_per_second: f64,
+    /// Mean critic loss of this episode's updates (NaN when there were none).
+    pub critic_loss: f64,
+    /// The SAC temperature, when there is one.
+    pub alpha: Option<f64>,
+    /// Wall seconds of the run so far, after this episode's updates (across resumes).
+    #[serde(default)]
+    pub elapsed_seconds: f64,
+}
 
 /// One training episode (a row of `episodes.csv`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct EpisodeRecord {
     /// 1-based episode number.
     pub episode: usize,
@@ -24,6 +42,7 @@ pub struct EpisodeRecord {
 
 /// One greedy evaluation (a row of `evals.csv`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct EvalRecord {
     /// The training episode after which it ran.
     pub episode: usize,
@@ -39,6 +58,7 @@ pub struct EvalRecord {
 
 /// The end-of-run summary (`summary.json`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Summary {
     pub algo: String,
     pub map: String,

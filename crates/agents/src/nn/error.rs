@@ -1,12 +1,12 @@
 //! The error type of the `nn` module.
 
-use std::path::PathBuf;
-
-/// An error from building, loading or saving networks and optimizer state.
+/// An error from building networks or restoring them and their optimiser state from
+/// tensors.
 ///
-/// What went wrong is in [`NnError::kind`]; the `Display` form names the file or tensor and
-/// the problem, ready to show to a user.
-#[derive(Debug)]
+/// What went wrong is in [`NnError::kind`]; the `Display` form names the tensor and the
+/// problem, ready to show to a user.
+#[derive(Debug, thiserror::Error)]
+#[error(transparent)]
 pub struct NnError {
     kind: NnErrorKind,
 }
@@ -15,23 +15,6 @@ pub struct NnError {
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum NnErrorKind {
-    /// Reading, writing or renaming a file failed.
-    #[error("{}: {source}", path.display())]
-    Io {
-        /// The file.
-        path: PathBuf,
-        /// The operating system's error.
-        source: std::io::Error,
-    },
-    /// A checkpoint file is not a valid safetensors file of `f32` tensors (truncated,
-    /// corrupted, another dtype, ...).
-    #[error("{}: not a valid checkpoint: {reason}", path.display())]
-    Format {
-        /// The file.
-        path: PathBuf,
-        /// What is wrong with it.
-        reason: String,
-    },
     /// A tensor has another shape than the network expects (or its data length does not
     /// match its shape).
     #[error("tensor '{name}': expected shape {expected:?}, found {found:?}")]
@@ -46,12 +29,6 @@ pub enum NnErrorKind {
     /// A tensor the network needs is not in the checkpoint.
     #[error("tensor '{name}' is missing")]
     MissingTensor {
-        /// The tensor's name.
-        name: String,
-    },
-    /// Two tensors given to save have the same name.
-    #[error("tensor '{name}' is given twice")]
-    DuplicateTensor {
         /// The tensor's name.
         name: String,
     },
@@ -93,24 +70,6 @@ impl NnError {
         self.kind
     }
 
-    /// An [`NnErrorKind::Io`] error.
-    pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
-        NnErrorKind::Io {
-            path: path.into(),
-            source,
-        }
-        .into()
-    }
-
-    /// An [`NnErrorKind::Format`] error.
-    pub fn format(path: impl Into<PathBuf>, reason: impl Into<String>) -> Self {
-        NnErrorKind::Format {
-            path: path.into(),
-            reason: reason.into(),
-        }
-        .into()
-    }
-
     /// An [`NnErrorKind::Shape`] error.
     pub fn shape(name: impl Into<String>, expected: Vec<usize>, found: Vec<usize>) -> Self {
         NnErrorKind::Shape {
@@ -121,7 +80,6 @@ impl NnError {
         .into()
     }
 
-    /// An [`NnErrorKind::MissingTensor`] error.
     /// An [`NnErrorKind::InvalidValue`] error.
     pub fn invalid_value(name: impl Into<String>, reason: impl Into<String>) -> Self {
         NnErrorKind::InvalidValue {
@@ -131,6 +89,7 @@ impl NnError {
         .into()
     }
 
+    /// An [`NnErrorKind::MissingTensor`] error.
     pub fn missing(name: impl Into<String>) -> Self {
         NnErrorKind::MissingTensor { name: name.into() }.into()
     }
@@ -152,32 +111,12 @@ impl From<NnErrorKind> for NnError {
     }
 }
 
-impl std::fmt::Display for NnError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        self.kind.fmt(f)
-    }
-}
-
-impl std::error::Error for NnError {
-    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
-        match &self.kind {
-            NnErrorKind::Io { source, .. } => Some(source),
-            _ => None,
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
 
     #[test]
-    fn display_names_path_and_reason() {
-        let e = NnError::format("/tmp/x.safetensors", "truncated header");
-        assert_eq!(
-            e.to_string(),
-            "/tmp/x.safetensors: not a valid checkpoint: truncated header"
-        );
+    fn display_names_the_tensor_and_the_shapes() {
         let e = NnError::shape("critic.0.weight", vec![128, 6], vec![128, 5]);
         assert!(e.to_string().contains("critic.0.weight"));
         assert!(matches!(e.kind(), NnErrorKind::Shape { .. }));

@@ -7,7 +7,6 @@
 use super::*;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use std::collections::BTreeMap;
 
 use Activation::{Identity, Relu, Tanh};
 
@@ -384,67 +383,6 @@ fn f32_and_f64_agree_at_paper_shapes() {
             );
         }
     }
-}
-
-#[test]
-fn named_tensors_follow_pytorch_sequential() {
-    let spec = MlpSpec::new([4, 8, 2], Relu, Identity);
-    let net = Mlp::<f32>::new(spec, &mut ChaCha8Rng::seed_from_u64(0));
-    let names: Vec<(String, Vec<usize>, usize)> = net
-        .named_tensors("actor")
-        .into_iter()
-        .map(|(n, s, d)| (n, s, d.len()))
-        .collect();
-    assert_eq!(
-        names,
-        vec![
-            ("actor.0.weight".to_owned(), vec![8, 4], 32),
-            ("actor.0.bias".to_owned(), vec![8], 8),
-            ("actor.2.weight".to_owned(), vec![2, 8], 16),
-            ("actor.2.bias".to_owned(), vec![2], 2),
-        ]
-    );
-    assert_eq!(net.named_tensors("")[0].0, "0.weight");
-    // Concatenated in order they are exactly params().
-    let flat: Vec<f32> = net
-        .named_tensors("a")
-        .into_iter()
-        .flat_map(|(_, _, d)| d.to_vec())
-        .collect();
-    assert_eq!(flat, net.params());
-}
-
-#[test]
-fn load_from_roundtrip_and_errors() {
-    let spec = MlpSpec::new([4, 8, 2], Relu, Identity);
-    let src = Mlp::<f32>::new(spec.clone(), &mut ChaCha8Rng::seed_from_u64(0));
-    let dir = tempfile::tempdir().expect("tempdir");
-    let path = dir.path().join("net.safetensors");
-    save_tensors(&path, &src.tensors_f32("critic"), &BTreeMap::new()).expect("save");
-    let (tensors, _) = load_tensors(&path).expect("load");
-
-    let mut dst = Mlp::<f32>::new(spec.clone(), &mut ChaCha8Rng::seed_from_u64(1));
-    dst.load_from(&tensors, "critic").expect("same shapes");
-    assert_eq!(dst, src);
-
-    let before = dst.clone();
-    let e = dst.load_from(&tensors, "actor").expect_err("wrong prefix");
-    assert!(e.to_string().contains("'actor.0.weight' is missing"), "{e}");
-    let mut bad = tensors.clone();
-    let b = bad.get_mut("critic.2.weight").expect("present");
-    b.0 = vec![8, 2];
-    let e = dst.load_from(&bad, "critic").expect_err("shape");
-    assert!(
-        matches!(e.kind(), NnErrorKind::Shape { name, .. } if name == "critic.2.weight"),
-        "{e}"
-    );
-    assert_eq!(dst, before, "a failed load changes nothing");
-
-    let mut other = Mlp::<f32>::new(
-        MlpSpec::new([4, 9, 2], Relu, Identity),
-        &mut ChaCha8Rng::seed_from_u64(1),
-    );
-    assert!(other.load_from(&tensors, "critic").is_err());
 }
 
 #[test]

@@ -19,6 +19,10 @@
 //! `gemm` 0.19 allocates a little scratch on each general-path call (a packing buffer and a
 //! `Vec<bool>`, about a microsecond per update in all). Calls into it are marked in a
 //! thread-local ([`alloc_audit`]) so the allocation test can tell those from ours.
+//!
+//! This file is the one source file over 600 lines, by design: the kernels and their
+//! per-ISA entry points belong together, and splitting them would split one concept
+//! (`docs/ARCHITECTURE.md`, "Rules").
 
 use super::scalar::Scalar;
 

@@ -1,7 +1,7 @@
 //! Dense multilayer perceptrons with explicit forward and backward passes.
 //!
 //! An [`Mlp`] is a stack of linear layers `z = x W^T + b` (weights `[out, in]` row-major, as
-//! PyTorch's `nn.Linear`), each followed by an [`Activation`]: the hidden one between layers,
+//! PyTorch's `nn.Linear`), each followed by an [`Activation`](super::Activation): the hidden one between layers,
 //! the output one after the last. All parameters live in one flat vector, in the order
 //! `layer 0 weight, layer 0 bias, layer 1 weight, ...`, so an optimizer or a Polyak update
 //! is a loop over one slice.
@@ -9,112 +9,18 @@
 //! Activations and gradient scratch live in an [`MlpWork`], allocated once for a maximum
 //! batch: [`Mlp::forward`] and [`Mlp::backward`] never allocate. The matrix products go to
 //! the hand-written kernels when a side is narrow (the input layer, a 1-wide head, a tiny
-//! batch) and to the `gemm` crate otherwise (see `kernels.rs`).
+//! batch) and to the `gemm` crate otherwise (see `kernels.rs`); the layer passes are in
+//! `layer_ops.rs`, the shape ([`MlpSpec`]) in `spec.rs`.
 
-use super::error::{NnError, NnErrorKind};
-use super::kernels::{self, multiversion, Dims, View, ViewMut};
-use super::scalar::Scalar;
 use rand::Rng;
-use serde::{Deserialize, Serialize};
-use std::collections::BTreeMap;
 
-/// A layer side (input width, output width or batch) at most this wide goes to the
-/// hand-written kernels instead of `gemm` (measured: see `benches/nn_update.rs`).
-const NARROW: usize = 8;
-
-/// An element-wise nonlinearity.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub enum Activation {
-    /// `a = z`.
-    Identity,
-    /// `a = max(z, 0)`; the derivative at 0 is taken as 0 (as PyTorch). NaN stays NaN.
-    Relu,
-    /// `a = tanh(z)`.
-    Tanh,
-}
-
-/// The shape of an [`Mlp`]: layer widths and activations.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct MlpSpec {
-    /// Widths `[in, h1, ..., out]`: at least two, none zero.
-    pub sizes: Vec<usize>,
-    /// Activation after every layer but the last.
-    pub hidden: Activation,
-    /// Activation after the last layer.
-    pub output: Activation,
-}
-
-impl MlpSpec {
-    /// A spec from its parts.
-    pub fn new(sizes: impl Into<Vec<usize>>, hidden: Activation, output: Activation) -> Self {
-        Self {
-            sizes: sizes.into(),
-            hidden,
-            output,
-        }
-    }
-
-    /// Checks that there are at least two sizes and none is zero.
-    pub fn validate(&self) -> Result<(), NnError> {
-        let reason = if self.sizes.len() < 2 {
-            format!(
-                "sizes {:?}: need at least an input and an output width",
-                self.sizes
-            )
-        } else if self.sizes.contains(&0) {
-            format!("sizes {:?}: a width is zero", self.sizes)
-        } else if layout(&self.sizes).is_none() {
-            format!("sizes {:?}: the parameter count overflows", self.sizes)
-        } else {
-            return Ok(());
-        };
-        Err(NnErrorKind::InvalidSpec { reason }.into())
-    }
-
-    /// Number of linear layers (`sizes.len() - 1`).
-    pub fn num_layers(&self) -> usize {
-        self.sizes.len().saturating_sub(1)
-    }
-
-    /// Number of parameters (weights and biases); 0 for an invalid spec.
-    pub fn num_params(&self) -> usize {
-        layout(&self.sizes).map_or(0, |(_, n)| n)
-    }
-}
-
-/// Where one layer's parameters sit in the flat vector.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-struct Layer {
-    inp: usize,
-    out: usize,
-    /// Offset of the `[out, inp]` weight.
-    w: usize,
-    /// Offset of the `[out]` bias.
-    b: usize,
-}
-
-impl Layer {
-    fn w_range(&self) -> std::ops::Range<usize> {
-        self.w..self.w + self.out * self.inp
-    }
-    fn b_range(&self) -> std::ops::Range<usize> {
-        self.b..self.b + self.out
-    }
-}
-
-/// Layer offsets and the total parameter count; `None` on overflow.
-fn layout(sizes: &[usize]) -> Option<(Vec<Layer>, usize)> {
-    let mut layers = Vec::with_capacity(sizes.len().saturating_sub(1));
-    let mut off = 0usize;
-    for pair in sizes.windows(2) {
-        let (inp, out) = (pair[0], pair[1]);
-        let w = off;
-        let b = w.checked_add(inp.checked_mul(out)?)?;
-        off = b.checked_add(out)?;
-        layers.push(Layer { inp, out, w, b });
-    }
-    Some((layers, off))
-}
+use super::error::NnError;
+use super::layer_ops::{
+    activation_backward, bias_activation, linear_backward_input, linear_backward_weight,
+    linear_forward, NARROW,
+};
+use super::scalar::Scalar;
+use super::spec::{layout, Layer, MlpSpec};
 
 /// A dense multilayer perceptron over `f32` (training) or `f64` (gradient checks).
 #[derive(Clone, Debug, PartialEq)]
@@ -262,75 +168,6 @@ impl<T: Scalar> Mlp<T> {
         &mut self.params[r]
     }
 
-    /// Names, shapes and values of the parameters as PyTorch's `nn.Sequential` of alternating
-    /// `Linear` and activation modules names them: `{prefix}.0.weight` `[out, in]`,
-    /// `{prefix}.0.bias` `[out]`, `{prefix}.2.weight`, ... (no leading dot for an empty
-    /// prefix).
-    pub fn named_tensors(&self, prefix: &str) -> Vec<(String, Vec<usize>, &[T])> {
-        let mut out = Vec::with_capacity(2 * self.layers.len());
-        for (l, layer) in self.layers.iter().enumerate() {
-            out.push((
-                tensor_name(prefix, l, "weight"),
-                vec![layer.out, layer.inp],
-                &self.params[layer.w_range()],
-            ));
-            out.push((
-                tensor_name(prefix, l, "bias"),
-                vec![layer.out],
-                &self.params[layer.b_range()],
-            ));
-        }
-        out
-    }
-
-    /// [`Mlp::named_tensors`] as owned `f32` data, ready for [`super::save_tensors`].
-    pub fn tensors_f32(&self, prefix: &str) -> Vec<(String, Vec<usize>, Vec<f32>)> {
-        self.named_tensors(prefix)
-            .into_iter()
-            .map(|(name, shape, data)| (name, shape, data.iter().map(|x| x.to_f32()).collect()))
-            .collect()
-    }
-
-    /// Copies this network's tensors (named as [`Mlp::named_tensors`]) out of a loaded
-    /// checkpoint. Every tensor is checked before any is copied, so on error the network is
-    /// unchanged.
-    ///
-    /// # Errors
-    /// A missing tensor, or one of another shape, naming the tensor.
-    pub fn load_from(
-        &mut self,
-        tensors: &BTreeMap<String, (Vec<usize>, Vec<f32>)>,
-        prefix: &str,
-    ) -> Result<(), NnError> {
-        let mut found = Vec::with_capacity(2 * self.layers.len());
-        for (name, shape, _) in self.named_tensors(prefix) {
-            let Some((file_shape, data)) = tensors.get(&name) else {
-                return Err(NnErrorKind::MissingTensor { name }.into());
-            };
-            if *file_shape != shape || data.len() != shape.iter().product::<usize>() {
-                let found_shape = if *file_shape == shape {
-                    vec![data.len()]
-                } else {
-                    file_shape.clone()
-                };
-                return Err(NnError::shape(name, shape, found_shape));
-            }
-            found.push(data);
-        }
-        let layers = self.layers.clone();
-        for (l, layer) in layers.iter().enumerate() {
-            for (range, data) in [
-                (layer.w_range(), found[2 * l]),
-                (layer.b_range(), found[2 * l + 1]),
-            ] {
-                for (p, &x) in self.params[range].iter_mut().zip(data.iter()) {
-                    *p = T::from_f32(x);
-                }
-            }
-        }
-        Ok(())
-    }
-
     /// Forward pass of a batch. `x` is `[batch, in]` row-major; returns `[batch, out]`.
     /// The activations needed by [`Mlp::backward`] stay in `work`.
     ///
@@ -462,14 +299,6 @@ impl<T: Scalar> Mlp<T> {
     }
 }
 
-fn tensor_name(prefix: &str, layer: usize, what: &str) -> String {
-    if prefix.is_empty() {
-        format!("{}.{what}", 2 * layer)
-    } else {
-        format!("{prefix}.{}.{what}", 2 * layer)
-    }
-}
-
 /// Preallocated activations and gradient scratch for one network shape and a maximum batch.
 /// One per network and concurrent use (an online and a target network each need their own
 /// if both activations must survive).
@@ -554,180 +383,5 @@ impl<T: Scalar> MlpWork<T> {
             "batch {batch} exceeds the MlpWork's max_batch {}",
             self.max_batch
         );
-    }
-}
-
-/// `wt[c, r] = w[r, c]` for a row-major `rows x cols` matrix `w`.
-fn transpose<T: Scalar>(w: &[T], rows: usize, cols: usize, wt: &mut [T]) {
-    for (r, row) in w.chunks_exact(cols).take(rows).enumerate() {
-        for (c, &x) in row.iter().enumerate() {
-            wt[c * rows + r] = x;
-        }
-    }
-}
-
-/// `z = x W^T` for `x` `[batch, in]`, `W` `[out, in]`.
-fn linear_forward<T: Scalar>(batch: usize, l: Layer, x: &[T], w: &[T], wt: &mut [T], z: &mut [T]) {
-    let d = Dims {
-        m: batch,
-        n: l.out,
-        k: l.inp,
-    };
-    let x = View::rows(x, l.inp);
-    let z = ViewMut::rows(z, l.out);
-    if l.inp <= NARROW {
-        let wt = &mut wt[..l.inp * l.out];
-        transpose(w, l.out, l.inp, wt);
-        kernels::bcast(d, x, View::rows(wt, l.out), z, false);
-    } else if l.out <= NARROW || batch <= NARROW {
-        kernels::dot(d, x, View::rows(w, l.inp), z, false);
-    } else {
-        kernels::gemm_general(d, x, View::cols(w, l.inp), z, false);
-    }
-}
-
-/// `dx = dz W` for `dz` `[batch, out]`, `W` `[out, in]`; overwrites `dx` `[batch, in]`.
-fn linear_backward_input<T: Scalar>(
-    batch: usize,
-    l: Layer,
-    dz: &[T],
-    w: &[T],
-    wt: &mut [T],
-    dx: &mut [T],
-) {
-    let d = Dims {
-        m: batch,
-        n: l.inp,
-        k: l.out,
-    };
-    let dz = View::rows(dz, l.out);
-    let dx = ViewMut::rows(dx, l.inp);
-    if l.out <= NARROW || batch <= NARROW {
-        kernels::bcast(d, dz, View::rows(w, l.inp), dx, false);
-    } else if l.inp <= NARROW {
-        let wt = &mut wt[..l.inp * l.out];
-        transpose(w, l.out, l.inp, wt);
-        kernels::dot(d, dz, View::rows(wt, l.out), dx, false);
-    } else {
-        kernels::gemm_general(d, dz, View::rows(w, l.inp), dx, false);
-    }
-}
-
-/// `dW += dz^T x` for `dz` `[batch, out]`, `x` `[batch, in]`, `dW` `[out, in]`.
-fn linear_backward_weight<T: Scalar>(batch: usize, l: Layer, dz: &[T], x: &[T], dw: &mut [T]) {
-    if l.out <= NARROW || batch <= NARROW {
-        let d = Dims {
-            m: l.out,
-            n: l.inp,
-            k: batch,
-        };
-        kernels::bcast(
-            d,
-            View::cols(dz, l.out),
-            View::rows(x, l.inp),
-            ViewMut::rows(dw, l.inp),
-            true,
-        );
-    } else if l.inp <= NARROW {
-        // dW^T = x^T dz, written through a transposed view of dW.
-        let d = Dims {
-            m: l.inp,
-            n: l.out,
-            k: batch,
-        };
-        kernels::bcast(
-            d,
-            View::cols(x, l.inp),
-            View::rows(dz, l.out),
-            ViewMut::cols(dw, l.inp),
-            true,
-        );
-    } else {
-        let d = Dims {
-            m: l.out,
-            n: l.inp,
-            k: batch,
-        };
-        kernels::gemm_general(
-            d,
-            View::cols(dz, l.out),
-            View::rows(x, l.inp),
-            ViewMut::rows(dw, l.inp),
-            true,
-        );
-    }
-}
-
-multiversion! {
-    /// `z[r, :] = act(z[r, :] + bias)` for every row `r`.
-    fn bias_activation<T: Scalar>(z: &mut [T], bias: &[T], act: Activation) {
-        let rows = z.chunks_exact_mut(bias.len());
-        match act {
-            Activation::Identity => {
-                for row in rows {
-                    for (v, &b) in row.iter_mut().zip(bias) {
-                        *v += b;
-                    }
-                }
-            }
-            Activation::Relu => {
-                for row in rows {
-                    for (v, &b) in row.iter_mut().zip(bias) {
-                        let s = *v + b;
-                        *v = if s < T::ZERO { T::ZERO } else { s };
-                    }
-                }
-            }
-            Activation::Tanh => {
-                for row in rows {
-                    for (v, &b) in row.iter_mut().zip(bias) {
-                        *v = (*v + b).tanh();
-                    }
-                }
-            }
-        }
-    }
-}
-
-multiversion! {
-    /// `g = g * act'(.)` given the activation output `a` (ReLU: `a > 0`, tanh: `1 - a^2`),
-    /// then `db += column sums of g`, in one pass (rows of `db.len()`).
-    fn activation_backward<T: Scalar>(g: &mut [T], a: &[T], act: Activation, db: Option<&mut [T]>) {
-        #[inline(always)]
-        fn derivative<T: Scalar>(act: Activation, g: T, a: T) -> T {
-            match act {
-                Activation::Identity => g,
-                // Select, then store unconditionally: a masked store would stall the loads
-                // that follow it.
-                Activation::Relu => if a > T::ZERO { g } else { T::ZERO },
-                Activation::Tanh => g * (T::ONE - a * a),
-            }
-        }
-        macro_rules! pass {
-            ($act:expr) => {
-                match db {
-                    Some(db) => {
-                        let width = db.len();
-                        for (grow, arow) in g.chunks_exact_mut(width).zip(a.chunks_exact(width)) {
-                            for ((gv, &av), d) in grow.iter_mut().zip(arow).zip(db.iter_mut()) {
-                                let v = derivative($act, *gv, av);
-                                *gv = v;
-                                *d += v;
-                            }
-                        }
-                    }
-                    None => {
-                        for (gv, &av) in g.iter_mut().zip(a) {
-                            *gv = derivative($act, *gv, av);
-                        }
-                    }
-                }
-            };
-        }
-        match act {
-            Activation::Identity => pass!(Activation::Identity),
-            Activation::Relu => pass!(Activation::Relu),
-            Activation::Tanh => pass!(Activation::Tanh),
-        }
     }
 }

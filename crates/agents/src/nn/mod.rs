@@ -1,5 +1,5 @@
-//! Hand-written dense networks: [`Mlp`] with explicit forward and backward passes, [`Adam`],
-//! [`polyak`] averaging and safetensors checkpoints ([`save_tensors`], [`load_tensors`]).
+//! Hand-written dense networks: [`Mlp`] with explicit forward and backward passes, [`Adam`]
+//! and [`polyak`] averaging.
 //!
 //! Everything is generic over [`Scalar`] (`f32` for training, `f64` for the
 //! finite-difference gradient checks), single-threaded, and allocation-free in the hot path:
@@ -7,8 +7,8 @@
 //! small hand-written AVX-512/AVX2 kernels for narrow shapes and on the `gemm` crate
 //! (`Parallelism::None`) for the rest; see `kernels.rs` for which is used where and why.
 //!
-//! Layouts follow PyTorch: a batch is `[batch, features]` row-major, a weight `[out, in]`,
-//! and [`Mlp::named_tensors`] uses `nn.Sequential` names, so a checkpoint opens there too.
+//! Layouts follow PyTorch: a batch is `[batch, features]` row-major, a weight `[out, in]`;
+//! [`crate::tensors`] names them as `nn.Sequential` does, so a checkpoint opens there too.
 //!
 //! ```
 //! use rlpath_agents::nn::{Activation, Adam, AdamConfig, Mlp, MlpSpec, MlpWork};
@@ -31,24 +31,22 @@
 //! ```
 
 mod adam;
-mod checkpoint;
 mod error;
 pub(crate) mod kernels;
+mod layer_ops;
 mod mlp;
 mod polyak;
 mod scalar;
+mod spec;
 
 #[cfg(test)]
 mod gradcheck;
 
 pub use adam::{Adam, AdamConfig};
-pub use checkpoint::{
-    load_tensors, load_tensors_verified, parse_tensors, save_tensors, serialize_tensors, TensorMap,
-    CHECKSUM_KEY,
-};
 pub use error::{NnError, NnErrorKind};
 #[doc(hidden)]
 pub use kernels::alloc_audit;
-pub use mlp::{Activation, Mlp, MlpSpec, MlpWork};
+pub use mlp::{Mlp, MlpWork};
 pub use polyak::polyak;
 pub use scalar::Scalar;
+pub use spec::{Activation, MlpSpec};

@@ -50,7 +50,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             "run_dir": args.run_dir.display().to_string(),
             "algo": saved.algo.name(),
             "map": map.name(),
-            "episode": saved.checkpoint.episode,
+            "episode": saved.identity.episode,
             "success": r.success(),
             "reached": r.reached,
             "collisions": r.collisions,
@@ -66,7 +66,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             "{} on {} (checkpoint after episode {})",
             saved.algo,
             map.name(),
-            saved.checkpoint.episode
+            saved.identity.episode
         );
         println!("  success      {}", if r.success() { "yes" } else { "no" });
         println!("  reached      {}", r.reached);

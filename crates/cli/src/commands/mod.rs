@@ -73,16 +73,24 @@ pub enum Command {
 }
 
 /// A usage error found after argument parsing (a bad configuration): exit status 2.
-#[derive(Debug)]
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
 pub struct UsageError(pub String);
 
-impl std::fmt::Display for UsageError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.0)
-    }
+/// Whether `e` is a usage error (exit status 2): a [`UsageError`], a bad configuration, or
+/// an experiment that cannot be run as asked.
+pub fn is_usage(e: &anyhow::Error) -> bool {
+    e.chain().any(|c| {
+        c.is::<UsageError>()
+            || c.is::<rlpath_train::ConfigError>()
+            || c.downcast_ref::<rlpath_experiment::ExperimentError>()
+                .is_some_and(|x| x.is_usage())
+            || matches!(
+                c.downcast_ref::<rlpath_train::TrainError>(),
+                Some(rlpath_train::TrainError::Config(_))
+            )
+    })
 }
-
-impl std::error::Error for UsageError {}
 
 /// Runs the parsed command line.
 pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {

@@ -2,9 +2,9 @@
 
 use std::path::Path;
 
-use rlpath::figures::{color, paths::render_with_exact};
-use rlpath::render::PathOverlay;
 use rlpath_map::{Map, Point};
+use rlpath_report::figures::{color, paths::render_with_exact};
+use rlpath_report::render::PathOverlay;
 
 /// What a drawn path is.
 pub enum PathKind<'a> {

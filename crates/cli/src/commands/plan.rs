@@ -5,8 +5,9 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use anyhow::Context;
-use rlpath::render::{render_map, PathOverlay};
 use rlpath_planners::{load_validated_map, PlannerKind};
+use rlpath_report::figures::color;
+use rlpath_report::render::{render_map, PathOverlay};
 use serde_json::json;
 
 use super::output::{fmt_point, map_json, print_json, waypoints_json};
@@ -46,7 +47,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         let overlay = PathOverlay {
             label: plan.planner.to_string(),
             points: plan.waypoints.clone(),
-            color: plotters::style::RGBColor(31, 119, 180),
+            color: color(0),
             dashed: false,
         };
         render_map(&map, &[overlay], out)?;

@@ -4,8 +4,9 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::Context;
-use rlpath::render::{render_map, PathOverlay};
 use rlpath_planners::{load_validated_map, PlannerKind};
+use rlpath_report::figures::color;
+use rlpath_report::render::{render_map, PathOverlay};
 
 use serde_json::json;
 
@@ -47,7 +48,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         overlays.push(PathOverlay {
             label: plan.planner.to_string(),
             points: plan.waypoints.clone(),
-            color: plotters::style::RGBColor(31, 119, 180),
+            color: color(0),
             dashed: false,
         });
         drawn = Some(plan);

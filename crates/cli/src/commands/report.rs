@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use rlpath::report::{generate, REPORT_HTML};
+use rlpath_report::{generate, REPORT_HTML};
 use rlpath_train::DirLock;
 use serde_json::json;
 

@@ -5,19 +5,19 @@ use std::process::ExitCode;
 use std::sync::Arc;
 
 use anyhow::Context;
-use rlpath::interrupt;
 use rlpath_planners::{load_validated_map, validate_reachable};
+use rlpath_report::curves::{render_curves, Curves};
+use rlpath_train::files::{CURVES_FIGURE, PATH_FIGURE};
 use rlpath_train::{
     Algo, Callback, RunConfig, RunDir, StopWhen, Summary, TrainError, TrainState, Trainer,
 };
 use serde_json::json;
 
-use rlpath::curves::{render_curves, Curves};
-
 use super::output::print_json;
 use super::paths::{draw_paths, PathKind};
 use super::progress::Progress;
 use super::UsageError;
+use crate::interrupt;
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -85,12 +85,8 @@ fn prepare_new(args: &Args) -> anyhow::Result<Prepared> {
     if let Some(e) = args.episodes {
         sets.push(format!("episodes={e}"));
     }
-    let mut config =
-        RunConfig::resolve(args.config.as_deref(), &sets).map_err(|e| UsageError(e.to_string()))?;
-    let algo = args.algo.or(config.algo).ok_or_else(|| {
-        UsageError("no algorithm: give --algo (or `algo` in the --config file)".into())
-    })?;
-    config.algo = Some(algo);
+    let config = RunConfig::resolve(args.algo, args.config.as_deref(), &sets)?;
+    let algo = config.algo;
     let map_path = args
         .map
         .as_ref()
@@ -98,9 +94,9 @@ fn prepare_new(args: &Args) -> anyhow::Result<Prepared> {
     let (map, optimal) = load_validated_map(map_path)?;
     let map = Arc::new(map);
     // Before any training: an unwritable --out fails here.
-    let rundir = RunDir::create(&args.out, algo, &config, &map)
+    let rundir = RunDir::create(&args.out, &config, &map)
         .with_context(|| format!("cannot create a run directory under {}", args.out.display()))?;
-    let trainer = Trainer::new(algo, config, map.clone(), optimal.length)?;
+    let trainer = Trainer::new(config, map.clone(), optimal.length)?;
     Ok(Prepared {
         rundir,
         trainer,
@@ -136,7 +132,7 @@ fn prepare_resume(args: &Args, dir: &std::path::Path) -> anyhow::Result<Option<P
             Some(st) => eprintln!(
                 "resuming {} after episode {} of {}",
                 dir.display(),
-                st.episode,
+                st.episode(),
                 resume.config.episodes
             ),
             None => eprintln!(
@@ -146,14 +142,15 @@ fn prepare_resume(args: &Args, dir: &std::path::Path) -> anyhow::Result<Option<P
         }
     }
     let map = Arc::new(resume.map);
-    let trainer = Trainer::new(resume.algo, resume.config, map.clone(), optimal.length)?;
+    let algo = resume.config.algo;
+    let trainer = Trainer::new(resume.config, map.clone(), optimal.length)?;
     Ok(Some(Prepared {
         rundir,
         trainer,
         state: resume.state,
         map,
         optimal,
-        algo: resume.algo,
+        algo,
     }))
 }
 
@@ -209,7 +206,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             rundir.path().display()
         ));
     }
-    let plot = rundir.path().join("path.png");
+    let plot = rundir.path().join(PATH_FIGURE);
     draw_paths(
         &map,
         &[(
@@ -219,7 +216,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         Some(&optimal.waypoints),
         &plot,
     )?;
-    let curves_png = rundir.path().join("curves.png");
+    let curves_png = rundir.path().join(CURVES_FIGURE);
     let returns: Vec<f64> = rundir.episodes().iter().map(|e| e.ret).collect();
     let steps: Vec<f64> = rundir
         .episodes()

@@ -1,0 +1,4 @@
+//! rlpath-agents' integration tests, one binary (one link) for all of them.
+
+mod act_noise;
+mod nn_alloc;

@@ -1,0 +1,10 @@
+//! The command line's integration tests, one binary (one link) for all of them: each runs
+//! the `rlpath` binary as a user would.
+
+mod architecture;
+mod cli;
+mod common;
+mod compare_cli;
+mod interrupt_cli;
+mod reliability_cli;
+mod train_cli;

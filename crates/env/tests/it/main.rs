@@ -1,0 +1,3 @@
+//! rlpath-env's integration tests, one binary (one link) for all of them.
+
+mod proptest_env;

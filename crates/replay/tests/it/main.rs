@@ -1,0 +1,8 @@
+//! rlpath-replay's integration tests, one binary (one link) for all of them.
+
+mod common;
+mod her_env;
+mod her_nstep;
+mod her_props;
+mod her_sampling;
+mod replay_ring;

@@ -1,0 +1,180 @@
+//! Where a map figure's plot sits in its image, with one world unit the same number of
+//! pixels in x and in y, and the small geometry the drawing needs.
+
+use plotters::prelude::SeriesLabelPosition;
+#[cfg(test)]
+use rlpath_map::Point;
+use rlpath_map::Rect;
+
+use super::style::*;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct Margins {
+    pub left: u32,
+    pub right: u32,
+    pub top: u32,
+    pub bottom: u32,
+}
+
+/// Smallest margins around the plot + label areas (the top and right tick labels stick out
+/// half their size past the plot).
+pub(crate) const MIN_MARGIN: Margins = Margins {
+    left: 8,
+    right: 24,
+    top: 12,
+    bottom: 8,
+};
+
+/// Where the plot sits in the image.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Layout {
+    /// Margins of the chart inside the area below the title.
+    pub margins: Margins,
+    /// Size of the plotting area in pixels.
+    pub plot: (u32, u32),
+    /// Pixels per world unit, in x and in y alike.
+    pub scale: f64,
+    pub world: (f64, f64),
+}
+
+impl Layout {
+    pub fn new(width: f64, height: f64) -> Self {
+        let m = MIN_MARGIN;
+        let avail_w = IMAGE_SIZE.0 - Y_LABEL_AREA - m.left - m.right;
+        let avail_h = IMAGE_SIZE.1 - TITLE_HEIGHT - X_LABEL_AREA - m.top - m.bottom;
+        let scale = (f64::from(avail_w) / width).min(f64::from(avail_h) / height);
+        // At least one pixel, at most what is available (guards rounding and odd sizes).
+        let px = |len: f64, avail: u32| ((len * scale).round() as u32).clamp(1, avail);
+        let plot = (px(width, avail_w), px(height, avail_h));
+        let (slack_w, slack_h) = (avail_w - plot.0, avail_h - plot.1);
+        Self {
+            margins: Margins {
+                left: m.left + slack_w / 2,
+                right: m.right + slack_w - slack_w / 2,
+                top: m.top + slack_h / 2,
+                bottom: m.bottom + slack_h - slack_h / 2,
+            },
+            plot,
+            scale,
+            world: (width, height),
+        }
+    }
+
+    /// Top-left pixel of the plotting area in the image.
+    #[cfg(test)]
+    pub fn plot_origin(&self) -> (i32, i32) {
+        (
+            (self.margins.left + Y_LABEL_AREA) as i32,
+            (TITLE_HEIGHT + self.margins.top) as i32,
+        )
+    }
+
+    /// The image pixel showing world point `p` (to within a pixel of plotters' rounding).
+    #[cfg(test)]
+    pub fn pixel_of(&self, p: Point) -> (i32, i32) {
+        let (x0, y0) = self.plot_origin();
+        let sx = f64::from(self.plot.0) / self.world.0;
+        let sy = f64::from(self.plot.1) / self.world.1;
+        (
+            x0 + (p.x * sx).floor() as i32,
+            y0 + ((self.world.1 - p.y) * sy).floor() as i32,
+        )
+    }
+
+    /// A rectangle of `size` pixels placed in the plot as plotters places a legend at
+    /// `pos`, in world coordinates.
+    pub fn legend_rect(&self, pos: &SeriesLabelPosition, size: (f64, f64)) -> Rect {
+        use SeriesLabelPosition::*;
+        let (pw, ph) = (f64::from(self.plot.0), f64::from(self.plot.1));
+        let left = match pos {
+            UpperLeft | MiddleLeft | LowerLeft => LEGEND_INSET,
+            UpperMiddle | MiddleMiddle | LowerMiddle => (pw - size.0) / 2.0,
+            _ => pw - size.0 - LEGEND_INSET,
+        };
+        let top = match pos {
+            UpperLeft | UpperMiddle | UpperRight => LEGEND_INSET,
+            MiddleLeft | MiddleMiddle | MiddleRight => (ph - size.1) / 2.0,
+            _ => ph - size.1 - LEGEND_INSET,
+        };
+        let (w, h) = (self.world.0, self.world.1);
+        let sx = w / pw;
+        let sy = h / ph;
+        Rect::new(
+            left * sx,
+            h - (top + size.1) * sy,
+            (left + size.0) * sx,
+            h - top * sy,
+        )
+    }
+}
+
+/// Tick label: integers as integers, anything else with up to two decimals.
+pub(crate) fn tick_label(v: &f64) -> String {
+    if (v - v.round()).abs() < 1e-9 {
+        format!("{}", v.round())
+    } else {
+        let s = format!("{v:.2}");
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    }
+}
+
+pub(crate) fn clip(r: &Rect, w: f64, h: f64) -> Option<Rect> {
+    let c = Rect::new(
+        r.min.x.max(0.0),
+        r.min.y.max(0.0),
+        r.max.x.min(w),
+        r.max.y.min(h),
+    );
+    (c.min.x < c.max.x && c.min.y < c.max.y).then_some(c)
+}
+
+pub(crate) fn overlap_area(a: &Rect, b: &Rect) -> f64 {
+    let dx = a.max.x.min(b.max.x) - a.min.x.max(b.min.x);
+    let dy = a.max.y.min(b.max.y) - a.min.y.max(b.min.y);
+    dx.max(0.0) * dy.max(0.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use plotters::prelude::{BitMapBackend, ChartBuilder, IntoDrawingArea};
+
+    #[test]
+    fn the_layout_matches_the_plotting_area_plotters_builds() {
+        for (w, h) in [(20.0, 20.0), (30.0, 10.0), (5.0, 17.0)] {
+            let lay = Layout::new(w, h);
+            let mut rgb = vec![0u8; (IMAGE_SIZE.0 * IMAGE_SIZE.1 * 3) as usize];
+            let root = BitMapBackend::with_buffer(&mut rgb, IMAGE_SIZE).into_drawing_area();
+            let (_, body) = root.split_vertically(TITLE_HEIGHT);
+            let chart = ChartBuilder::on(&body)
+                .margin_left(lay.margins.left)
+                .margin_right(lay.margins.right)
+                .margin_top(lay.margins.top)
+                .margin_bottom(lay.margins.bottom)
+                .x_label_area_size(X_LABEL_AREA)
+                .y_label_area_size(Y_LABEL_AREA)
+                .build_cartesian_2d(0.0..w, 0.0..h)
+                .unwrap();
+            let area = chart.plotting_area();
+            assert_eq!(area.dim_in_pixel(), lay.plot, "{w} x {h}");
+            let (xr, yr) = area.get_pixel_range();
+            assert_eq!((xr.start, yr.start), lay.plot_origin());
+            // Equal aspect: one world unit is the same number of pixels both ways.
+            let sx = f64::from(lay.plot.0) / w;
+            let sy = f64::from(lay.plot.1) / h;
+            assert!((sx - sy).abs() < 0.5 / w.min(h) + 0.05, "{sx} vs {sy}");
+            // plotters maps the corners where pixel_of says.
+            let (px, py) = chart.backend_coord(&(w * 0.25, h * 0.75));
+            let (qx, qy) = lay.pixel_of(Point::new(w * 0.25, h * 0.75));
+            assert!((px - qx).abs() <= 1 && (py - qy).abs() <= 1);
+        }
+    }
+
+    #[test]
+    fn tick_labels_are_integers_when_they_can_be() {
+        assert_eq!(tick_label(&20.0), "20");
+        assert_eq!(tick_label(&0.0), "0");
+        assert_eq!(tick_label(&2.5), "2.5");
+        assert_eq!(tick_label(&0.30000000000000004), "0.3");
+    }
+}

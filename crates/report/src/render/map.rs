@@ -1,0 +1,301 @@
+//! Map figures in the style of the paper's Figures 3 and 4: the world on a square-pixel
+//! grid, obstacles in black, their clearance outlines in grey, the start as a yellow disc,
+//! the goal as a red disc inside its tolerance circle, and any number of paths on top.
+
+use std::path::Path;
+
+use plotters::coord::Shift;
+use plotters::element::{Circle, DashedPathElement, EmptyElement, PathElement, Rectangle};
+use plotters::prelude::{
+    ChartBuilder, DrawingArea, DrawingAreaErrorKind, DrawingBackend, SeriesLabelPosition,
+};
+use plotters::series::DashedLineSeries;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+use plotters::style::{Color, IntoFont, RGBColor, ShapeStyle, TextStyle, BLACK, WHITE};
+use rlpath_map::{polyline_length, Map, Point};
+
+use super::layout::{clip, tick_label, Layout};
+use super::legend::choose_legend_position;
+use super::pipeline::{render_figure, Drawable, Format, RenderError};
+use super::style::*;
+use crate::fonts::FONT_FAMILY;
+
+/// One path drawn over the map: a polyline through `points` with a marker at each one.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PathOverlay {
+    /// The legend text (the path's length is appended to it).
+    pub label: String,
+    /// The waypoints, in world coordinates; each must be finite and inside the world.
+    pub points: Vec<Point>,
+    pub color: RGBColor,
+    /// Draw the line dashed (markers stay solid).
+    pub dashed: bool,
+}
+
+/// Renders `map` with `overlays` on top to `out`: PNG (800 x 800 px) or SVG, chosen by
+/// the extension of `out` (case-insensitive). The file appears atomically or not at all;
+/// an existing file at `out` is replaced.
+pub fn render_map(map: &Map, overlays: &[PathOverlay], out: &Path) -> Result<(), RenderError> {
+    Format::of(out)?;
+    check_overlays(map, overlays)?;
+    render_figure(&Figure::new(map, overlays), IMAGE_SIZE, out)
+}
+
+fn check_overlays(map: &Map, overlays: &[PathOverlay]) -> Result<(), RenderError> {
+    let (w, h) = (map.width(), map.height());
+    let inside = |p: &Point| p.is_finite() && (0.0..=w).contains(&p.x) && (0.0..=h).contains(&p.y);
+    for o in overlays {
+        if let Some((index, p)) = o.points.iter().enumerate().find(|(_, p)| !inside(p)) {
+            return Err(RenderError::InvalidPoint {
+                label: o.label.clone(),
+                index,
+                x: p.x,
+                y: p.y,
+                width: w,
+                height: h,
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Everything one figure needs, computed before any backend exists.
+struct Figure<'a> {
+    map: &'a Map,
+    overlays: &'a [PathOverlay],
+    /// Legend text of each overlay.
+    labels: Vec<String>,
+    layout: Layout,
+    legend: SeriesLabelPosition,
+}
+
+impl<'a> Figure<'a> {
+    fn new(map: &'a Map, overlays: &'a [PathOverlay]) -> Self {
+        let layout = Layout::new(map.width(), map.height());
+        let labels: Vec<String> = overlays
+            .iter()
+            .map(|o| {
+                let len = polyline_length(&o.points);
+                if o.label.is_empty() {
+                    format!("length {len:.2}")
+                } else {
+                    format!("{}, length {len:.2}", o.label)
+                }
+            })
+            .collect();
+        let paths: Vec<&[Point]> = overlays.iter().map(|o| o.points.as_slice()).collect();
+        let legend = choose_legend_position(map, &paths, &labels, &layout);
+        Self {
+            map,
+            overlays,
+            labels,
+            layout,
+            legend,
+        }
+    }
+
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+    ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+        let map = self.map;
+        let (w, h) = (map.width(), map.height());
+        let lay = &self.layout;
+        root.fill(&WHITE)?;
+        let (title_area, body) = root.split_vertically(TITLE_HEIGHT);
+        let title_style = TextStyle::from((FONT_FAMILY, TITLE_FONT).into_font())
+            .pos(Pos::new(HPos::Center, VPos::Center));
+        title_area.draw_text(
+            map.name(),
+            &title_style,
+            ((IMAGE_SIZE.0 / 2) as i32, (TITLE_HEIGHT / 2) as i32),
+        )?;
+
+        let mut chart = ChartBuilder::on(&body)
+            .margin_left(lay.margins.left)
+            .margin_right(lay.margins.right)
+            .margin_top(lay.margins.top)
+            .margin_bottom(lay.margins.bottom)
+            .x_label_area_size(X_LABEL_AREA)
+            .y_label_area_size(Y_LABEL_AREA)
+            .build_cartesian_2d(0.0..w, 0.0..h)?;
+        chart
+            .configure_mesh()
+            .x_labels(MAX_TICKS)
+            .y_labels(MAX_TICKS)
+            .x_label_formatter(&tick_label)
+            .y_label_formatter(&tick_label)
+            .label_style((FONT_FAMILY, TICK_FONT))
+            .x_desc("x")
+            .y_desc("y")
+            .axis_desc_style((FONT_FAMILY, AXIS_DESC_FONT))
+            .bold_line_style(GRID_COLOR)
+            .light_line_style(WHITE.mix(0.0))
+            .draw()?;
+
+        // Clearance: the grown obstacles and the shrunk world, thin grey outlines.
+        let thin_grey = ShapeStyle::from(CLEARANCE_COLOR).stroke_width(1);
+        let bounds = map.bounds();
+        chart.draw_series(
+            map.grown_obstacles()
+                .iter()
+                .filter_map(|g| clip(g, w, h))
+                .chain(
+                    (bounds.min.x < bounds.max.x && bounds.min.y < bounds.max.y).then_some(bounds),
+                )
+                .map(|g| Rectangle::new([(g.min.x, g.min.y), (g.max.x, g.max.y)], thin_grey)),
+        )?;
+        chart.draw_series(
+            map.obstacles()
+                .iter()
+                .filter_map(|o| clip(o, w, h))
+                .map(|o| Rectangle::new([(o.min.x, o.min.y), (o.max.x, o.max.y)], BLACK.filled())),
+        )?;
+        // The frame around the world.
+        chart.draw_series(std::iter::once(Rectangle::new(
+            [(0.0, 0.0), (w, h)],
+            BLACK.stroke_width(1),
+        )))?;
+
+        // Goal tolerance: a circle in world units (exact, the axes have equal scale).
+        let goal = map.goal();
+        let tol = map.goal_tolerance();
+        chart.draw_series(std::iter::once(PathElement::new(
+            (0..=96)
+                .map(|i| {
+                    let t = f64::from(i) / 96.0 * std::f64::consts::TAU;
+                    (goal.x + tol * t.cos(), goal.y + tol * t.sin())
+                })
+                .collect::<Vec<_>>(),
+            GOAL_COLOR.stroke_width(1),
+        )))?;
+
+        for (o, label) in self.overlays.iter().zip(&self.labels) {
+            if o.points.is_empty() {
+                continue;
+            }
+            let color = o.color;
+            let line = color.stroke_width(PATH_WIDTH);
+            let pts = o.points.iter().map(|p| (p.x, p.y));
+            let anno =
+                if o.dashed {
+                    chart.draw_series(DashedLineSeries::new(pts, DASH, DASH_GAP, line))?
+                } else {
+                    // One element per segment: a thick polyline that doubles back on itself (a
+                    // policy dithering in place) gets miter joins that spike off the map.
+                    chart.draw_series(o.points.windows(2).filter(|w| w[0] != w[1]).map(|w| {
+                        PathElement::new(vec![(w[0].x, w[0].y), (w[1].x, w[1].y)], line)
+                    }))?
+                };
+            let sample = LEGEND_SAMPLE as i32;
+            anno.label(label.as_str());
+            if o.dashed {
+                anno.legend(move |(x, y)| {
+                    EmptyElement::at((x, y))
+                        + DashedPathElement::new(vec![(0, 0), (sample, 0)], 7, 4, line)
+                        + Circle::new((sample / 2, 0), MARKER_RADIUS, color.filled())
+                });
+            } else {
+                anno.legend(move |(x, y)| {
+                    EmptyElement::at((x, y))
+                        + PathElement::new(vec![(0, 0), (sample, 0)], line)
+                        + Circle::new((sample / 2, 0), MARKER_RADIUS, color.filled())
+                });
+            }
+            // A marker at every point, unless they would merge into a thick line (the
+            // potential-field planner's hundreds of short steps).
+            if o.points.len() <= MAX_MARKERS {
+                chart.draw_series(
+                    o.points
+                        .iter()
+                        .map(|p| Circle::new((p.x, p.y), MARKER_RADIUS, color.filled())),
+                )?;
+            }
+        }
+
+        // Start and goal on top of the paths that begin and end there.
+        let start = map.start();
+        chart.draw_series([
+            Circle::new((start.x, start.y), START_RADIUS, START_COLOR.filled()),
+            Circle::new((start.x, start.y), START_RADIUS, BLACK.stroke_width(2)),
+            Circle::new((goal.x, goal.y), GOAL_RADIUS, GOAL_COLOR.filled()),
+        ])?;
+
+        if self.overlays.iter().any(|o| !o.points.is_empty()) {
+            chart
+                .configure_series_labels()
+                .position(self.legend.clone())
+                .label_font((FONT_FAMILY, LEGEND_FONT))
+                .legend_area_size(LEGEND_SAMPLE_AREA)
+                .margin(LEGEND_MARGIN)
+                .background_style(WHITE.mix(0.9))
+                .border_style(BLACK)
+                .draw()?;
+        }
+        Ok(())
+    }
+}
+
+impl Drawable for Figure<'_> {
+    fn draw_on<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+        self.draw(root).map_err(|e| e.to_string())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rlpath_map::load_map;
+
+    fn map1() -> Map {
+        load_map(concat!(env!("CARGO_MANIFEST_DIR"), "/../../maps/map1.toml")).unwrap()
+    }
+
+    fn decode(path: &Path) -> (u32, u32, Vec<u8>) {
+        let decoder = png::Decoder::new(std::fs::File::open(path).unwrap());
+        let mut reader = decoder.read_info().unwrap();
+        let mut buf = vec![0; reader.output_buffer_size()];
+        let info = reader.next_frame(&mut buf).unwrap();
+        assert_eq!(info.color_type, png::ColorType::Rgb);
+        buf.truncate(info.buffer_size());
+        (info.width, info.height, buf)
+    }
+
+    fn pixel(img: &(u32, u32, Vec<u8>), (x, y): (i32, i32)) -> [u8; 3] {
+        let i = (y as usize * img.0 as usize + x as usize) * 3;
+        [img.2[i], img.2[i + 1], img.2[i + 2]]
+    }
+
+    #[test]
+    fn obstacles_are_black_the_goal_red_the_start_yellow_and_free_space_white() {
+        let map = map1();
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("map1.png");
+        let path = PathOverlay {
+            label: "test".into(),
+            points: vec![map.start(), Point::new(19.0, 1.0), map.goal()],
+            color: RGBColor(0, 90, 200),
+            dashed: false,
+        };
+        render_map(&map, &[path], &out).unwrap();
+        let img = decode(&out);
+        assert_eq!((img.0, img.1), IMAGE_SIZE);
+        let lay = Layout::new(map.width(), map.height());
+        for o in map.obstacles() {
+            let c = Point::new((o.min.x + o.max.x) / 2.0, (o.min.y + o.max.y) / 2.0);
+            assert_eq!(pixel(&img, lay.pixel_of(c)), [0, 0, 0], "obstacle at {c:?}");
+        }
+        let [r, g, b] = pixel(&img, lay.pixel_of(map.goal()));
+        assert!(r > 180 && g < 80 && b < 80, "goal pixel {:?}", [r, g, b]);
+        let [r, g, b] = pixel(&img, lay.pixel_of(map.start()));
+        assert!(r > 200 && g > 180 && b < 80, "start pixel {:?}", [r, g, b]);
+        // A point on the path, away from any waypoint: the overlay's colour.
+        let [r, g, b] = pixel(&img, lay.pixel_of(Point::new(10.0, 1.0)));
+        assert!(b > 150 && r < 60, "path pixel {:?}", [r, g, b]);
+        // Free space off the grid lines.
+        assert_eq!(
+            pixel(&img, lay.pixel_of(Point::new(10.5, 5.5))),
+            [255, 255, 255]
+        );
+    }
+}

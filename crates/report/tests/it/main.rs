@@ -1,0 +1,3 @@
+//! rlpath-report's integration tests, one binary (one link) for all of them.
+
+mod render;

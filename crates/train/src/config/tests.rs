@@ -1,0 +1,314 @@
+use std::path::Path;
+
+use super::*;
+
+fn configs() -> std::path::PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs")
+}
+
+/// The algorithm a bundled per-algorithm file is for (`her-sac.toml`).
+fn algo_of(path: &Path) -> Algo {
+    let stem = path.file_stem().map(|n| n.to_string_lossy().into_owned());
+    stem.as_deref().unwrap_or_default().parse().unwrap()
+}
+
+#[test]
+fn bundled_default_config_is_the_code_default() {
+    for algo in Algo::ALL {
+        let c = RunConfig::resolve(Some(algo), Some(&configs().join("default.toml")), &[]).unwrap();
+        assert_eq!(c, RunConfig::new(algo));
+    }
+}
+
+#[test]
+fn a_configuration_names_its_algorithm_or_is_refused() {
+    let e = RunConfig::resolve(None, None, &[]).unwrap_err();
+    assert!(e.to_string().contains("no algorithm: give --algo"), "{e}");
+    let e = RunConfig::resolve(None, Some(&configs().join("default.toml")), &[]).unwrap_err();
+    assert!(e.to_string().contains("no algorithm"), "{e}");
+    // From --set, from the file, and --algo over both.
+    let c = RunConfig::resolve(None, None, &["algo=td3".into()]).unwrap();
+    assert_eq!(c.algo, Algo::Td3);
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("c.toml");
+    std::fs::write(&path, "algo = \"sac-v1\"\nepisodes = 3\n").unwrap();
+    assert_eq!(
+        RunConfig::resolve(None, Some(&path), &[]).unwrap().algo,
+        Algo::SacV1
+    );
+    let c = RunConfig::resolve(Some(Algo::Ddpg), Some(&path), &["algo=td3".into()]).unwrap();
+    assert_eq!((c.algo, c.episodes), (Algo::Ddpg, 3));
+    // A run's config.toml must name it.
+    let e = RunConfig::from_toml("episodes = 3\n", Some(Path::new("config.toml"))).unwrap_err();
+    assert_eq!(e.key.as_deref(), Some("algo"));
+    assert!(e.to_string().starts_with("config.toml, key `algo`"), "{e}");
+    let c = RunConfig::from_toml(&RunConfig::new(Algo::HerTd3).to_toml(), None).unwrap();
+    assert_eq!(c, RunConfig::new(Algo::HerTd3));
+}
+
+#[test]
+fn bundled_paper_configs_are_valid_and_follow_the_protocol() {
+    let dir = configs().join("paper");
+    let mut n = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        let c = RunConfig::resolve(Some(algo_of(&path)), Some(&path), &[]).unwrap();
+        assert_eq!(c.episodes, 1000, "{}", path.display());
+        assert_eq!(c.train.minimal_episodes, 200);
+        assert_eq!(c.train.n_train, 20);
+        assert_eq!(c.train.batch_size, 256);
+        assert_eq!(c.sac.hidden, vec![128, 128]);
+        let stem = path.file_stem().map(|n| n.to_string_lossy().into_owned());
+        let tau = match stem.as_deref().map(|n| n.trim_start_matches("her-")) {
+            Some(n) if n.starts_with("sac") => c.sac.tau,
+            Some("td3") => c.td3.tau,
+            _ => c.ddpg.tau,
+        };
+        assert_eq!(tau, 0.005, "{}", path.display());
+        assert_eq!(c.ddpg.exploration_noise, 0.1);
+        if stem.as_deref().is_some_and(|n| n.contains("sac")) {
+            assert_eq!(c.sac.target_entropy, Some(-2.0), "-|A|: {}", path.display());
+        }
+        // The paper's task, not rlpath's defaults: its observation, its starts and
+        // goals, its relabelling.
+        assert_eq!(c.observation, ObservationConfig::Position);
+        assert_eq!(c.train.random_start_fraction, 0.0);
+        assert_eq!(c.train.random_goal_fraction, 0.0);
+        assert_eq!(c.train.goal_start_fraction, 0.0);
+        assert_eq!(c.train.noise_beta, 0.0, "white noise: {}", path.display());
+        let her = path
+            .file_name()
+            .is_some_and(|n| n.to_string_lossy().starts_with("her-"));
+        assert_eq!(c.replay.k, if her { 4 } else { 0 }, "{}", path.display());
+        assert_eq!(c.replay.n_step, 1);
+        n += 1;
+    }
+    assert_eq!(n, 8);
+}
+
+/// configs/paper-plus/ is configs/paper/ with exactly two additions: the range readings
+/// and the exploring starts. Everything else, every protocol hyperparameter among it,
+/// must stay equal, file by file.
+#[test]
+fn bundled_paper_plus_configs_are_the_paper_configs_with_two_additions() {
+    let root = configs();
+    let mut n = 0;
+    for entry in std::fs::read_dir(root.join("paper")).unwrap() {
+        let paper_path = entry.unwrap().path();
+        let plus_path = root
+            .join("paper-plus")
+            .join(paper_path.file_name().unwrap());
+        let algo = algo_of(&paper_path);
+        let paper = RunConfig::resolve(Some(algo), Some(&paper_path), &[]).unwrap();
+        let plus = RunConfig::resolve(Some(algo), Some(&plus_path), &[]).unwrap();
+        assert_eq!(
+            plus.observation,
+            ObservationConfig::RangeSensors {
+                rays: 8,
+                max_range: 3.0,
+                frequencies: 0,
+                actor_features: false,
+            },
+            "{}",
+            plus_path.display()
+        );
+        assert_eq!(plus.train.random_start_fraction, 0.7);
+        assert_eq!(plus.train.goal_start_fraction, 0.1);
+        assert_eq!(plus.train.goal_start_radius, 3.0);
+        let mut back = plus.clone();
+        back.observation = paper.observation.clone();
+        back.train.random_start_fraction = paper.train.random_start_fraction;
+        back.train.goal_start_fraction = paper.train.goal_start_fraction;
+        back.train.goal_start_radius = paper.train.goal_start_radius;
+        assert_eq!(back, paper, "{}", plus_path.display());
+        n += 1;
+    }
+    assert_eq!(n, 8);
+    assert_eq!(
+        std::fs::read_dir(root.join("paper-plus")).unwrap().count(),
+        8
+    );
+}
+
+/// A value that fails validation is named once, by its full key, with where it was
+/// given: the file and line, or the `--set` that gave it.
+#[test]
+fn validation_errors_name_the_full_key_and_where_it_was_given() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("bad.toml");
+    std::fs::write(
+        &path,
+        "episodes = 10\n[observation]\nkind = \"range_sensors\"\nrays = 8\n\
+         max_range = 3.0\nfrequencies = 40   # too many\n[replay]\n\
+         capacity = { episodes = 10 }\n",
+    )
+    .unwrap();
+    let e = RunConfig::resolve(Some(Algo::HerSac), Some(&path), &[]).unwrap_err();
+    assert_eq!(e.key.as_deref(), Some("observation.frequencies"));
+    assert_eq!(e.file.as_deref(), Some(path.as_path()));
+    assert_eq!(e.line, Some(6));
+    assert_eq!(e.set, None);
+    let text = e.to_string();
+    assert!(
+        text.contains("line 6, key `observation.frequencies`: must be"),
+        "{text}"
+    );
+    assert_eq!(text.matches("observation").count(), 1, "{text}");
+
+    // The file's bad value overridden by a bad --set: the --set is named, not the file.
+    let sets = [
+        "observation.frequencies=2".to_string(),
+        "sac.tau=2".to_string(),
+    ];
+    let e = RunConfig::resolve(Some(Algo::HerSac), Some(&path), &sets).unwrap_err();
+    assert_eq!(e.key.as_deref(), Some("sac.tau"));
+    assert_eq!(e.set.as_deref(), Some("sac.tau=2"));
+    assert_eq!(e.file, None);
+    assert!(e
+        .to_string()
+        .starts_with("--set `sac.tau=2`, key `sac.tau`: must be"));
+
+    // Keys of every section are named in full: an inline table's line is found.
+    std::fs::write(&path, "[replay]\ncapacity = { episodes = 0 }\n").unwrap();
+    let e = RunConfig::resolve(Some(Algo::HerSac), Some(&path), &[]).unwrap_err();
+    assert_eq!(e.key.as_deref(), Some("replay.capacity.episodes"));
+    assert_eq!(e.line, Some(2));
+    let e =
+        RunConfig::resolve(Some(Algo::HerSac), None, &["env.max_steps=0".to_string()]).unwrap_err();
+    assert_eq!(e.key.as_deref(), Some("env.max_steps"));
+    assert_eq!(e.set.as_deref(), Some("env.max_steps=0"));
+}
+
+#[test]
+fn defaults_round_trip_through_toml() {
+    let c = RunConfig::new(Algo::HerSac);
+    let back = RunConfig::from_toml(&c.to_toml(), None).unwrap();
+    assert_eq!(c, back);
+    c.validate().unwrap();
+}
+
+#[test]
+fn set_overrides_nested_keys_and_parses_values() {
+    let c = RunConfig::new(Algo::HerSac)
+        .with_set("train.batch_size=64")
+        .unwrap()
+        .with_set("replay.strategy=final")
+        .unwrap()
+        .with_set("sac.hidden=[64, 64]")
+        .unwrap()
+        .with_set("sac.target_entropy=-1.5")
+        .unwrap();
+    assert_eq!(c.train.batch_size, 64);
+    assert_eq!(c.replay.strategy, rlpath_replay::GoalStrategy::Final);
+    assert_eq!(c.sac.hidden, vec![64, 64]);
+    assert_eq!(c.sac.target_entropy, Some(-1.5));
+}
+
+#[test]
+fn grouped_keys_can_be_set_one_by_one() {
+    let sets: Vec<String> = [
+        "observation.kind=range_sensors",
+        "observation.rays=8",
+        "observation.max_range=5.0",
+    ]
+    .map(String::from)
+    .to_vec();
+    let c = RunConfig::new(Algo::HerSac).with_sets(&sets).unwrap();
+    assert_eq!(
+        c.observation,
+        ObservationConfig::RangeSensors {
+            rays: 8,
+            max_range: 5.0,
+            frequencies: 0,
+            actor_features: false,
+        }
+    );
+    let fourier = RunConfig {
+        observation: ObservationConfig::Fourier {
+            frequencies: 4,
+            actor_features: false,
+        },
+        ..RunConfig::new(Algo::HerSac)
+    };
+    // From another kind, the readings' fields must come with the new kind.
+    let e = fourier.clone().with_sets(&sets[..2]).unwrap_err();
+    assert_eq!(e.key.as_deref(), Some("observation.kind"), "{e}");
+    // Back to the bare position from the range-sensor default: its fields go too.
+    let c = RunConfig::new(Algo::HerSac)
+        .with_set("observation.kind=position")
+        .unwrap();
+    assert_eq!(c.observation, ObservationConfig::Position);
+    // The same kind again keeps its fields.
+    let c = RunConfig::new(Algo::HerSac)
+        .with_sets(&[
+            "observation.frequencies=2".into(),
+            "observation.kind=range_sensors".into(),
+        ])
+        .unwrap();
+    assert_eq!(
+        c.observation,
+        ObservationConfig::RangeSensors {
+            rays: 8,
+            max_range: 3.0,
+            frequencies: 2,
+            actor_features: false,
+        }
+    );
+    let c = fourier
+        .with_sets(&[
+            "observation.frequencies=5".into(),
+            "observation.kind=fourier".into(),
+        ])
+        .unwrap();
+    assert_eq!(
+        c.observation,
+        ObservationConfig::Fourier {
+            frequencies: 5,
+            actor_features: false
+        }
+    );
+}
+
+#[test]
+fn unknown_keys_and_bad_values_are_named() {
+    let e = RunConfig::new(Algo::HerSac)
+        .with_set("train.batch_sise=64")
+        .unwrap_err();
+    assert_eq!(e.key.as_deref(), Some("train.batch_sise"));
+    assert!(e.message.contains("unknown config key"), "{e}");
+    let e = RunConfig::new(Algo::HerSac)
+        .with_set("train.batch_size=lots")
+        .unwrap_err();
+    assert!(e.message.contains("bad value `lots`"), "{e}");
+    let e = RunConfig::new(Algo::HerSac)
+        .with_set("nonsense")
+        .unwrap_err();
+    assert!(e.message.contains("key=value"));
+}
+
+#[test]
+fn file_errors_have_file_and_line() {
+    let e = RunConfig::from_toml(
+        "episodes = 10\n[train]\nbatchsize = 3\n",
+        Some(Path::new("c.toml")),
+    )
+    .unwrap_err();
+    assert_eq!(e.line, Some(3));
+    assert!(e.to_string().starts_with("c.toml, line 3"), "{e}");
+}
+
+#[test]
+fn validation_names_the_key() {
+    let c = RunConfig::new(Algo::HerSac)
+        .with_set("train.batch_size=0")
+        .unwrap();
+    assert_eq!(
+        c.validate().unwrap_err().key.as_deref(),
+        Some("train.batch_size")
+    );
+    let c = RunConfig::new(Algo::HerSac)
+        .with_set("sac.actor_lr=nan")
+        .unwrap();
+    let e = c.validate().unwrap_err();
+    assert!(e.to_string().contains("actor_lr"), "{e}");
+}

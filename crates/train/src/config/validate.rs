@@ -1,0 +1,70 @@
+//! Validation of a whole configuration: every section checks its own fields and returns one
+//! [`FieldError`]; the run configuration names the field by its full key.
+
+use rlpath_core::FieldError;
+
+use super::error::ConfigError;
+use super::{RunConfig, TrainConfig};
+
+impl TrainConfig {
+    /// Checks every field; the error names the first bad one.
+    pub fn validate(&self) -> Result<(), FieldError> {
+        if !(1..=65_536).contains(&self.batch_size) {
+            return Err(FieldError::new(
+                "batch_size",
+                format!("must be in 1..=65536, found {}", self.batch_size),
+            ));
+        }
+        if self.eval_every == 0 {
+            return Err(FieldError::new("eval_every", "must be at least 1"));
+        }
+        if self.checkpoint_every == 0 {
+            return Err(FieldError::new("checkpoint_every", "must be at least 1"));
+        }
+        if self.n_train > 100_000 {
+            return Err(FieldError::new(
+                "n_train",
+                format!("must be at most 100000, found {}", self.n_train),
+            ));
+        }
+        if !(self.utd_ratio.is_finite() && self.utd_ratio > 0.0 && self.utd_ratio <= 1000.0) {
+            return Err(FieldError::new(
+                "utd_ratio",
+                format!("must be in (0, 1000], found {}", self.utd_ratio),
+            ));
+        }
+        self.starts().validate()?;
+        if !(self.noise_beta.is_finite() && (0.0..=4.0).contains(&self.noise_beta)) {
+            return Err(FieldError::new(
+                "noise_beta",
+                format!(
+                    "must be in [0, 4] (0 white, 1 pink, 2 red), found {}",
+                    self.noise_beta
+                ),
+            ));
+        }
+        Ok(())
+    }
+}
+
+impl RunConfig {
+    /// Checks every field; the error names the first bad key in full (`train.batch_size`).
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        if self.episodes == 0 {
+            return Err(ConfigError::invalid("episodes", "must be at least 1"));
+        }
+        let sections = [
+            ("train", self.train.validate()),
+            ("env", self.env.validate()),
+            ("observation", self.observation.validate()),
+            ("replay", self.replay.validate()),
+            ("sac", self.sac.validate()),
+            ("td3", self.td3.validate()),
+            ("ddpg", self.ddpg.validate()),
+        ];
+        for (section, result) in sections {
+            result.map_err(|e| ConfigError::field(section, e))?;
+        }
+        Ok(())
+    }
+}

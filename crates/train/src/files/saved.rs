@@ -1,0 +1,134 @@
+//! [`SavedRun`]: a run directory read back (its configuration, map and checkpoint), and the
+//! readers of `config.toml` and `map.toml` that resuming shares.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use rlpath_agents::tensors::network_shapes;
+use rlpath_agents::Agent;
+use rlpath_core::TensorMap;
+use rlpath_env::{Env, PathWorld};
+use rlpath_map::{parse_map, Map};
+
+use super::checkpoint::{load_checkpoint, CHECKPOINT_FILE};
+use super::{read_text, CONFIG_FILE, MAP_FILE};
+use crate::algo::Algo;
+use crate::config::RunConfig;
+use crate::error::TrainError;
+use crate::identity::{Expected, RunFile, RunIdentity};
+use crate::learner::build_agent;
+use crate::streams::Streams;
+
+/// A run directory's configuration (`config.toml`, which must name the algorithm),
+/// validated.
+pub(crate) fn read_run_config(dir: &Path) -> Result<RunConfig, TrainError> {
+    let cfg_path = dir.join(CONFIG_FILE);
+    let config = RunConfig::from_toml(&read_text(&cfg_path)?, Some(&cfg_path))?;
+    config.validate().map_err(|mut e| {
+        e.file = Some(cfg_path.clone());
+        e
+    })?;
+    Ok(config)
+}
+
+/// A run directory's `map.toml`.
+pub(crate) fn read_run_map(dir: &Path) -> Result<Map, TrainError> {
+    let p = dir.join(MAP_FILE);
+    Ok(parse_map(&read_text(&p)?, Some(&p))?.with_source(p))
+}
+
+/// The input length of the agent a run of `config` on `map` trains.
+pub(crate) fn obs_dim_of(config: &RunConfig, map: &Map) -> Result<usize, TrainError> {
+    Ok(PathWorld::with_observation(
+        Arc::new(map.clone()),
+        config.env.clone(),
+        config.observation.clone(),
+    )?
+    .obs_dim())
+}
+
+/// A run directory read back: its configuration, algorithm, map and checkpoint.
+pub struct SavedRun {
+    pub dir: PathBuf,
+    pub algo: Algo,
+    pub config: RunConfig,
+    pub map: Map,
+    /// Whose checkpoint it is, and when in the run it was saved.
+    pub identity: RunIdentity,
+    pub tensors: TensorMap,
+}
+
+impl SavedRun {
+    /// Reads `dir`; `map` replaces the run's own `map.toml` when given.
+    ///
+    /// # Errors
+    /// Each names the file and what is wrong: an unreadable or invalid `config.toml` or
+    /// `map.toml`; a truncated or corrupted (checksum) checkpoint, or one with NaN or
+    /// infinite values; a checkpoint of an unknown format, of another algorithm, or for
+    /// another input or action length ([`RunIdentity::check`]; the configuration hash is
+    /// not checked, so that an edited `config.toml` still evaluates).
+    pub fn load(dir: &Path, map: Option<Map>) -> Result<Self, TrainError> {
+        let config = read_run_config(dir)?;
+        let map = match map {
+            Some(m) => m,
+            None => read_run_map(dir)?,
+        };
+        let (identity, tensors) = load_checkpoint(dir)?;
+        let obs_dim = obs_dim_of(&config, &map)?;
+        let expected = Expected {
+            algo: config.algo,
+            config_hash: None,
+            obs_dim,
+            act_dim: 2,
+            networks: None,
+            episodes: None,
+        };
+        identity
+            .check(RunFile::Checkpoint, &expected)
+            .map_err(|message| TrainError::Checkpoint {
+                path: dir.join(CHECKPOINT_FILE),
+                message,
+            })?;
+        Ok(Self {
+            dir: dir.to_path_buf(),
+            algo: config.algo,
+            config,
+            map,
+            identity,
+            tensors,
+        })
+    }
+
+    /// The trained agent, its networks restored from the checkpoint.
+    ///
+    /// # Errors
+    /// A network whose layers differ from those the configuration builds ("wrong shape",
+    /// naming the network and both shapes), or a missing or misshapen tensor.
+    pub fn agent(&self) -> Result<Box<dyn Agent>, TrainError> {
+        let path = self.dir.join(CHECKPOINT_FILE);
+        let mut streams = Streams::new(self.config.seed);
+        let mut agent = build_agent(&self.config, self.identity.obs_dim, &mut streams.init);
+        let built = network_shapes(&agent.tensors());
+        let expected = Expected {
+            algo: self.config.algo,
+            config_hash: None,
+            obs_dim: self.identity.obs_dim,
+            act_dim: self.identity.act_dim,
+            networks: Some(&built),
+            episodes: None,
+        };
+        self.identity
+            .check(RunFile::Checkpoint, &expected)
+            .map_err(|message| TrainError::Checkpoint {
+                path: path.clone(),
+                message,
+            })?;
+        agent
+            .load_tensors(&self.tensors)
+            .map_err(|e| TrainError::Checkpoint {
+                path,
+                message: format!("wrong shape: {e}"),
+            })?;
+        Ok(agent)
+    }
+}

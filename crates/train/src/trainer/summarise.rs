@@ -1,0 +1,67 @@
+//! The summarise step: the greedy policy's final episode and the run's [`Summary`].
+
+use super::{Session, Trainer};
+use crate::error::TrainError;
+use crate::eval::{greedy_rollout, Rollout};
+use crate::metrics::{convergence, solved_at, FINAL_EPISODES};
+use crate::records::Summary;
+
+impl Session<'_> {
+    /// The summary of the run after `episodes_done` episodes (`complete` when it did them
+    /// all), with the greedy policy's final episode.
+    pub(super) fn summarise(
+        &mut self,
+        trainer: &Trainer,
+        episodes_done: usize,
+        complete: bool,
+    ) -> Result<(Summary, Rollout), TrainError> {
+        let final_rollout =
+            greedy_rollout(self.agent.as_mut(), &mut self.eval_env, &mut self.rng.act)?;
+        let history = &self.history;
+        let returns = history.returns();
+        let conv = convergence(&returns);
+        let tail = &returns[returns.len().saturating_sub(FINAL_EPISODES)..];
+        let solved_at = solved_at(&history.eval_successes());
+        let optimal = trainer.optimal_path_length;
+        let updates = self.agent.updates();
+        let summary = Summary {
+            algo: self.config.algo.name().to_string(),
+            map: self.map.name().to_string(),
+            seed: self.config.seed,
+            episodes: episodes_done,
+            complete,
+            env_steps: self.env_steps,
+            updates,
+            wall_seconds: self.elapsed(),
+            updates_per_second: self.learner.info(updates).updates_per_second,
+            solved_at,
+            seconds_to_solve: solved_at.and_then(|e| {
+                history
+                    .updates
+                    .get(e.wrapping_sub(1))
+                    .map(|u| u.elapsed_seconds)
+            }),
+            convergence_start: conv.convergence_start,
+            eventual_convergence: conv.eventual_convergence,
+            final_success: final_rollout.success(),
+            final_path_length: final_rollout.path_length,
+            optimal_path_length: optimal,
+            path_length_over_optimal: final_rollout
+                .success()
+                .then(|| final_rollout.path_length / optimal),
+            optimal_to_goal_region: self
+                .map
+                .goal_region_is_free()
+                .then(|| (optimal - self.map.goal_tolerance()).max(0.0)),
+            final_return_mean: if tail.is_empty() {
+                f64::NAN
+            } else {
+                tail.iter().sum::<f64>() / tail.len() as f64
+            },
+            config_hash: self.config_hash.clone(),
+            rlpath_version: env!("CARGO_PKG_VERSION").to_string(),
+            error: None,
+        };
+        Ok((summary, final_rollout))
+    }
+}
