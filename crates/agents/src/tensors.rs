@@ -104,10 +104,12 @@ pub fn save_trained(name: &str, t: &Trained, out: &mut Vec<Tensor>) {
     out.push(Tensor::scalar(format!("optim.{name}.t"), step as f32));
 }
 
-/// Looks up one tensor and checks its length.
+/// Looks up one flat tensor (shape `[len]`, as [`save_trained`] and the agents write
+/// scalars and optimiser moments) and checks its shape and length.
 pub fn tensor<'a>(t: &'a TensorMap, name: &str, len: usize) -> Result<&'a [f32], NnError> {
     match t.get(name) {
         None => Err(NnError::missing(name)),
+        Some(x) if x.shape != [len] => Err(NnError::shape(name, vec![len], x.shape.clone())),
         Some(x) if x.data.len() != len => Err(NnError::shape(name, vec![len], vec![x.data.len()])),
         Some(x) => Ok(&x.data),
     }
@@ -204,6 +206,21 @@ mod tests {
         assert_eq!(s.len(), 2);
         assert_eq!(s["actor"], vec![4, 16, 4]);
         assert_eq!(s["q1"], vec![6, 8]);
+    }
+
+    #[test]
+    fn a_flat_tensor_of_another_shape_is_refused() {
+        let m: TensorMap = [
+            Tensor::scalar("a", 1.0),
+            Tensor::new("b", vec![1, 1], vec![1.0]),
+            Tensor::flat("c", vec![1.0, 2.0]),
+        ]
+        .into_iter()
+        .collect();
+        assert_eq!(tensor(&m, "a", 1).unwrap(), &[1.0]);
+        assert!(tensor(&m, "b", 1).unwrap_err().to_string().contains("'b'"));
+        assert!(tensor(&m, "c", 3).is_err());
+        assert!(count(&m, "b").is_err());
     }
 
     #[test]

@@ -8,7 +8,7 @@ use std::collections::BTreeMap;
 use serde::{Deserialize, Serialize};
 
 use rlpath_agents::tensors::network_shapes;
-use rlpath_core::{first_non_finite, Tensor};
+use rlpath_core::{first_non_finite, Tensor, TensorMap};
 
 use crate::algo::Algo;
 use crate::config::RunConfig;
@@ -198,6 +198,28 @@ pub fn check_finite(file: RunFile, tensors: &[Tensor]) -> Result<(), String> {
     }
 }
 
+/// Checks that a `file` read back holds a tensor for every tensor of the agent that takes
+/// them (`built`) and none else: a tensor the agent does not have is not silently ignored.
+/// (Shapes are the agent's to check as it loads them.)
+pub fn check_tensor_names(file: RunFile, have: &TensorMap, built: &[Tensor]) -> Result<(), String> {
+    let want: std::collections::BTreeSet<&str> = built.iter().map(|t| t.name.as_str()).collect();
+    if let Some(extra) = have.iter().find(|t| !want.contains(t.name.as_str())) {
+        return Err(format!(
+            "the {} holds tensor `{}`, which this run's agent does not have",
+            file.what(),
+            extra.name
+        ));
+    }
+    if let Some(missing) = built.iter().find(|t| !have.contains(&t.name)) {
+        return Err(format!(
+            "the {} lacks tensor `{}` of this run's agent",
+            file.what(),
+            missing.name
+        ));
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -304,6 +326,20 @@ mod tests {
         }
         .check(RunFile::Checkpoint, &ok)
         .expect("format 1");
+    }
+
+    #[test]
+    fn a_tensor_the_agent_lacks_or_misses_is_named() {
+        let built = [Tensor::scalar("a", 1.0), Tensor::scalar("b", 1.0)];
+        let same: TensorMap = built.iter().cloned().collect();
+        check_tensor_names(RunFile::State, &same, &built).expect("the same names");
+        let mut extra = same.clone();
+        extra.insert(Tensor::scalar("z", 0.0));
+        let e = check_tensor_names(RunFile::Checkpoint, &extra, &built).unwrap_err();
+        assert!(e.contains("holds tensor `z`"), "{e}");
+        let short: TensorMap = built[..1].iter().cloned().collect();
+        let e = check_tensor_names(RunFile::State, &short, &built).unwrap_err();
+        assert!(e.contains("lacks tensor `b`"), "{e}");
     }
 
     #[test]

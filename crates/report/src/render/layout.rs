@@ -1,7 +1,8 @@
 //! Where a map figure's plot sits in its image, with one world unit the same number of
 //! pixels in x and in y, and the small geometry the drawing needs.
 
-use plotters::prelude::SeriesLabelPosition;
+use plotters::coord::Shift;
+use plotters::prelude::{ChartBuilder, DrawingArea, DrawingBackend, SeriesLabelPosition};
 #[cfg(test)]
 use rlpath_map::Point;
 use rlpath_map::Rect;
@@ -38,6 +39,22 @@ pub(crate) struct Layout {
 }
 
 impl Layout {
+    /// A chart on `body` (the image below the title) with this layout's margins and label
+    /// areas: its plotting area is exactly [`Layout::plot`] pixels.
+    pub fn chart_builder<'a, 'b, DB: DrawingBackend>(
+        &self,
+        body: &'a DrawingArea<DB, Shift>,
+    ) -> ChartBuilder<'a, 'b, DB> {
+        let mut b = ChartBuilder::on(body);
+        b.margin_left(self.margins.left)
+            .margin_right(self.margins.right)
+            .margin_top(self.margins.top)
+            .margin_bottom(self.margins.bottom)
+            .x_label_area_size(X_LABEL_AREA)
+            .y_label_area_size(Y_LABEL_AREA);
+        b
+    }
+
     pub fn new(width: f64, height: f64) -> Self {
         let m = MIN_MARGIN;
         let avail_w = IMAGE_SIZE.0 - Y_LABEL_AREA - m.left - m.right;
@@ -137,7 +154,7 @@ pub(crate) fn overlap_area(a: &Rect, b: &Rect) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use plotters::prelude::{BitMapBackend, ChartBuilder, IntoDrawingArea};
+    use plotters::prelude::{BitMapBackend, IntoDrawingArea};
 
     #[test]
     fn the_layout_matches_the_plotting_area_plotters_builds() {
@@ -146,13 +163,8 @@ mod tests {
             let mut rgb = vec![0u8; (IMAGE_SIZE.0 * IMAGE_SIZE.1 * 3) as usize];
             let root = BitMapBackend::with_buffer(&mut rgb, IMAGE_SIZE).into_drawing_area();
             let (_, body) = root.split_vertically(TITLE_HEIGHT);
-            let chart = ChartBuilder::on(&body)
-                .margin_left(lay.margins.left)
-                .margin_right(lay.margins.right)
-                .margin_top(lay.margins.top)
-                .margin_bottom(lay.margins.bottom)
-                .x_label_area_size(X_LABEL_AREA)
-                .y_label_area_size(Y_LABEL_AREA)
+            let chart = lay
+                .chart_builder(&body)
                 .build_cartesian_2d(0.0..w, 0.0..h)
                 .unwrap();
             let area = chart.plotting_area();

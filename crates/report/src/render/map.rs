@@ -6,9 +6,7 @@ use std::path::Path;
 
 use plotters::coord::Shift;
 use plotters::element::{Circle, DashedPathElement, EmptyElement, PathElement, Rectangle};
-use plotters::prelude::{
-    ChartBuilder, DrawingArea, DrawingAreaErrorKind, DrawingBackend, SeriesLabelPosition,
-};
+use plotters::prelude::{DrawingArea, DrawingAreaErrorKind, DrawingBackend, SeriesLabelPosition};
 use plotters::series::DashedLineSeries;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::{Color, IntoFont, RGBColor, ShapeStyle, TextStyle, BLACK, WHITE};
@@ -111,13 +109,8 @@ impl<'a> Figure<'a> {
             ((IMAGE_SIZE.0 / 2) as i32, (TITLE_HEIGHT / 2) as i32),
         )?;
 
-        let mut chart = ChartBuilder::on(&body)
-            .margin_left(lay.margins.left)
-            .margin_right(lay.margins.right)
-            .margin_top(lay.margins.top)
-            .margin_bottom(lay.margins.bottom)
-            .x_label_area_size(X_LABEL_AREA)
-            .y_label_area_size(Y_LABEL_AREA)
+        let mut chart = lay
+            .chart_builder(&body)
             .build_cartesian_2d(0.0..w, 0.0..h)?;
         chart
             .configure_mesh()

@@ -15,7 +15,7 @@ use super::{read_text, CONFIG_FILE, MAP_FILE};
 use crate::algo::Algo;
 use crate::config::RunConfig;
 use crate::error::TrainError;
-use crate::identity::{Expected, RunFile, RunIdentity};
+use crate::identity::{check_tensor_names, Expected, RunFile, RunIdentity};
 use crate::learner::build_agent;
 use crate::streams::Streams;
 
@@ -103,12 +103,14 @@ impl SavedRun {
     ///
     /// # Errors
     /// A network whose layers differ from those the configuration builds ("wrong shape",
-    /// naming the network and both shapes), or a missing or misshapen tensor.
+    /// naming the network and both shapes); a tensor missing, misshapen, or one the agent
+    /// does not have.
     pub fn agent(&self) -> Result<Box<dyn Agent>, TrainError> {
         let path = self.dir.join(CHECKPOINT_FILE);
         let mut streams = Streams::new(self.config.seed);
         let mut agent = build_agent(&self.config, self.identity.obs_dim, &mut streams.init);
-        let built = network_shapes(&agent.tensors());
+        let built_tensors = agent.tensors();
+        let built = network_shapes(&built_tensors);
         let expected = Expected {
             algo: self.config.algo,
             config_hash: None,
@@ -119,6 +121,7 @@ impl SavedRun {
         };
         self.identity
             .check(RunFile::Checkpoint, &expected)
+            .and_then(|()| check_tensor_names(RunFile::Checkpoint, &self.tensors, &built_tensors))
             .map_err(|message| TrainError::Checkpoint {
                 path: path.clone(),
                 message,

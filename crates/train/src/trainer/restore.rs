@@ -13,7 +13,7 @@ use super::learn::Learner;
 use super::{Session, Trainer};
 use crate::error::TrainError;
 use crate::files::STATE_FILE;
-use crate::identity::{check_finite, Expected, RunFile};
+use crate::identity::{check_finite, check_tensor_names, Expected, RunFile};
 use crate::learner::{build_agent, discount};
 use crate::records::History;
 use crate::state::TrainState;
@@ -88,8 +88,17 @@ impl<'t> Session<'t> {
     /// Takes over everything of `st` after checking it: the agent's tensors, the replay
     /// buffer, the random streams, the records and counters.
     fn resume_from(&mut self, st: TrainState<'_>) -> Result<(), TrainError> {
-        self.check_state(&st, &network_shapes(&self.agent.tensors()))?;
+        let built = self.agent.tensors();
+        self.check_state(&st, &network_shapes(&built))?;
+        let given = st.agent.len();
         let tensors: TensorMap = st.agent.into_owned().into_iter().collect();
+        if tensors.len() != given {
+            return Err(bad(format!(
+                "the state holds {given} tensors but only {} names: a name is given twice",
+                tensors.len()
+            )));
+        }
+        check_tensor_names(RunFile::State, &tensors, &built).map_err(bad)?;
         self.agent
             .load_tensors(&tensors)
             .map_err(|e| bad(format!("the state's agent does not fit this run: {e}")))?;
