@@ -10,7 +10,8 @@
 //! * [`dot`]: `C (+)= A B^T` with the rows of `A` and of `B` contiguous (`k` runs along
 //!   memory in both): dot products of rows, for a narrow `n` (a 1-wide critic head, the
 //!   actor's `2 |A|` outputs).
-//! * [`gemm_general`]: the `gemm` crate (one thread), for everything of size 128 and up.
+//! * [`gemm_general`]: the `gemm` family's kernels (`gemm-f32`, `gemm-f64`; one thread), for
+//!   everything of size 128 and up.
 //!
 //! Both kernels are generic over [`Scalar`] and compiled three times: for AVX-512, for
 //! AVX2 + FMA and portably, chosen at run time ([`Isa::detect`]). The `f64` finite-difference
@@ -895,32 +896,109 @@ pub(crate) fn gemm_general<T: Scalar>(
     }
     let as_isize = |s: usize| isize::try_from(s).expect("nn kernel: stride overflows isize");
     alloc_audit::enter();
-    // SAFETY: every element addressed lies inside its slice (checked above); `T` is f32 or
-    // f64 (sealed `Scalar`), which gemm supports; C does not alias A or B (&mut vs &).
+    // SAFETY: every element addressed lies inside its slice (checked above); C does not
+    // alias A or B (&mut vs &).
     unsafe {
-        gemm::gemm(
-            d.m,
-            d.n,
-            d.k,
-            c.data.as_mut_ptr(),
-            as_isize(c.cs),
-            as_isize(c.rs),
+        gemm_typed(
+            d,
+            (c.data.as_mut_ptr(), as_isize(c.cs), as_isize(c.rs)),
+            (a.data.as_ptr(), as_isize(a.cs), as_isize(a.rs)),
+            (b.data.as_ptr(), as_isize(b.cs), as_isize(b.rs)),
             accumulate,
-            a.data.as_ptr(),
-            as_isize(a.cs),
-            as_isize(a.rs),
-            b.data.as_ptr(),
-            as_isize(b.cs),
-            as_isize(b.rs),
-            T::ONE,
-            T::ONE,
-            false,
-            false,
-            false,
-            gemm::Parallelism::None,
         );
     }
     alloc_audit::leave();
+}
+
+/// A matrix for [`gemm_typed`]: its first element, column stride and row stride.
+type Strided<P> = (P, isize, isize);
+
+/// `C (+)= A B` by the `gemm` family's kernel for `T` (f32 or f64), called exactly as the
+/// umbrella crate's `gemm::gemm` 0.19 calls it (`src/gemm.rs`): the problem transposed when
+/// C is column-oriented (the microkernels prefer column-major), then the kernel the CPU
+/// supports best (`get_gemm_fn`), one thread. rlpath calls `gemm-f32` and `gemm-f64`
+/// directly, not through `gemm`, because `gemm` always builds its complex-number crates
+/// too (`gemm-c32`, `gemm-c64`: over a minute of a cold build on two cores, for nothing).
+/// Strides here are never negative, so `gemm::gemm`'s normalisation of negative strides
+/// does not apply.
+///
+/// # Safety
+/// Every element addressed by the dimensions and strides lies in its matrix's allocation;
+/// C does not alias A or B.
+unsafe fn gemm_typed<T: Scalar>(
+    d: Dims,
+    c: Strided<*mut T>,
+    a: Strided<*const T>,
+    b: Strided<*const T>,
+    accumulate: bool,
+) {
+    debug_assert!([c.1, c.2, a.1, a.2, b.1, b.2].iter().all(|&s| s >= 0));
+    let (m, n, (dst, dst_cs, dst_rs), (lhs, lhs_cs, lhs_rs), (rhs, rhs_cs, rhs_rs)) =
+        if c.1.abs() < c.2.abs() {
+            // C^T = B^T A^T: a row-major C is a column-major C^T.
+            (d.n, d.m, (c.0, c.2, c.1), (b.0, b.2, b.1), (a.0, a.2, a.1))
+        } else {
+            (d.m, d.n, c, a, b)
+        };
+    let k = d.k;
+    let none = gemm_common::Parallelism::None;
+    use std::any::TypeId;
+    // SAFETY (casts): T is f32 or f64 (the sealed `Scalar`), checked by its `TypeId`.
+    if TypeId::of::<T>() == TypeId::of::<f32>() {
+        let one = 1.0f32;
+        // SAFETY: the caller's contract, for the f32 kernel.
+        unsafe {
+            gemm_f32::gemm::f32::get_gemm_fn()(
+                m,
+                n,
+                k,
+                dst.cast::<f32>(),
+                dst_cs,
+                dst_rs,
+                accumulate,
+                lhs.cast::<f32>(),
+                lhs_cs,
+                lhs_rs,
+                rhs.cast::<f32>(),
+                rhs_cs,
+                rhs_rs,
+                one,
+                one,
+                false,
+                false,
+                false,
+                none,
+            );
+        }
+    } else if TypeId::of::<T>() == TypeId::of::<f64>() {
+        let one = 1.0f64;
+        // SAFETY: the caller's contract, for the f64 kernel.
+        unsafe {
+            gemm_f64::gemm::f64::get_gemm_fn()(
+                m,
+                n,
+                k,
+                dst.cast::<f64>(),
+                dst_cs,
+                dst_rs,
+                accumulate,
+                lhs.cast::<f64>(),
+                lhs_cs,
+                lhs_rs,
+                rhs.cast::<f64>(),
+                rhs_cs,
+                rhs_rs,
+                one,
+                one,
+                false,
+                false,
+                false,
+                none,
+            );
+        }
+    } else {
+        unreachable!("Scalar is sealed: f32 or f64");
+    }
 }
 
 #[cfg(test)]

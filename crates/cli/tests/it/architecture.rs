@@ -89,7 +89,7 @@ fn crates_depend_only_downward_and_agents_know_no_map_env_or_replay() {
         vec!["rlpath-train"],
         vec!["rlpath-experiment"],
         vec!["rlpath-report"],
-        vec!["rlpath"],
+        vec!["rlpath", "rlpath-bench"],
     ];
     let layer = |name: &str| {
         layers
