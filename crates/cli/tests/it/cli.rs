@@ -2,8 +2,7 @@
 
 use std::path::{Path, PathBuf};
 
-use assert_cmd::Command;
-use predicates::prelude::*;
+use crate::common::{predicate, Command};
 use serde_json::Value;
 
 fn root() -> PathBuf {
@@ -15,7 +14,7 @@ fn map(name: &str) -> PathBuf {
 }
 
 fn rlpath() -> Command {
-    Command::cargo_bin("rlpath").expect("binary built")
+    Command::rlpath()
 }
 
 fn json_of(out: &[u8]) -> Value {
@@ -309,7 +308,7 @@ fn every_subcommand_has_help() {
 #[test]
 fn output_into_a_closed_pipe_ends_quietly_without_a_panic() {
     // `rlpath plan ... | head -1`: the reader goes away before the writer is done.
-    let mut child = std::process::Command::new(assert_cmd::cargo::cargo_bin("rlpath"))
+    let mut child = std::process::Command::new(crate::common::binary())
         .args(["plan", "--planner", "rrt-star", "--map"])
         .arg(map("map2"))
         .stdout(std::process::Stdio::piped())

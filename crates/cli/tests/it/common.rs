@@ -1,8 +1,142 @@
-//! Helpers shared by the CLI integration tests that train.
+//! Helpers shared by the CLI integration tests: the `rlpath` binary as a command with
+//! assertions on its exit status and output ([`Command`], [`Assert`], [`predicate`]: the
+//! part of `assert_cmd` and `predicates` these tests use, which spares the test build
+//! their regular-expression crates), and the small runs the tests train.
 
+use std::ffi::OsStr;
 use std::path::{Path, PathBuf};
+use std::process::Output;
 
-use assert_cmd::Command;
+/// A command to run, as `std::process::Command`, with [`Command::assert`].
+pub struct Command(std::process::Command);
+
+impl Command {
+    /// The built `rlpath` binary, with no arguments.
+    pub fn rlpath() -> Self {
+        Command(std::process::Command::new(binary()))
+    }
+
+    pub fn arg(&mut self, arg: impl AsRef<OsStr>) -> &mut Self {
+        self.0.arg(arg);
+        self
+    }
+
+    pub fn args<I, S>(&mut self, args: I) -> &mut Self
+    where
+        I: IntoIterator<Item = S>,
+        S: AsRef<OsStr>,
+    {
+        self.0.args(args);
+        self
+    }
+
+    pub fn current_dir(&mut self, dir: impl AsRef<Path>) -> &mut Self {
+        self.0.current_dir(dir);
+        self
+    }
+
+    /// Runs it to the end, capturing stdout and stderr.
+    pub fn output(&mut self) -> std::io::Result<Output> {
+        self.0.output()
+    }
+
+    /// Runs it to the end, for assertions on how it ended.
+    pub fn assert(&mut self) -> Assert {
+        let out = self.0.output().expect("the command runs");
+        Assert {
+            what: format!("{:?}", self.0),
+            out,
+        }
+    }
+}
+
+/// How a command ended; each check panics with the command, its status and its output.
+pub struct Assert {
+    what: String,
+    out: Output,
+}
+
+impl Assert {
+    fn fail(&self, why: &str) -> ! {
+        panic!(
+            "{why}\ncommand: {}\nstatus: {}\nstdout: {}\nstderr: {}",
+            self.what,
+            self.out.status,
+            String::from_utf8_lossy(&self.out.stdout),
+            String::from_utf8_lossy(&self.out.stderr)
+        )
+    }
+
+    /// Exit status 0.
+    pub fn success(self) -> Self {
+        if !self.out.status.success() {
+            self.fail("expected success");
+        }
+        self
+    }
+
+    /// Exit status `code`.
+    pub fn code(self, code: i32) -> Self {
+        if self.out.status.code() != Some(code) {
+            self.fail(&format!("expected exit status {code}"));
+        }
+        self
+    }
+
+    pub fn stdout(self, p: predicate::Contains) -> Self {
+        if !p.eval(&self.out.stdout) {
+            self.fail(&format!("stdout: expected {p}"));
+        }
+        self
+    }
+
+    pub fn stderr(self, p: predicate::Contains) -> Self {
+        if !p.eval(&self.out.stderr) {
+            self.fail(&format!("stderr: expected {p}"));
+        }
+        self
+    }
+}
+
+/// What the output must (or must not) hold.
+pub mod predicate {
+    /// Text the output must hold (or, after [`Contains::not`], must not).
+    pub struct Contains {
+        needle: String,
+        negate: bool,
+    }
+
+    impl Contains {
+        /// The opposite test.
+        pub fn not(self) -> Self {
+            Contains {
+                negate: !self.negate,
+                ..self
+            }
+        }
+
+        pub(crate) fn eval(&self, bytes: &[u8]) -> bool {
+            String::from_utf8_lossy(bytes).contains(&self.needle) != self.negate
+        }
+    }
+
+    impl std::fmt::Display for Contains {
+        fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+            let not = if self.negate { "no " } else { "" };
+            write!(f, "{not}`{}`", self.needle)
+        }
+    }
+
+    pub mod str {
+        /// The output holds `needle`.
+        pub fn contains(needle: impl Into<String>) -> super::Contains {
+            super::Contains {
+                needle: needle.into(),
+                negate: false,
+            }
+        }
+    }
+}
 
 /// The repository's root.
 pub fn root() -> PathBuf {
@@ -16,7 +150,7 @@ pub fn open_map() -> PathBuf {
 
 /// The `rlpath` binary.
 pub fn rlpath() -> Command {
-    Command::cargo_bin("rlpath").expect("binary built")
+    Command::rlpath()
 }
 
 /// `--set` pairs for a run that takes a fraction of a second: tiny networks, early updates.
@@ -37,9 +171,10 @@ pub const TINY: [&str; 14] = [
     "train.eval_every=3",
 ];
 
-/// The built `rlpath` binary, for tests that spawn it and signal it.
+/// The built `rlpath` binary (cargo builds it for the integration tests), for tests that
+/// spawn it and signal it.
 pub fn binary() -> PathBuf {
-    assert_cmd::cargo::cargo_bin("rlpath")
+    PathBuf::from(env!("CARGO_BIN_EXE_rlpath"))
 }
 
 /// Polls `cond` every 5 ms for up to a minute.

@@ -3,8 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use assert_cmd::Command;
-use predicates::prelude::*;
+use crate::common::{predicate, Command};
 use serde_json::Value;
 
 use crate::common::{open_map, rlpath, root, TINY};
