@@ -113,12 +113,12 @@ fn train_stops_cleanly_on_sigint_with_exit_130_and_an_incomplete_summary() {
 fn compare_stops_on_sigterm_with_exit_143_keeps_finished_runs_and_resumes() {
     let dir = tempfile::tempdir().expect("tempdir");
     let out = dir.path().join("res");
-    // Two runs of about a second each, one at a time.
+    // Two runs of a second or two each, one at a time.
     let args = |c: &mut Command| {
         c.args([
             "compare", "--algos", "her-sac", "--seeds", "2", "--jobs", "1",
         ])
-        .args(["--episodes", "4000", "--planners", "exact"])
+        .args(["--episodes", "1500", "--planners", "exact"])
         .arg("--maps")
         .arg(open_map())
         .arg("--out")
@@ -166,5 +166,5 @@ fn compare_stops_on_sigterm_with_exit_143_keeps_finished_runs_and_resumes() {
     );
     assert_eq!(json_file(&second.join("summary.json"))["complete"], true);
     let md = std::fs::read_to_string(out.join("table.md")).expect("table.md");
-    assert!(md.contains("| her-sac | open10 | 2 | 4000 |"), "{md}");
+    assert!(md.contains("| her-sac | open10 | 2 | 1500 |"), "{md}");
 }

@@ -91,41 +91,59 @@ fn every_algorithm_runs_a_tiny_budget() {
     }
 }
 
-#[test]
-fn every_her_algorithm_learns_to_reach_the_goal_on_an_open_map() {
-    // Four fixed seeds each; a deterministic-policy learner (TD3, DDPG) can still end a
-    // short run pushing against the border, so three of four must succeed.
+/// Four fixed seeds of `algo`; a deterministic-policy learner (TD3, DDPG) can still end a
+/// short run pushing against the border, so three of four must succeed. One test per
+/// algorithm, so that the test threads share the work.
+fn learns_to_reach_the_goal_on_an_open_map(algo: Algo) {
     let map = open_map(10.0, [7.0, 6.0], vec![]);
-    for algo in [Algo::HerSac, Algo::HerSacV1, Algo::HerTd3, Algo::HerDdpg] {
-        let mut successes = 0;
-        let mut report = Vec::new();
-        for seed in 0..4 {
-            // The paper's observation: this tests the algorithms, not the encoding.
-            let config = tiny(100, seed)
-                .with_set("observation.kind=position")
-                .and_then(|c| c.with_set("train.n_train=20"))
-                .and_then(|c| c.with_set("train.batch_size=64"))
-                .and_then(|c| c.with_set("sac.hidden=[64, 64]"))
-                .and_then(|c| c.with_set("td3.hidden=[64, 64]"))
-                .and_then(|c| c.with_set("ddpg.hidden=[64, 64]"))
-                .expect("sets");
-            let s = train(algo, config, map.clone()).summary.expect("summary");
-            if s.final_success {
-                successes += 1;
-                assert!(
-                    s.final_path_length < 1.3 * s.optimal_path_length,
-                    "{algo} seed {seed}: path {} vs optimum {}",
-                    s.final_path_length,
-                    s.optimal_path_length
-                );
-            }
-            report.push((seed, s.solved_at, s.final_success));
+    let mut successes = 0;
+    let mut report = Vec::new();
+    for seed in 0..4 {
+        // The paper's observation: this tests the algorithms, not the encoding.
+        let config = tiny(100, seed)
+            .with_set("observation.kind=position")
+            .and_then(|c| c.with_set("train.n_train=20"))
+            .and_then(|c| c.with_set("train.batch_size=64"))
+            .and_then(|c| c.with_set("sac.hidden=[64, 64]"))
+            .and_then(|c| c.with_set("td3.hidden=[64, 64]"))
+            .and_then(|c| c.with_set("ddpg.hidden=[64, 64]"))
+            .expect("sets");
+        let s = train(algo, config, map.clone()).summary.expect("summary");
+        if s.final_success {
+            successes += 1;
+            assert!(
+                s.final_path_length < 1.3 * s.optimal_path_length,
+                "{algo} seed {seed}: path {} vs optimum {}",
+                s.final_path_length,
+                s.optimal_path_length
+            );
         }
-        assert!(
-            successes >= 3,
-            "{algo} reached the goal on {successes}/4 seeds: {report:?}"
-        );
+        report.push((seed, s.solved_at, s.final_success));
     }
+    assert!(
+        successes >= 3,
+        "{algo} reached the goal on {successes}/4 seeds: {report:?}"
+    );
+}
+
+#[test]
+fn her_sac_learns_to_reach_the_goal_on_an_open_map() {
+    learns_to_reach_the_goal_on_an_open_map(Algo::HerSac);
+}
+
+#[test]
+fn her_sac_v1_learns_to_reach_the_goal_on_an_open_map() {
+    learns_to_reach_the_goal_on_an_open_map(Algo::HerSacV1);
+}
+
+#[test]
+fn her_td3_learns_to_reach_the_goal_on_an_open_map() {
+    learns_to_reach_the_goal_on_an_open_map(Algo::HerTd3);
+}
+
+#[test]
+fn her_ddpg_learns_to_reach_the_goal_on_an_open_map() {
+    learns_to_reach_the_goal_on_an_open_map(Algo::HerDdpg);
 }
 
 #[test]
