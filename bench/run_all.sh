@@ -19,14 +19,14 @@ log() { echo "== $*" >&2; }
 } > "$out/machine.txt"
 
 log "1. environment steps"
-cargo bench -p rlpath-env --bench env_step 2>&1 | tee "$out/env_step.txt" >/dev/null
+cargo bench -p rlpath-bench --bench env_step 2>&1 | tee "$out/env_step.txt" >/dev/null
 log "2. hindsight sampling"
-cargo bench -p rlpath-replay --bench her_sample 2>&1 | tee "$out/her_sample.txt" >/dev/null
+cargo bench -p rlpath-bench --bench her_sample 2>&1 | tee "$out/her_sample.txt" >/dev/null
 log "3. network updates vs gemm"
-cargo bench -p rlpath-agents --bench sac_update 2>&1 | tee "$out/sac_update.txt" >/dev/null
+cargo bench -p rlpath-bench --bench sac_update 2>&1 | tee "$out/sac_update.txt" >/dev/null
 sed -n '/^Update vs gemm/,$p' "$out/sac_update.txt"
 log "3b. single networks"
-cargo bench -p rlpath-agents --bench nn_update 2>&1 | tee "$out/nn_update.txt" >/dev/null
+cargo bench -p rlpath-bench --bench nn_update 2>&1 | tee "$out/nn_update.txt" >/dev/null
 log "5. PyTorch reference (right after the Rust updates)"
 if python3 -c "import torch" 2>/dev/null; then
   python3 bench/sac_update_torch.py | tee "$out/sac_update_torch.txt"

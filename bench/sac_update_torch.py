@@ -5,7 +5,7 @@
     python3 bench/sac_update_torch.py                      # every size, both forms
     python3 bench/sac_update_torch.py --hidden 128 --batch 256 --form modern
 
-It times the same update as `cargo bench -p rlpath-agents --bench sac_update` (the rows
+It times the same update as `cargo bench -p rlpath-bench --bench sac_update` (the rows
 `sac_modern` and `sac_paper`), on the same shapes: observation 4 (x, y, goal x, goal y),
 action 2, two hidden layers of `--hidden` units with ReLU, batch `--batch`:
 

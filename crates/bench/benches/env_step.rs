@@ -1,7 +1,7 @@
 //! Environment steps per second on map1 with uniformly random actions in [-1, 1]^2:
 //! one `PathWorld`, and a `VecPathWorld` of 1024 instances.
 //!
-//! Run: `cargo bench -p rlpath-env --bench env_step`. Criterion reports the throughput
+//! Run: `cargo bench -p rlpath-bench --bench env_step`. Criterion reports the throughput
 //! in elements (= environment steps) per second. Actions are drawn once from a seeded
 //! ChaCha8 generator into a table that the loop cycles through, so the figure measures
 //! the environment, not the random number generator.

@@ -2,7 +2,7 @@
 //! episodes of 100 steps (observation_dim 2, so inputs of 4), the paper's setting.
 //! Also the uniform `ReplayBuffer` with the same 100,000 transitions, for comparison.
 //!
-//! Run: `cargo bench -p rlpath-replay --bench her_sample`. Criterion reports the
+//! Run: `cargo bench -p rlpath-bench --bench her_sample`. Criterion reports the
 //! throughput in elements (= sampled transitions) per second.
 
 use std::hint::black_box;

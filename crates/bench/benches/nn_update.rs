@@ -1,7 +1,7 @@
 //! One network update (forward, backward, Adam) at the paper's shapes, and the raw `gemm`
 //! products of the same shapes for comparison with the matrix-multiply limit.
 //!
-//! `cargo bench -p rlpath-agents --bench nn_update`
+//! `cargo bench -p rlpath-bench --bench nn_update`
 //!
 //! Groups:
 //! * `update/*`: forward + backward (parameter and input gradients) + Adam step of a critic

@@ -2,7 +2,7 @@
 //! 64, 128 and 256 (two hidden layers) and batch 64 and 256, on PathWorld's shapes (4
 //! inputs, 2 actions), against the `gemm` crate's single-core rate on the same products.
 //!
-//! `cargo bench -p rlpath-agents --bench sac_update`
+//! `cargo bench -p rlpath-bench --bench sac_update`
 //! (shorter: `... --bench sac_update -- --warm-up-time 0.5 --measurement-time 1`; one
 //! size: `... --bench sac_update -- h128_b256`).
 //!
