@@ -36,12 +36,94 @@ impl ActionClip {
     }
 }
 
+/// The step limit of an episode: a number, or `"auto"`, which follows the map.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MaxSteps {
+    /// This many steps on every map (PATHWORLD.md: 100).
+    Fixed(u32),
+    /// [`MaxSteps::AUTO_FACTOR`] times the optimal number of steps (the exact shortest
+    /// path over `max_action`, rounded up), and never fewer than [`MaxSteps::AUTO_MIN`]:
+    /// a 40-unit maze does not fit in the 100 steps of a 20 x 20 map.
+    Auto,
+}
+
+impl MaxSteps {
+    /// How many optimal paths' worth of steps `auto` allows.
+    pub const AUTO_FACTOR: f64 = 3.0;
+    /// The fewest steps `auto` allows (the paper's limit).
+    pub const AUTO_MIN: u32 = 100;
+
+    /// The step limit on a map whose exact shortest path is `optimal_length` long.
+    pub fn limit(self, optimal_length: f64, max_action: f64) -> u32 {
+        match self {
+            MaxSteps::Fixed(n) => n,
+            MaxSteps::Auto => {
+                let steps = (optimal_length / max_action).ceil();
+                let auto = if steps.is_finite() {
+                    (Self::AUTO_FACTOR * steps).min(1e6) as u32
+                } else {
+                    0
+                };
+                auto.max(Self::AUTO_MIN)
+            }
+        }
+    }
+
+    /// The limit before the map is known: the fixed number, or `auto`'s minimum.
+    pub fn initial(self) -> u32 {
+        match self {
+            MaxSteps::Fixed(n) => n,
+            MaxSteps::Auto => Self::AUTO_MIN,
+        }
+    }
+}
+
+impl Serialize for MaxSteps {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        match self {
+            MaxSteps::Fixed(n) => s.serialize_u32(*n),
+            MaxSteps::Auto => s.serialize_str("auto"),
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for MaxSteps {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl serde::de::Visitor<'_> for V {
+            type Value = MaxSteps;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a number of steps or \"auto\"")
+            }
+            fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<MaxSteps, E> {
+                u32::try_from(v)
+                    .map(MaxSteps::Fixed)
+                    .map_err(|_| E::custom(format!("{v} steps is out of range")))
+            }
+            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<MaxSteps, E> {
+                self.visit_i64(i64::try_from(v).unwrap_or(-1))
+            }
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<MaxSteps, E> {
+                if v == "auto" {
+                    Ok(MaxSteps::Auto)
+                } else {
+                    Err(E::custom(format!(
+                        "expected a number of steps or \"auto\", found \"{v}\""
+                    )))
+                }
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
 /// Settings of one PathWorld episode. Defaults are those of PATHWORLD.md.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct EnvConfig {
-    /// Steps after which an episode that has not reached the goal is truncated.
-    pub max_steps: u32,
+    /// Steps after which an episode that has not reached the goal is truncated: a number,
+    /// or `"auto"` ([`MaxSteps::Auto`]).
+    pub max_steps: MaxSteps,
     /// Reward for a step that ends within the goal tolerance.
     pub r_goal: f64,
     /// Reward for a blocked move (that does not end at the goal).
@@ -57,7 +139,7 @@ pub struct EnvConfig {
 impl Default for EnvConfig {
     fn default() -> Self {
         Self {
-            max_steps: 100,
+            max_steps: MaxSteps::Fixed(100),
             r_goal: 10.0,
             r_collision: -10.0,
             r_step: -1.0,
@@ -70,7 +152,7 @@ impl Default for EnvConfig {
 impl EnvConfig {
     /// Checks every field; the first bad one is named in the error.
     pub fn validate(&self) -> Result<(), FieldError> {
-        if self.max_steps == 0 {
+        if self.max_steps == MaxSteps::Fixed(0) {
             return Err(FieldError::new("max_steps", "must be at least 1"));
         }
         for (field, v) in [
@@ -105,8 +187,30 @@ mod tests {
         c.validate().unwrap();
         assert_eq!(
             (c.max_steps, c.r_goal, c.r_collision, c.r_step),
-            (100, 10.0, -10.0, -1.0)
+            (MaxSteps::Fixed(100), 10.0, -10.0, -1.0)
         );
+    }
+
+    #[test]
+    fn max_steps_is_a_number_or_auto() {
+        #[derive(Deserialize, Serialize)]
+        struct T {
+            max_steps: MaxSteps,
+        }
+        let t: T = toml::from_str("max_steps = \"auto\"").unwrap();
+        assert_eq!(t.max_steps, MaxSteps::Auto);
+        assert_eq!(toml::to_string(&t).unwrap().trim(), "max_steps = \"auto\"");
+        let t: T = toml::from_str("max_steps = 40").unwrap();
+        assert_eq!(t.max_steps, MaxSteps::Fixed(40));
+        assert_eq!(toml::to_string(&t).unwrap().trim(), "max_steps = 40");
+        for bad in ["max_steps = \"many\"", "max_steps = -3", "max_steps = 1.5"] {
+            assert!(toml::from_str::<T>(bad).is_err(), "{bad}");
+        }
+        // 3 x the optimal steps, at least 100.
+        assert_eq!(MaxSteps::Auto.limit(20.7, 1.0), 100);
+        assert_eq!(MaxSteps::Auto.limit(80.2, 1.0), 243);
+        assert_eq!(MaxSteps::Auto.limit(80.0, 0.5), 480);
+        assert_eq!(MaxSteps::Fixed(7).limit(80.0, 1.0), 7);
     }
 
     #[test]

@@ -52,10 +52,8 @@ pub trait Env {
 pub trait GoalEnv: Env {
     /// Length of the goal-free observation; `obs_dim() = observation_dim() + goal_dim()`.
     fn observation_dim(&self) -> usize;
-    /// Length of the scaled goal in the input.
-    fn goal_dim(&self) -> usize {
-        2
-    }
+    /// Length of the goal as the agent sees it in the input.
+    fn goal_dim(&self) -> usize;
     /// The goal the robot currently achieves: its position.
     fn achieved_goal(&self) -> Point;
     /// The goal of this episode.
@@ -68,6 +66,7 @@ pub trait GoalEnv: Env {
     }
     /// Writes the goal-free observation of the current state into `out[..observation_dim()]`.
     fn write_observation(&self, out: &mut [f32]);
-    /// Writes `goal`, scaled as the agent sees it, into `out[..goal_dim()]`.
-    fn write_goal(&self, goal: Point, out: &mut [f32]);
+    /// Writes `goal` as the agent sees it from position `at` into `out[..goal_dim()]`
+    /// (the position observations ignore `at`; the `ego` one sees the goal relative to it).
+    fn write_goal(&self, at: Point, goal: Point, out: &mut [f32]);
 }

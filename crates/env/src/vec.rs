@@ -251,7 +251,7 @@ impl VecPathWorld {
                 self.segs.or_hits_generic(g, &mut self.blocked[lo..hi]);
             }
         }
-        let max_steps = self.config.max_steps;
+        let max_steps = self.config.max_steps.initial();
         let reward = self.reward;
         // Local slices of one length, so the compiler sees no aliasing and no bounds checks.
         let (x, y) = (&mut self.x[..n], &mut self.y[..n]);

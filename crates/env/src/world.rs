@@ -24,6 +24,11 @@ pub struct PathWorld {
     collisions: u32,
     path_length: f64,
     done: bool,
+    /// The previous action in [-1, 1] (limited, over `max_action`); zeros at a reset.
+    last_action: [f32; 2],
+    /// Steps after which an episode is truncated (`config.max_steps`, or what `auto`
+    /// gives on the current map).
+    limit: u32,
 }
 
 impl PathWorld {
@@ -42,6 +47,7 @@ impl PathWorld {
         let obs = ObservationBuilder::new(observation, &map)?;
         let reward = reward_fn(&config, &map);
         let (start, goal) = (map.start(), map.goal());
+        let limit = config.max_steps.initial();
         Ok(Self {
             map,
             config,
@@ -54,7 +60,33 @@ impl PathWorld {
             collisions: 0,
             path_length: 0.0,
             done: false,
+            last_action: [0.0; 2],
+            limit,
         })
+    }
+
+    /// Moves the world onto another map (training over a distribution of maps) and starts
+    /// an episode from `start` towards `goal`. The observation keeps its kind; the reward
+    /// takes the new map's goal tolerance.
+    pub fn set_map(&mut self, map: Arc<Map>, start: Point, goal: Point) -> Result<(), Error> {
+        check_free(&map, start, goal)?;
+        self.obs = self.obs.for_map(&map);
+        self.reward = reward_fn(&self.config, &map);
+        self.map = map;
+        self.start = start;
+        self.goal = goal;
+        self.reset();
+        Ok(())
+    }
+
+    /// Sets the step limit of the next episodes (what `max_steps = "auto"` gives on a map).
+    pub fn set_step_limit(&mut self, limit: u32) {
+        self.limit = limit.max(1);
+    }
+
+    /// The step limit of the episodes.
+    pub fn step_limit(&self) -> u32 {
+        self.limit
     }
 
     pub fn map(&self) -> &Arc<Map> {
@@ -175,6 +207,7 @@ impl Env for PathWorld {
         self.collisions = 0;
         self.path_length = 0.0;
         self.done = false;
+        self.last_action = [0.0; 2];
     }
 
     fn step(&mut self, action: &[f64]) -> Result<Step, Error> {
@@ -193,9 +226,11 @@ impl Env for PathWorld {
         };
         self.path_length += moved;
         self.steps += 1;
+        let m = self.config.max_action;
+        self.last_action = [(a.x / m) as f32, (a.y / m) as f32];
         let reward = self.reward.reward(self.pos, self.goal, collided);
         let terminated = self.reward.reached(self.pos, self.goal);
-        let truncated = !terminated && self.steps >= self.config.max_steps;
+        let truncated = !terminated && self.steps >= self.limit;
         self.done = terminated || truncated;
         Ok(Step {
             reward,
@@ -210,15 +245,19 @@ impl Env for PathWorld {
     fn write_obs(&self, out: &mut [f32]) {
         let n = self.obs.dim();
         self.obs
-            .write_observation(&self.map, self.pos, &mut out[..n]);
+            .write_observation(&self.map, self.pos, self.last_action, &mut out[..n]);
         self.obs
-            .write_goal(self.goal, &mut out[n..n + self.obs.goal_dim()]);
+            .write_goal(self.pos, self.goal, &mut out[n..n + self.obs.goal_dim()]);
     }
 }
 
 impl GoalEnv for PathWorld {
     fn observation_dim(&self) -> usize {
         self.obs.dim()
+    }
+
+    fn goal_dim(&self) -> usize {
+        self.obs.goal_dim()
     }
 
     fn achieved_goal(&self) -> Point {
@@ -234,10 +273,11 @@ impl GoalEnv for PathWorld {
     }
 
     fn write_observation(&self, out: &mut [f32]) {
-        self.obs.write_observation(&self.map, self.pos, out);
+        self.obs
+            .write_observation(&self.map, self.pos, self.last_action, out);
     }
 
-    fn write_goal(&self, goal: Point, out: &mut [f32]) {
-        self.obs.write_goal(goal, out);
+    fn write_goal(&self, at: Point, goal: Point, out: &mut [f32]) {
+        self.obs.write_goal(at, goal, out);
     }
 }

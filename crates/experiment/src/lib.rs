@@ -10,13 +10,19 @@
 //!   beside the learners ([`Row`]).
 //! - [`results`]: a results directory read back ([`load_results`]); [`manifest`]: its
 //!   `compare.json` ([`Manifest`]).
+//! - [`benchmark`]: policies and planners on the same episodes (suites of map files,
+//!   families, MovingAI scenarios), with success, collision and time-out rates and SPL.
+//! - [`navigate`]: a trained policy run on any map ([`Navigator`]), alone or under A*
+//!   subgoals ([`Subgoals`]).
 //! - [`ExperimentError`].
 //!
 //! One run is `rlpath-train`'s; figures and `report.html` are `rlpath-report`'s.
 
+pub mod benchmark;
 pub mod error;
 pub mod jobs;
 pub mod manifest;
+pub mod navigate;
 pub mod plan;
 pub mod planner_runs;
 pub mod results;
@@ -25,6 +31,7 @@ pub mod table;
 pub use error::ExperimentError;
 pub use jobs::{job_dir, run_jobs, Job, JobResult};
 pub use manifest::{shell_join, shell_quote, Machine, Manifest, ManifestMap, MANIFEST};
+pub use navigate::{with_pair, NavEpisode, Navigator, Subgoals};
 pub use plan::{Event, ExperimentPlan, ExperimentSpec, Outcome, PlanMap, Preset};
 pub use planner_runs::{
     map_hash, plan_or_resume, planner_record_path, planner_seeds, run_planner, PlannerRecord,

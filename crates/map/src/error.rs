@@ -5,26 +5,37 @@ use std::path::{Path, PathBuf};
 /// An error from loading, validating or querying a map.
 ///
 /// Carries where the problem is as precisely as known: the file, the field
-/// (`obstacles[2].min`, `goal`, ...) and the 1-based line in the file; its message is
-/// `file, line N, field `f`: what` with the parts known.
+/// (`obstacles[2].min`, `goal`, `start x`, ...), the 1-based line in the file and, for the
+/// line-oriented MovingAI files, the 1-based column (in characters); its message is
+/// `file, line N, column C, field `f`: what` with the parts known.
 #[derive(Debug, thiserror::Error)]
-#[error("{}{kind}", location(.file, .line, .field))]
+#[error("{}{kind}", location(.file, .line, .column, .field))]
 pub struct Error {
     #[source]
     kind: ErrorKind,
     file: Option<PathBuf>,
     field: Option<String>,
-    line: Option<usize>,
+    // u32 keeps the error small (clippy's `result_large_err`); no file has more lines.
+    line: Option<u32>,
+    column: Option<u32>,
 }
 
-/// `file, line N, field `f`: ` with the parts known (empty when none is).
-fn location(file: &Option<PathBuf>, line: &Option<usize>, field: &Option<String>) -> String {
+/// `file, line N, column C, field `f`: ` with the parts known (empty when none is).
+fn location(
+    file: &Option<PathBuf>,
+    line: &Option<u32>,
+    column: &Option<u32>,
+    field: &Option<String>,
+) -> String {
     let mut parts = Vec::new();
     if let Some(file) = file {
         parts.push(file.display().to_string());
     }
     if let Some(line) = line {
         parts.push(format!("line {line}"));
+    }
+    if let Some(column) = column {
+        parts.push(format!("column {column}"));
     }
     if let Some(field) = field {
         parts.push(format!("field `{field}`"));
@@ -43,6 +54,9 @@ pub enum ErrorKind {
     /// The file could not be read.
     #[error("cannot read the map file: {0}")]
     Io(#[source] std::io::Error),
+    /// A MovingAI scenario file could not be read.
+    #[error("cannot read the scenario file: {0}")]
+    ScenarioIo(#[source] std::io::Error),
     /// TOML syntax or schema error (unknown field, wrong type, missing field).
     #[error("{0}")]
     Parse(String),
@@ -80,6 +94,69 @@ pub enum ErrorKind {
     /// No collision-free path joins start and goal.
     #[error("no collision-free path joins the start and the goal: the goal is unreachable")]
     Unreachable,
+    /// A MovingAI `.map` or `.scen` header line that is not what the format says.
+    #[error("expected {expected}, found {found}")]
+    Header {
+        expected: &'static str,
+        found: String,
+    },
+    /// A MovingAI `.map` grid row with another number of characters than `width`.
+    #[error("expected a row of {expected} characters (the map's width), found {found}")]
+    RowLength { expected: usize, found: usize },
+    /// A MovingAI `.map` with another number of grid rows than `height`.
+    #[error("expected {expected} grid rows (the map's height), found {found}")]
+    RowCount { expected: usize, found: usize },
+    /// A character of a MovingAI grid that is neither passable nor blocked.
+    #[error(
+        "unknown map character {found:?} (passable: `.`, `G`, `S`; blocked: `@`, `O`, `T`, `W`)"
+    )]
+    UnknownCell { found: char },
+    /// A MovingAI grid with no two connected passable cells, so no start and goal.
+    #[error(
+        "the grid has no two connected passable cells, so there is no start and goal to choose"
+    )]
+    NoStartGoal,
+    /// A MovingAI `.scen` row with another number of tab-separated fields than 9.
+    #[error(
+        "expected 9 tab-separated fields (bucket, map, width, height, start x, start y, goal \
+         x, goal y, optimal length), found {found}"
+    )]
+    FieldCount { found: usize },
+    /// A field that is not the number it must be.
+    #[error("expected {expected}, found {found:?}")]
+    BadNumber {
+        found: String,
+        expected: &'static str,
+    },
+    /// A grid cell outside the map.
+    #[error("cell ({x}, {y}) is outside the {width} x {height} grid")]
+    CellOutOfBounds {
+        x: usize,
+        y: usize,
+        width: usize,
+        height: usize,
+    },
+    /// A start or goal on a blocked cell.
+    #[error("cell ({x}, {y}) is blocked ({found:?}), a start or goal must be passable")]
+    CellBlocked { x: usize, y: usize, found: char },
+    /// A scenario row whose map size is not its map's.
+    #[error(
+        "the row says the map is {row_width} x {row_height}, but {map} is {map_width} x \
+         {map_height}"
+    )]
+    MapSize {
+        row_width: usize,
+        row_height: usize,
+        map: Box<str>,
+        map_width: usize,
+        map_height: usize,
+    },
+    /// A MovingAI `.scen` file with no rows after its header, so it names no map.
+    #[error("the scenario file has no rows after its header, so it names no map")]
+    NoScenarios,
+    /// A scenario row naming another map than the rest of its file, or than the map given.
+    #[error("the row names the map {found:?}, but {expected}")]
+    OtherMap { found: String, expected: String },
 }
 
 impl Error {
@@ -89,6 +166,7 @@ impl Error {
             file: None,
             field: None,
             line: None,
+            column: None,
         }
     }
 
@@ -111,7 +189,13 @@ impl Error {
     }
 
     pub fn with_line(mut self, line: usize) -> Self {
-        self.line = Some(line);
+        self.line = Some(u32::try_from(line).unwrap_or(u32::MAX));
+        self
+    }
+
+    /// The 1-based column (in characters) on [`Error::line`].
+    pub fn with_column(mut self, column: usize) -> Self {
+        self.column = Some(u32::try_from(column).unwrap_or(u32::MAX));
         self
     }
 
@@ -128,6 +212,10 @@ impl Error {
     }
 
     pub fn line(&self) -> Option<usize> {
-        self.line
+        self.line.map(|l| l as usize)
+    }
+
+    pub fn column(&self) -> Option<usize> {
+        self.column.map(|c| c as usize)
     }
 }

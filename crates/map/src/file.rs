@@ -139,9 +139,17 @@ pub fn parse_map(src: &str, origin: Option<&Path>) -> Result<Map, Error> {
     })
 }
 
-/// Reads, parses and validates a map file (all rules but reachability).
+/// Reads, parses and validates a map file (all rules but reachability): a MovingAI grid
+/// for a path ending in `.map` (any case; see [`crate::movingai`], which also says how its
+/// start and goal are chosen), a TOML map file for any other.
 pub fn load_map(path: impl AsRef<Path>) -> Result<Map, Error> {
     let path = path.as_ref();
+    if path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("map"))
+    {
+        return crate::movingai::load_movingai_map(path);
+    }
     let src =
         std::fs::read_to_string(path).map_err(|e| Error::new(ErrorKind::Io(e)).with_file(path))?;
     parse_map(&src, Some(path))

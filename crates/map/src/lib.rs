@@ -6,6 +6,8 @@
 //!   [`Map::ray_distance`].
 //! - [`MapSpec`]: what a map file says; [`load_map`] / [`parse_map`] read TOML map files
 //!   and report every problem as an [`Error`] naming the file, field and line.
+//! - [`movingai`]: MovingAI grid benchmarks, `.map` grids as maps ([`load_map`] reads a
+//!   `.map` path as one) and `.scen` scenario files.
 //! - [`Rect`], [`Point`]: the small geometric vocabulary; [`segment_hits_open_rect`] is
 //!   the slab test behind every collision check.
 //!
@@ -15,6 +17,7 @@ pub mod error;
 pub mod file;
 pub mod map;
 pub mod math;
+pub mod movingai;
 pub mod ray_rect;
 pub mod rect;
 pub mod segment_rect;
@@ -23,5 +26,6 @@ pub use error::{Error, ErrorKind};
 pub use file::{load_map, parse_map};
 pub use map::{Field, Map, MapSpec, ObstacleSpec};
 pub use math::{polyline_length, Point};
+pub use movingai::{load_movingai_map, GridMap};
 pub use rect::Rect;
 pub use segment_rect::{segment_hits_open_rect, Segment, SegmentBatch};

@@ -21,6 +21,7 @@ use std::collections::HashSet;
 use crate::cost::Cost;
 use crate::error::Error;
 use crate::plan::{Plan, Planner};
+use crate::visibility::ObstacleIndex;
 
 /// The exact shortest-path planner (visibility graph + A*). See [`exact_shortest_path`].
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -43,12 +44,24 @@ impl Planner for ExactPlanner {
 
 /// The shortest collision-free path from `map.start()` to `map.goal()`.
 ///
-/// [`Plan::expanded`] counts the visibility-graph nodes A* expanded.
+/// [`Plan::expanded`] counts the visibility-graph nodes A* expanded. A node's successors
+/// are every other node the straight move to which [`Map::segment_free`] accepts, in node
+/// order; on maps with many obstacles that test runs through an
+/// [`ObstacleIndex`] of the grown obstacles, which answers exactly as
+/// [`Map::segment_free`] does, so the search and its result are the same, only faster.
+/// For many queries on one map use [`VisibilityGraph`](crate::VisibilityGraph).
 ///
 /// # Errors
 /// [`ErrorKind::NoPath`](crate::ErrorKind::NoPath) when no collision-free path exists: the
 /// goal is unreachable.
 pub fn exact_shortest_path(map: &Map) -> Result<Plan, Error> {
+    let index = ObstacleIndex::new(map);
+    search(map, |p, q| index.segment_free(p, q))
+}
+
+/// A* over the visibility graph, edges tested with `segment_free` (which must answer as
+/// [`Map::segment_free`]).
+fn search(map: &Map, segment_free: impl Fn(Point, Point) -> bool) -> Result<Plan, Error> {
     let nodes = visibility_nodes(map);
     let goal = map.goal();
     let mut expanded = 0usize;
@@ -57,10 +70,11 @@ pub fn exact_shortest_path(map: &Map) -> Result<Plan, Error> {
         |&i: &usize| {
             expanded += 1;
             let p = nodes[i];
+            let free = &segment_free;
             nodes
                 .iter()
                 .enumerate()
-                .filter(move |&(j, &q)| j != i && map.segment_free(p, q))
+                .filter(move |&(j, &q)| j != i && free(p, q))
                 .map(move |(j, &q)| (j, Cost(p.dist(q))))
         },
         |&i: &usize| Cost(nodes[i].dist(goal)),
@@ -212,6 +226,40 @@ mod tests {
         ];
         assert_eq!(plan.waypoints, want);
         assert!((plan.length - 5.2789).abs() < 1e-4, "{}", plan.length);
+    }
+
+    /// The obstacle index changes nothing: on maps with many obstacles (MovingAI grids) the
+    /// plan, its waypoints and its expansions are those of the plain collision test.
+    #[test]
+    fn the_obstacle_index_gives_the_same_plans() {
+        use rlpath_map::movingai::{Cell, GridMap, GridMapOptions};
+        let mut checked = 0;
+        for seed in 0..6u64 {
+            let hash = |c: Cell| {
+                let z = (c.x as u64 * 31 + c.y as u64 + seed * 977).wrapping_mul(0x9E37_79B9);
+                (z >> 7) % 100 < 22
+            };
+            let grid = GridMap::from_fn("g", 24, 20, |c| !hash(c));
+            for robot_radius in [0.0, 0.25] {
+                let options = GridMapOptions {
+                    robot_radius,
+                    ..GridMapOptions::default()
+                };
+                let Ok(map) = grid.to_map(&options) else {
+                    continue;
+                };
+                assert!(map.grown_obstacles().len() >= 32, "the index is in use");
+                let plain = search(&map, |p, q| map.segment_free(p, q));
+                assert_eq!(
+                    exact_shortest_path(&map),
+                    plain,
+                    "seed {seed}, r {robot_radius}"
+                );
+                checked += 1;
+            }
+        }
+        assert!(checked >= 8, "{checked} maps");
+        assert_eq!(ExactPlanner::NAME, crate::visibility::PLANNER_NAME);
     }
 
     #[test]

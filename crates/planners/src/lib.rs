@@ -6,6 +6,11 @@
 //!   their length and the search effort.
 //! - [`ExactPlanner`] / [`exact_shortest_path`]: the exact shortest collision-free path,
 //!   A* over the visibility graph of the grown obstacles' corners.
+//! - [`VisibilityGraph`]: the same graph built once per map, for many start/goal queries
+//!   (tangent edges only, cached).
+//! - [`OctileSearch`] / [`octile_shortest_path`]: A* on a MovingAI grid with the
+//!   benchmarks' own rule (8-connected, diagonal sqrt(2), no corner cutting), the optimum
+//!   their scenario files publish.
 //! - [`GridAstar`]: A* on an 8-connected grid of configurable resolution.
 //! - [`RrtStar`]: RRT*, the asymptotically optimal rapidly-exploring random tree
 //!   (Karaman & Frazzoli 2011), seeded and deterministic.
@@ -30,19 +35,23 @@ mod cost;
 pub mod error;
 pub mod exact;
 pub mod kind;
+pub mod octile;
 pub mod plan;
 pub mod prm;
 pub mod rrt_star;
 #[cfg(test)]
 mod testing;
 pub mod validate;
+pub mod visibility;
 
 pub use apf::{Apf, APF_STUCK_WINDOW};
 pub use astar::{GridAstar, MAX_GRID_CELLS};
 pub use error::{Error, ErrorKind};
 pub use exact::{exact_shortest_path, ExactPlanner};
 pub use kind::PlannerKind;
+pub use octile::{octile_distance, octile_shortest_path, OctilePath, OctileSearch};
 pub use plan::{Plan, Planner};
 pub use prm::{Prm, PRM_MAX_DRAWS_PER_SAMPLE};
 pub use rrt_star::RrtStar;
 pub use validate::{load_validated_map, validate_reachable};
+pub use visibility::{ObstacleIndex, VisibilityGraph};

@@ -239,10 +239,11 @@ impl HerBuffer {
             let row = i * obs_dim..(i + 1) * obs_dim;
             let obs = &mut batch.obs[row.clone()];
             obs[..od].copy_from_slice(ep.observation(t, od));
-            self.goals.write_goal(goal, &mut obs[od..]);
+            self.goals.write_goal(ep.achieved(t), goal, &mut obs[od..]);
             let next_obs = &mut batch.next_obs[row];
             next_obs[..od].copy_from_slice(ep.observation(t + m, od));
-            next_obs[od..].copy_from_slice(&batch.obs[i * obs_dim + od..(i + 1) * obs_dim]);
+            self.goals
+                .write_goal(ep.achieved(t + m), goal, &mut next_obs[od..]);
             batch.action[i * ad..(i + 1) * ad].copy_from_slice(ep.action(t, ad));
             batch.reward[i] = reward as f32;
             batch.terminated[i] = if terminated { 1.0 } else { 0.0 };

@@ -17,6 +17,9 @@ pub enum TrainError {
     /// The map is unusable.
     #[error(transparent)]
     Map(#[from] rlpath_map::Error),
+    /// The maps of a run over many maps could not be loaded or generated.
+    #[error(transparent)]
+    Worlds(Box<rlpath_worlds::WorldsError>),
     /// The environment rejected an action or a setting.
     #[error("environment: {0}")]
     Env(#[from] rlpath_env::Error),
@@ -54,6 +57,12 @@ pub enum TrainError {
         holder.map_or_else(String::new, |p| format!(" (pid {p})"))
     )]
     Locked { dir: PathBuf, holder: Option<u32> },
+}
+
+impl From<rlpath_worlds::WorldsError> for TrainError {
+    fn from(e: rlpath_worlds::WorldsError) -> Self {
+        TrainError::Worlds(Box::new(e))
+    }
 }
 
 impl TrainError {

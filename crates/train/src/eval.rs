@@ -26,6 +26,18 @@ pub struct Rollout {
 }
 
 impl Rollout {
+    /// No episode (an evaluation over no maps).
+    pub fn empty() -> Self {
+        Self {
+            reached: false,
+            collisions: 0,
+            steps: 0,
+            ret: 0.0,
+            path_length: 0.0,
+            waypoints: Vec::new(),
+        }
+    }
+
     /// Reached the goal with zero collisions.
     pub fn success(&self) -> bool {
         self.reached && self.collisions == 0

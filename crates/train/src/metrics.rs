@@ -95,9 +95,54 @@ pub fn solved_at(evals: &[(usize, bool)]) -> Option<usize> {
     }
 }
 
+/// One episode's term of SPL, success weighted by path length (Anderson et al. 2018):
+/// `S L / max(L, P)`, with `L` the exact shortest path's length (to the goal region) and
+/// `P` the length of the path taken; 0 for a failure. SPL is the mean of these terms.
+pub fn spl_term(success: bool, optimal: f64, path: f64) -> f64 {
+    if !success {
+        return 0.0;
+    }
+    let denominator = optimal.max(path);
+    if denominator > 0.0 {
+        optimal / denominator
+    } else {
+        1.0
+    }
+}
+
+/// The exact shortest length to the goal *region* of a map whose shortest path to the
+/// goal itself is `optimal`: `optimal - tolerance` when the region is free (see
+/// [`crate::Summary::optimal_to_goal_region`]), else `optimal`.
+pub fn optimal_to_region(map: &rlpath_map::Map, optimal: f64) -> f64 {
+    if map.goal_region_is_free() {
+        (optimal - map.goal_tolerance()).max(0.0)
+    } else {
+        optimal
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn spl_on_hand_made_cases() {
+        // The optimal path: 1. Twice as long: 1/2. A failure: 0, however short.
+        assert_eq!(spl_term(true, 10.0, 10.0), 1.0);
+        assert_eq!(spl_term(true, 10.0, 20.0), 0.5);
+        assert_eq!(spl_term(false, 10.0, 10.0), 0.0);
+        // A path shorter than the "optimum" (it ended at the edge of the goal region while
+        // L was measured to the goal) counts 1, never more.
+        assert_eq!(spl_term(true, 10.0, 9.5), 1.0);
+        assert_eq!(spl_term(true, 0.0, 0.0), 1.0);
+        let episodes = [(true, 10.0, 12.5), (false, 8.0, 3.0), (true, 5.0, 5.0)];
+        let spl: f64 = episodes
+            .iter()
+            .map(|&(s, l, p)| spl_term(s, l, p))
+            .sum::<f64>()
+            / 3.0;
+        assert!((spl - (0.8 + 0.0 + 1.0) / 3.0).abs() < 1e-12);
+    }
 
     #[test]
     fn moving_average_uses_fewer_values_at_the_start() {

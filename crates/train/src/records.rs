@@ -54,6 +54,23 @@ pub struct EvalRecord {
     pub steps: u32,
     #[serde(rename = "return")]
     pub ret: f64,
+    /// Greedy episodes in this evaluation: 1 on one map; a run over many maps evaluates
+    /// on a fixed set of them, and the fields above are then: `success` and `reached` for
+    /// all of them, `path_length`, `steps` and `return` their means, `collisions` the sum.
+    #[serde(default = "one")]
+    pub episodes: u32,
+    /// The share of the episodes that succeeded.
+    #[serde(default)]
+    pub success_rate: f64,
+    /// Success weighted by path length (Anderson et al. 2018), the mean over the episodes
+    /// of `S_i L_i / max(L_i, P_i)` with `L_i` the exact shortest path to the goal region
+    /// (to the goal when obstacles enter its circle) and `P_i` the path taken.
+    #[serde(default)]
+    pub spl: f64,
+}
+
+fn one() -> u32 {
+    1
 }
 
 /// The end-of-run summary (`summary.json`).
@@ -96,6 +113,14 @@ pub struct Summary {
     pub optimal_to_goal_region: Option<f64>,
     /// Mean return of the last 100 episodes.
     pub final_return_mean: f64,
+    /// A run over many maps: the final evaluation's share of successes on its fixed
+    /// episodes (then `final_success` means all of them, and the path lengths are means
+    /// over the successes).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub final_success_rate: Option<f64>,
+    /// The final evaluation's SPL (on one map, of its one greedy episode).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub final_spl: Option<f64>,
     pub config_hash: String,
     pub rlpath_version: String,
     /// Why the run stopped early, if it did.

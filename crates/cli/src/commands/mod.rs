@@ -1,8 +1,11 @@
 //! Subcommands: argument structs (clap derive) and the code that runs them.
 
+mod benchmark;
 mod check_map;
 mod compare;
 mod eval;
+mod gen_maps;
+mod navigate;
 mod output;
 mod paths;
 mod plan;
@@ -70,6 +73,27 @@ pub enum Command {
     /// Exit status 1 when the directory holds no complete run; incomplete runs are skipped
     /// with a warning naming them.
     Report(report::Args),
+    /// Generate a set of maps of one family (sparse, clutter, rooms, maze, doors) into a
+    /// directory: one map file each (start, goal, obstacles), family.toml, index.csv.
+    ///
+    /// Map `i` of a split under a seed is always the same map; train, test and validation
+    /// maps never coincide. Every map is valid and its goal reachable (`rlpath check-map`
+    /// accepts it). Nothing is written when a map cannot be generated (exit status 1) or
+    /// a parameter is bad (exit status 2, the error names it).
+    GenMaps(gen_maps::Args),
+    /// Navigate one map with a trained policy (by default the bundled navigator, trained
+    /// on generated map families): from the map's start (or --start) to its goal (or
+    /// --goal), alone or under grid A* subgoals (--subgoals astar); prints success, path
+    /// length against the exact optimum, steps and decisions per second, and draws it.
+    ///
+    /// Exit status 0 when the episode ran (whether or not it reached the goal: see
+    /// `success` in --json), 1 for an unusable map or policy.
+    Navigate(navigate::Args),
+    /// Benchmark a policy and classical planners on the same episodes: map families'
+    /// test splits, MovingAI scenario files, directories of map files. Per method and
+    /// group: success, collision and time-out rates, SPL, path / optimal, time per
+    /// decision (table.md, table.csv, table.json, episodes.csv in --out).
+    Benchmark(benchmark::Args),
 }
 
 /// A usage error found after argument parsing (a bad configuration): exit status 2.
@@ -102,5 +126,8 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Eval(a) => eval::run(a),
         Command::Compare(a) => compare::run(a),
         Command::Report(a) => report::run(a),
+        Command::GenMaps(a) => gen_maps::run(a),
+        Command::Navigate(a) => navigate::run(a),
+        Command::Benchmark(a) => benchmark::run(a),
     }
 }

@@ -83,3 +83,32 @@ impl Callback for Progress {
         self.bar.finish_and_clear();
     }
 }
+
+/// A plain counting bar on stderr (hidden when asked, or when stderr is no terminal).
+pub struct Bar(ProgressBar);
+
+impl Bar {
+    /// A bar of `len` steps labelled `prefix`.
+    pub fn new(len: u64, prefix: &str, hidden: bool) -> Self {
+        let target = if hidden {
+            ProgressDrawTarget::hidden()
+        } else {
+            ProgressDrawTarget::stderr()
+        };
+        let bar = ProgressBar::with_draw_target(Some(len), target);
+        let style =
+            ProgressStyle::with_template("{prefix} [{elapsed_precise}] {wide_bar} {pos}/{len}")
+                .unwrap_or_else(|_| ProgressStyle::default_bar());
+        bar.set_style(style);
+        bar.set_prefix(prefix.to_string());
+        Self(bar)
+    }
+
+    pub fn inc(&self) {
+        self.0.inc(1);
+    }
+
+    pub fn finish(&self) {
+        self.0.finish_and_clear();
+    }
+}

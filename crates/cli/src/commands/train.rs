@@ -26,8 +26,10 @@ pub struct Args {
     /// Overrides the configuration's `algo`; one of the two must give it.
     #[arg(long, value_parser = |s: &str| s.parse::<Algo>())]
     pub algo: Option<Algo>,
-    /// The map file (TOML).
-    #[arg(long, required_unless_present = "resume")]
+    /// The map file (TOML, or a MovingAI `.map`). Not with a configuration whose `[maps]`
+    /// section trains over many maps (generated families or map files; see
+    /// docs/FAMILIES.md and configs/navigator.toml).
+    #[arg(long)]
     pub map: Option<PathBuf>,
     /// A run configuration (TOML); see configs/. Defaults in code apply to what it omits.
     #[arg(long)]
@@ -87,10 +89,38 @@ fn prepare_new(args: &Args) -> anyhow::Result<Prepared> {
     }
     let config = RunConfig::resolve(args.algo, args.config.as_deref(), &sets)?;
     let algo = config.algo;
-    let map_path = args
-        .map
-        .as_ref()
-        .ok_or_else(|| UsageError("--map is required (unless --resume)".into()))?;
+    if config.maps.is_some() {
+        if args.map.is_some() {
+            return Err(UsageError(
+                "--map is not for a configuration with a [maps] section, which trains over \
+                 many maps (leave out --map, or the section)"
+                    .into(),
+            )
+            .into());
+        }
+        let trainer = Trainer::over_maps(config)?;
+        let map = trainer.map().clone();
+        let optimal = validate_reachable(&map)?;
+        let rundir = RunDir::create_named(&args.out, &trainer.map_name(), trainer.config(), &map)
+            .with_context(|| {
+            format!("cannot create a run directory under {}", args.out.display())
+        })?;
+        return Ok(Prepared {
+            rundir,
+            trainer,
+            state: None,
+            map,
+            optimal,
+            algo,
+        });
+    }
+    let map_path = args.map.as_ref().ok_or_else(|| {
+        UsageError(
+            "--map is required (unless --resume, or a --config whose [maps] section trains \
+             over many maps)"
+                .into(),
+        )
+    })?;
     let (map, optimal) = load_validated_map(map_path)?;
     let map = Arc::new(map);
     // Before any training: an unwritable --out fails here.
@@ -143,7 +173,11 @@ fn prepare_resume(args: &Args, dir: &std::path::Path) -> anyhow::Result<Option<P
     }
     let map = Arc::new(resume.map);
     let algo = resume.config.algo;
-    let trainer = Trainer::new(resume.config, map.clone(), optimal.length)?;
+    let trainer = if resume.config.maps.is_some() {
+        Trainer::over_maps(resume.config)?
+    } else {
+        Trainer::new(resume.config, map.clone(), optimal.length)?
+    };
     Ok(Some(Prepared {
         rundir,
         trainer,
@@ -230,7 +264,10 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         .collect();
     render_curves(
         &Curves {
-            title: format!("{} on {}, seed {}", algo, map.name(), outcome.summary.seed),
+            title: format!(
+                "{} on {}, seed {}",
+                algo, outcome.summary.map, outcome.summary.seed
+            ),
             returns: &returns,
             steps: &steps,
             evals: &evals,
@@ -285,6 +322,21 @@ pub fn print_summary(s: &Summary, dir: &std::path::Path) {
     println!("  solved at          {}", opt(s.solved_at));
     println!("  convergence start  {}", opt(s.convergence_start));
     println!("  eventual conv.     {}", opt(s.eventual_convergence));
+    if let Some(rate) = s.final_success_rate {
+        println!(
+            "  final policy       {:.1} % of the evaluation episodes succeed, SPL {:.3}; mean \
+             path length {:.3} (mean optimal {:.3}{})",
+            100.0 * rate,
+            s.final_spl.unwrap_or(0.0),
+            s.final_path_length,
+            s.optimal_path_length,
+            s.path_length_over_optimal
+                .map_or(String::new(), |r| format!(
+                    ", ratio on the successes {r:.4}"
+                ))
+        );
+        return;
+    }
     println!(
         "  final policy       {}, path length {:.3} (optimal {:.3} to the goal{}{})",
         if s.final_success {

@@ -85,7 +85,8 @@ fn crates_depend_only_downward_and_agents_know_no_map_env_or_replay() {
     let layers = [
         vec!["rlpath-core", "rlpath-map"],
         vec!["rlpath-planners", "rlpath-env"],
-        vec!["rlpath-replay", "rlpath-agents"],
+        // rlpath-worlds: map families (core, map, planners); train and above may use it.
+        vec!["rlpath-replay", "rlpath-agents", "rlpath-worlds"],
         vec!["rlpath-train"],
         vec!["rlpath-experiment"],
         vec!["rlpath-report"],

@@ -5,6 +5,8 @@ mod architecture;
 mod cli;
 mod common;
 mod compare_cli;
+mod gen_maps_cli;
 mod interrupt_cli;
+mod movingai_cli;
 mod reliability_cli;
 mod train_cli;

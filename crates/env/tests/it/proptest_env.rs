@@ -184,7 +184,7 @@ fn reaching_the_goal_terminates_with_the_goal_reward() {
 #[test]
 fn time_out_truncates_and_is_not_terminated() {
     let cfg = EnvConfig {
-        max_steps: 3,
+        max_steps: rlpath_env::MaxSteps::Fixed(3),
         ..EnvConfig::default()
     };
     let mut env = PathWorld::new(map1(), cfg).unwrap();

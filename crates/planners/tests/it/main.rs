@@ -5,4 +5,6 @@ mod harness;
 
 mod bad_maps;
 mod fuzz_map;
+mod movingai;
 mod proptest_planners;
+mod proptest_visibility;

@@ -60,7 +60,9 @@ pub fn her(
 pub fn scaled(goal: Point) -> [f32; 2] {
     static GOALS: OnceLock<ObservationBuilder> = OnceLock::new();
     let mut out = [0.0; 2];
-    GOALS.get_or_init(goals).write_goal(goal, &mut out);
+    GOALS
+        .get_or_init(goals)
+        .write_goal(Point::default(), goal, &mut out);
     out
 }
 

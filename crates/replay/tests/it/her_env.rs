@@ -130,7 +130,7 @@ fn real_goal_rewards_and_terminations_match_the_env_bit_for_bit() {
             // The agent's input is exactly what the env would have given.
             let row = batch.obs_row(i);
             let mut goal_scaled = [0.0f32; 2];
-            env.write_goal(goal, &mut goal_scaled);
+            env.write_goal(env.achieved_goal(), goal, &mut goal_scaled);
             assert_eq!(&row[2..], &goal_scaled);
             *seen.entry((s.episode_id, s.step)).or_insert(0) += 1;
         }

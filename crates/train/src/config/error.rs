@@ -61,7 +61,7 @@ impl ConfigError {
 
     /// A section's field error, by the field's full key (`observation.rays`, `sac.tau`).
     pub fn field(section: &str, e: FieldError) -> Self {
-        Self::invalid(&qualify(section, e.field), e.reason)
+        Self::invalid(&qualify(section, &e.field), e.reason)
     }
 }
 

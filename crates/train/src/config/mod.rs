@@ -21,6 +21,7 @@ use rlpath_agents::{SacConfig, Td3Config};
 use rlpath_core::fnv1a64_hex;
 use rlpath_env::{EnvConfig, ObservationConfig, StartGoalDistribution};
 use rlpath_replay::HerConfig;
+use rlpath_worlds::MapsConfig;
 
 use crate::algo::Algo;
 
@@ -209,6 +210,10 @@ pub struct RunConfig {
     /// DDPG (`ddpg`, `her-ddpg`): TD3 with one critic, policy delay 1, no smoothing.
     #[serde(default = "defaults::ddpg")]
     pub ddpg: Td3Config,
+    /// Training over many maps (generated families, or map files) instead of one: see
+    /// [`MapsConfig`]. Absent: the run's one map.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub maps: Option<MapsConfig>,
 }
 
 impl RunConfig {
@@ -225,6 +230,7 @@ impl RunConfig {
             sac: SacConfig::default(),
             td3: Td3Config::default(),
             ddpg: defaults::ddpg(),
+            maps: None,
         }
     }
 

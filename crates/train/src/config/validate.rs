@@ -65,6 +65,9 @@ impl RunConfig {
         for (section, result) in sections {
             result.map_err(|e| ConfigError::field(section, e))?;
         }
+        if let Some(maps) = &self.maps {
+            maps.validate().map_err(|e| ConfigError::field("maps", e))?;
+        }
         Ok(())
     }
 }

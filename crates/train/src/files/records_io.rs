@@ -69,6 +69,9 @@ pub fn write_records(
                 "eval/collisions": v.collisions,
                 "eval/steps": v.steps,
                 "eval/return": v.ret,
+                "eval/episodes": v.episodes,
+                "eval/success_rate": v.success_rate,
+                "eval/spl": v.spl,
             })
             .to_string();
             lines.push('\n');
@@ -104,6 +107,8 @@ mod tests {
         let v: Vec<EvalRecord> = read_csv(&p).unwrap();
         assert_eq!(v.len(), 1);
         assert!(v[0].success && v[0].episode == 3 && v[0].ret == 2.0);
+        // A file written before the columns `episodes`, `success_rate`, `spl`.
+        assert_eq!((v[0].episodes, v[0].success_rate, v[0].spl), (1, 0.0, 0.0));
         for bad in [
             "episode,success\nx,y\n",
             // A column the records do not have is not silently ignored.
@@ -138,6 +143,9 @@ mod tests {
             collisions: 1,
             steps: 4,
             ret: -3.5,
+            episodes: 1,
+            success_rate: 0.0,
+            spl: 0.0,
         }];
         write_records(dir.path(), &episodes, &[UpdateInfo::default()], &evals).unwrap();
         let back: Vec<EpisodeRecord> = read_csv(&dir.path().join(EPISODES_FILE)).unwrap();

@@ -50,10 +50,21 @@ impl RunDir {
     /// exists), locks it and writes `config.toml` and `map.toml` into it, so an unwritable
     /// output is reported before training starts.
     pub fn create(out: &Path, config: &RunConfig, map: &Map) -> Result<Self, TrainError> {
+        Self::create_named(out, map.name(), config, map)
+    }
+
+    /// [`RunDir::create`] with `name` in place of the map's (a run over many maps is named
+    /// by its distribution; `map.toml` then holds its first evaluation map).
+    pub fn create_named(
+        out: &Path,
+        name: &str,
+        config: &RunConfig,
+        map: &Map,
+    ) -> Result<Self, TrainError> {
         std::fs::create_dir_all(out).map_err(io(out))?;
         let base = format!(
             "{}__{}__{}__{}",
-            map.name(),
+            name,
             config.algo.name(),
             config.seed,
             timestamp()

@@ -1,5 +1,6 @@
 //! The collect step: one training episode of experience, from a start and towards a goal
-//! drawn from the run's start/goal distribution, stored whole in the replay buffer. With
+//! drawn from the run's start/goal distribution (over many maps: on a map, from a start
+//! and towards a goal drawn from its map distribution), stored whole in the replay buffer. With
 //! the `per_step` schedule the updates it owes run between its steps.
 
 use rand::Rng;
@@ -53,8 +54,18 @@ impl Session<'_> {
     /// Collects training episode `episode` into the replay buffer and returns its record.
     pub(super) fn collect_episode(&mut self, episode: usize) -> Result<EpisodeRecord, TrainError> {
         let cfg = self.config;
-        let (start, goal) = self.starts.sample(self.map, &mut self.rng.explore);
-        self.env.reset_to(start, goal)?;
+        if let Some(worlds) = self.worlds.as_mut() {
+            let ep = worlds.draw(&mut self.rng.explore)?;
+            let limit = cfg
+                .env
+                .max_steps
+                .limit(ep.optimal_length, self.env.max_action());
+            self.env.set_map(ep.map, ep.start, ep.goal)?;
+            self.env.set_step_limit(limit);
+        } else {
+            let (start, goal) = self.starts.sample(self.map, &mut self.rng.explore);
+            self.env.reset_to(start, goal)?;
+        }
         let act = &mut self.acting;
         self.env.write_observation(&mut act.observation);
         let mut ep = Episode::new(

@@ -19,6 +19,7 @@
 //! stopped.
 
 mod collect;
+mod evaluate;
 mod learn;
 mod restore;
 mod summarise;
@@ -32,13 +33,14 @@ use rlpath_core::Batch;
 use rlpath_env::{PathWorld, StartGoalDistribution};
 use rlpath_map::Map;
 use rlpath_replay::HerBuffer;
+use rlpath_worlds::{MapDistribution, MapsConfig};
 
 use crate::callback::{Callback, RunStart, Snapshot};
 use crate::config::{RunConfig, Schedule};
 use crate::error::TrainError;
-use crate::eval::{greedy_rollout, Rollout};
+use crate::eval::Rollout;
 use crate::identity::RunIdentity;
-use crate::records::{EvalRecord, History, Summary, UpdateInfo};
+use crate::records::{History, Summary, UpdateInfo};
 use crate::state::TrainState;
 use crate::streams::{StreamStates, Streams};
 
@@ -53,11 +55,17 @@ pub struct Outcome {
     pub final_rollout: Rollout,
 }
 
-/// Everything one run needs: its configuration (with its algorithm) and its map.
+/// Everything one run needs: its configuration (with its algorithm) and its map, or the
+/// distribution of maps its `[maps]` section describes.
 pub struct Trainer {
     config: RunConfig,
+    /// The map (of a run over many maps: its first evaluation map, which the
+    /// environments are built on).
     map: Arc<Map>,
+    /// The exact shortest path's length on `map` (over many maps: the mean over the
+    /// evaluation episodes).
     optimal_path_length: f64,
+    worlds: Option<MapDistribution>,
 }
 
 /// A run in progress: what the steps change from one episode to the next.
@@ -65,6 +73,10 @@ struct Session<'t> {
     config: &'t RunConfig,
     config_hash: String,
     map: &'t Map,
+    /// The exact shortest path's length on `map`.
+    optimal: f64,
+    /// A run over many maps: where its episodes come from (drawn with `rng.explore`).
+    worlds: Option<MapDistribution>,
     starts: StartGoalDistribution,
     env: PathWorld,
     eval_env: PathWorld,
@@ -111,20 +123,6 @@ impl Session<'_> {
         })
     }
 
-    /// The evaluate step: the greedy policy from the map's start towards its goal.
-    fn evaluate(&mut self, episode: usize) -> Result<EvalRecord, TrainError> {
-        let r = greedy_rollout(self.agent.as_mut(), &mut self.eval_env, &mut self.rng.act)?;
-        Ok(EvalRecord {
-            episode,
-            success: r.success(),
-            reached: r.reached,
-            path_length: r.path_length,
-            collisions: r.collisions,
-            steps: r.steps,
-            ret: r.ret,
-        })
-    }
-
     /// One training episode: collect, learn, report, evaluate when due. `Ok(true)` when a
     /// callback asked to stop.
     fn train_episode(
@@ -142,7 +140,7 @@ impl Session<'_> {
         self.history.updates.push(info);
         let t = &self.config.train;
         if episode.is_multiple_of(t.eval_every) || episode == self.config.episodes {
-            let rec = self.evaluate(episode)?;
+            let rec = self.evaluate(episode)?.record;
             for c in callbacks.iter_mut() {
                 c.on_eval(&rec);
             }
@@ -190,17 +188,90 @@ impl Session<'_> {
 impl Trainer {
     /// A run of `config` (its algorithm included) on `map`, whose exact shortest path is
     /// `optimal_path_length`.
+    ///
+    /// # Errors
+    /// An invalid configuration, or one with a `[maps]` section (see
+    /// [`Trainer::over_maps`]).
     pub fn new(
         config: RunConfig,
         map: Arc<Map>,
         optimal_path_length: f64,
     ) -> Result<Self, TrainError> {
         config.validate()?;
+        if config.maps.is_some() {
+            return Err(TrainError::Config(crate::ConfigError::invalid(
+                "maps",
+                "a run over many maps takes no map of its own (give no --map)",
+            )));
+        }
         Ok(Self {
             config,
             map,
             optimal_path_length,
+            worlds: None,
         })
+    }
+
+    /// A run over the maps of `config`'s `[maps]` section: each training episode on a
+    /// map drawn from them, each evaluation on the same fixed episodes.
+    ///
+    /// # Errors
+    /// An invalid configuration or none of `[maps]`; maps that cannot be loaded or
+    /// generated; a position observation (which scales by the world's size) on maps of
+    /// different sizes.
+    pub fn over_maps(config: RunConfig) -> Result<Self, TrainError> {
+        config.validate()?;
+        let Some(maps) = config.maps.as_ref() else {
+            return Err(TrainError::Config(crate::ConfigError::invalid(
+                "maps",
+                "missing: give a map, or a [maps] section to train over many",
+            )));
+        };
+        let worlds = MapDistribution::new(maps)?;
+        if !config.observation.is_transferable() && worlds.one_size().is_none() {
+            return Err(TrainError::Config(crate::ConfigError::invalid(
+                "observation.kind",
+                "these maps differ in size, and this observation scales positions by the \
+                 world's size: use kind = \"ego\", which does not",
+            )));
+        }
+        let set = worlds.eval_set();
+        let Some(first) = set.first() else {
+            return Err(TrainError::Config(crate::ConfigError::invalid(
+                "maps.eval_episodes",
+                "no evaluation episode",
+            )));
+        };
+        let map = first.map.clone();
+        let optimal = set.iter().map(|e| e.optimal_length).sum::<f64>() / set.len() as f64;
+        Ok(Self {
+            config,
+            map,
+            optimal_path_length: optimal,
+            worlds: Some(worlds),
+        })
+    }
+
+    /// The `[maps]` section, for a run over many maps.
+    pub fn maps(&self) -> Option<&MapsConfig> {
+        self.worlds.as_ref().map(MapDistribution::config)
+    }
+
+    /// The run's map (over many maps, the first evaluation map).
+    pub fn map(&self) -> &Arc<Map> {
+        &self.map
+    }
+
+    /// A name for the run's maps: the map's, or the distribution's (`rooms`, `sparse+maze`).
+    pub fn map_name(&self) -> String {
+        self.worlds
+            .as_ref()
+            .map_or_else(|| self.map.name().to_string(), MapDistribution::name)
+    }
+
+    /// The exact shortest path's length (over many maps, the evaluation episodes' mean).
+    pub fn optimal_path_length(&self) -> f64 {
+        self.optimal_path_length
     }
 
     pub fn config(&self) -> &RunConfig {
@@ -236,9 +307,10 @@ impl Trainer {
         let cfg = &self.config;
         let resumed = state.is_some();
         let mut s = Session::restore(self, state)?;
+        let map_name = self.map_name();
         let start = RunStart {
             algo: cfg.algo.name(),
-            map: self.map.name(),
+            map: &map_name,
             seed: cfg.seed,
             episodes: cfg.episodes,
             optimal_path_length: self.optimal_path_length,

@@ -39,6 +39,12 @@ impl<'t> Session<'t> {
             cfg.env.clone(),
             cfg.observation.clone(),
         )?;
+        let mut env = env;
+        let limit = cfg
+            .env
+            .max_steps
+            .limit(trainer.optimal_path_length, env.max_action());
+        env.set_step_limit(limit);
         let eval_env = env.clone();
         let (obs_dim, observation_dim, act_dim) =
             (env.obs_dim(), env.observation_dim(), env.action_dim());
@@ -56,6 +62,8 @@ impl<'t> Session<'t> {
             config: cfg,
             config_hash: cfg.hash(),
             map: &trainer.map,
+            optimal: trainer.optimal_path_length,
+            worlds: trainer.worlds.clone(),
             starts: cfg.train.starts(),
             buffer,
             batch: Batch::new(cfg.train.batch_size, obs_dim, act_dim),
@@ -64,7 +72,7 @@ impl<'t> Session<'t> {
                 observation_dim,
                 act_dim,
                 cfg.train.noise_beta,
-                cfg.env.max_steps,
+                cfg.env.max_steps.initial(),
             ),
             env,
             eval_env,

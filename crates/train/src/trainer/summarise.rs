@@ -2,7 +2,7 @@
 
 use super::{Session, Trainer};
 use crate::error::TrainError;
-use crate::eval::{greedy_rollout, Rollout};
+use crate::eval::Rollout;
 use crate::metrics::{convergence, solved_at, FINAL_EPISODES};
 use crate::records::Summary;
 
@@ -15,18 +15,19 @@ impl Session<'_> {
         episodes_done: usize,
         complete: bool,
     ) -> Result<(Summary, Rollout), TrainError> {
-        let final_rollout =
-            greedy_rollout(self.agent.as_mut(), &mut self.eval_env, &mut self.rng.act)?;
+        let last = self.evaluate(episodes_done)?;
+        let final_rollout = last.first;
+        let many = self.worlds.is_some();
         let history = &self.history;
         let returns = history.returns();
         let conv = convergence(&returns);
         let tail = &returns[returns.len().saturating_sub(FINAL_EPISODES)..];
         let solved_at = solved_at(&history.eval_successes());
-        let optimal = trainer.optimal_path_length;
+        let optimal = last.mean_optimal;
         let updates = self.agent.updates();
         let summary = Summary {
             algo: self.config.algo.name().to_string(),
-            map: self.map.name().to_string(),
+            map: trainer.map_name(),
             seed: self.config.seed,
             episodes: episodes_done,
             complete,
@@ -43,21 +44,19 @@ impl Session<'_> {
             }),
             convergence_start: conv.convergence_start,
             eventual_convergence: conv.eventual_convergence,
-            final_success: final_rollout.success(),
-            final_path_length: final_rollout.path_length,
+            final_success: last.record.success,
+            final_path_length: last.record.path_length,
             optimal_path_length: optimal,
-            path_length_over_optimal: final_rollout
-                .success()
-                .then(|| final_rollout.path_length / optimal),
-            optimal_to_goal_region: self
-                .map
-                .goal_region_is_free()
+            path_length_over_optimal: last.path_over_optimal,
+            optimal_to_goal_region: (!many && self.map.goal_region_is_free())
                 .then(|| (optimal - self.map.goal_tolerance()).max(0.0)),
             final_return_mean: if tail.is_empty() {
                 f64::NAN
             } else {
                 tail.iter().sum::<f64>() / tail.len() as f64
             },
+            final_success_rate: many.then_some(last.record.success_rate),
+            final_spl: Some(last.record.spl),
             config_hash: self.config_hash.clone(),
             rlpath_version: env!("CARGO_PKG_VERSION").to_string(),
             error: None,

@@ -1,0 +1,141 @@
+//! `rlpath benchmark`: a policy and classical planners on the same episodes, with
+//! success, collision and time-out rates, SPL, path over optimal and time per decision.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::Context;
+use rlpath_experiment::benchmark::{
+    run_benchmark, summarise, table_markdown, write_benchmark, Method, SuiteOptions, SuiteSpec,
+};
+use rlpath_experiment::{Navigator, Subgoals};
+use rlpath_planners::PlannerKind;
+use rlpath_worlds::Split;
+
+use super::navigate::policy_dir;
+use super::output::print_json;
+use super::progress::Bar;
+use super::UsageError;
+
+#[derive(Debug, clap::Args)]
+#[command(after_help = "Examples:\n  \
+    rlpath benchmark --suite rooms --suite maze --count 200 --planners exact,apf\n  \
+    rlpath benchmark --suite ../shared/benchmarks/movingai/room-32-32-4-random-1.scen --limit 100\n  \
+    rlpath benchmark --suite maps/heldout --policy runs/RUN --subgoals astar --json")]
+pub struct Args {
+    /// What to run on (repeatable): a family name (sparse, clutter, rooms, maze, doors:
+    /// its defaults), a family spec file (TOML), a MovingAI `.scen` file (its `.map`
+    /// beside it), or a directory of map files (each with its start and goal).
+    #[arg(long, required = true)]
+    pub suite: Vec<String>,
+    /// The policy: a run or policy directory (default: the bundled navigator). With
+    /// `--policy none`, planners only.
+    #[arg(long, value_name = "DIR")]
+    pub policy: Option<PathBuf>,
+    /// `astar`: also run the policy under grid A* subgoals; `only`: under subgoals only;
+    /// `none` (default): the policy alone.
+    #[arg(long, default_value = "none", value_parser = ["none", "astar", "only"])]
+    pub subgoals: String,
+    /// Classical planners on the same episodes, comma-separated: exact, astar, rrt-star,
+    /// prm, apf (default: exact,astar,apf; `none` for none).
+    #[arg(long, default_value = "exact,astar,apf")]
+    pub planners: String,
+    /// Family suites: the split to draw maps from.
+    #[arg(long, default_value = "test", value_parser = |s: &str| s.parse::<Split>().map_err(|e| e.to_string()))]
+    pub split: Split,
+    /// Family suites: how many maps.
+    #[arg(long, default_value_t = 200)]
+    pub count: usize,
+    /// Scenario suites: rows drawn (by --seed) from each file; all when not given.
+    #[arg(long)]
+    pub limit: Option<usize>,
+    /// Seed of the family maps, the scenario rows drawn and the sampling planners.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Directory for episodes.csv and the tables (table.csv, table.md, table.json).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Print the table as JSON on stdout (no progress bar).
+    #[arg(long)]
+    pub json: bool,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+fn methods(args: &Args) -> anyhow::Result<(Vec<Method>, bool)> {
+    let with_policy = args.policy.as_deref() != Some(std::path::Path::new("none"));
+    let mut m = Vec::new();
+    if with_policy {
+        if args.subgoals != "only" {
+            m.push(Method::Policy(Subgoals::None));
+        }
+        if args.subgoals != "none" {
+            m.push(Method::Policy(Subgoals::astar()));
+        }
+    }
+    if args.planners != "none" {
+        for name in args
+            .planners
+            .split(',')
+            .map(str::trim)
+            .filter(|s| !s.is_empty())
+        {
+            let kind: PlannerKind = name
+                .parse()
+                .map_err(|e| UsageError(format!("--planners: {e}")))?;
+            m.push(Method::Planner(kind));
+        }
+    }
+    if m.is_empty() {
+        return Err(UsageError("nothing to run: no policy and no planner".into()).into());
+    }
+    Ok((m, with_policy))
+}
+
+pub fn run(args: Args) -> anyhow::Result<ExitCode> {
+    let (methods, with_policy) = methods(&args)?;
+    let options = SuiteOptions {
+        split: args.split,
+        count: args.count,
+        limit: args.limit,
+        seed: args.seed,
+    };
+    let mut policy = if with_policy {
+        let dir = policy_dir(args.policy.as_deref())?;
+        Some(
+            Navigator::load(&dir)
+                .with_context(|| format!("loading the policy {}", dir.display()))?,
+        )
+    } else {
+        None
+    };
+    let mut results = Vec::new();
+    for s in &args.suite {
+        let spec = SuiteSpec::parse(s, options)?;
+        let suite = spec.load().with_context(|| format!("--suite {s}"))?;
+        let total = (suite.episodes.len() * methods.len()) as u64;
+        let bar = Bar::new(
+            total,
+            &format!("benchmark {}", suite.name),
+            args.json || args.quiet,
+        );
+        let r = run_benchmark(&suite, &methods, policy.as_mut(), args.seed, |_| bar.inc())?;
+        bar.finish();
+        results.extend(r);
+    }
+    let summaries = summarise(&results);
+    if let Some(out) = &args.out {
+        write_benchmark(out, &results, &summaries)
+            .with_context(|| format!("writing the benchmark to {}", out.display()))?;
+    }
+    if args.json {
+        print_json(&serde_json::to_value(&summaries)?);
+    } else {
+        print!("{}", table_markdown(&summaries));
+        if let Some(out) = &args.out {
+            println!("\nepisodes and tables in {}", out.display());
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,183 @@
+//! `rlpath navigate`: one episode of a trained policy (by default the bundled navigator) on
+//! any map, from any start to any goal.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::sync::Arc;
+
+use anyhow::Context;
+use rlpath_experiment::{with_pair, Navigator, Subgoals};
+use rlpath_map::Point;
+use rlpath_planners::load_validated_map;
+use serde_json::json;
+
+use super::output::{map_json, print_json, waypoints_json};
+use super::paths::{draw_paths, PathKind};
+use super::UsageError;
+
+/// The bundled navigator, relative to the working directory or beside the executable's
+/// repository.
+pub const BUNDLED_POLICY: &str = "policies/navigator";
+
+#[derive(Debug, clap::Args)]
+#[command(after_help = "Examples:\n  \
+    rlpath navigate --map maps/map2.toml --plot nav.png\n  \
+    rlpath navigate --map ../shared/benchmarks/movingai/maze-32-32-4.map --subgoals astar\n  \
+    rlpath navigate --map my.toml --start 2,3 --goal 18,17 --json")]
+pub struct Args {
+    /// The map file (TOML, or a MovingAI `.map`).
+    #[arg(long)]
+    pub map: PathBuf,
+    /// Start position `X,Y` in world units (default: the map's).
+    #[arg(long, value_parser = parse_point, allow_hyphen_values = true)]
+    pub start: Option<Point>,
+    /// Goal position `X,Y` in world units (default: the map's).
+    #[arg(long, value_parser = parse_point, allow_hyphen_values = true)]
+    pub goal: Option<Point>,
+    /// The policy: a run directory or a policy directory (default: the bundled navigator,
+    /// policies/navigator).
+    #[arg(long, value_name = "DIR")]
+    pub policy: Option<PathBuf>,
+    /// `astar`: give the policy the next waypoint of a grid A* path as its goal (a global
+    /// plan with learned control); `none` (default): the goal itself.
+    #[arg(long, default_value = "none", value_parser = ["none", "astar"])]
+    pub subgoals: String,
+    /// Draw the map with the path taken and the exact shortest path (.png or .svg).
+    #[arg(long, value_name = "OUT")]
+    pub plot: Option<PathBuf>,
+    /// Print one JSON object on stdout instead of the human summary.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `X,Y` as a point.
+pub fn parse_point(s: &str) -> Result<Point, String> {
+    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
+    let [x, y] = parts.as_slice() else {
+        return Err(format!("expected X,Y (two numbers), found `{s}`"));
+    };
+    let num = |v: &str| {
+        v.parse::<f64>()
+            .ok()
+            .filter(|f| f.is_finite())
+            .ok_or_else(|| format!("`{v}` is not a finite number"))
+    };
+    Ok(Point::new(num(x)?, num(y)?))
+}
+
+/// The policy directory: the one given, else the bundled navigator.
+pub fn policy_dir(given: Option<&Path>) -> anyhow::Result<PathBuf> {
+    if let Some(p) = given {
+        return Ok(p.to_path_buf());
+    }
+    let candidates = [
+        PathBuf::from(BUNDLED_POLICY),
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../..")
+            .join(BUNDLED_POLICY),
+    ];
+    candidates
+        .iter()
+        .find(|p| p.join("checkpoint.safetensors").is_file())
+        .cloned()
+        .ok_or_else(|| {
+            UsageError(format!(
+                "no --policy given and the bundled navigator ({BUNDLED_POLICY}) is not here: \
+                 run from the repository, or give --policy DIR"
+            ))
+            .into()
+        })
+}
+
+pub fn run(args: Args) -> anyhow::Result<ExitCode> {
+    let (map, _) = load_validated_map(&args.map)?;
+    let start = args.start.unwrap_or(map.start());
+    let goal = args.goal.unwrap_or(map.goal());
+    let map = with_pair(&map, start, goal)
+        .with_context(|| format!("--start/--goal on {}", args.map.display()))?;
+    let optimal = rlpath_planners::validate_reachable(&map)?;
+    let dir = policy_dir(args.policy.as_deref())?;
+    let mut nav =
+        Navigator::load(&dir).with_context(|| format!("loading the policy {}", dir.display()))?;
+    if !nav.is_transferable() {
+        eprintln!(
+            "warning: {} observes absolute positions (observation kind is not \"ego\"): it \
+             only means something on maps of the size it was trained on",
+            dir.display()
+        );
+    }
+    let subgoals = if args.subgoals == "astar" {
+        Subgoals::astar()
+    } else {
+        Subgoals::None
+    };
+    let map = Arc::new(map);
+    let ep = nav.run(&map, start, goal, optimal.length, subgoals)?;
+    if let Some(out) = &args.plot {
+        draw_paths(
+            &map,
+            &[(PathKind::Learned("navigator"), ep.waypoints.clone())],
+            Some(&optimal.waypoints),
+            out,
+        )?;
+    }
+    if args.json {
+        print_json(&json!({
+            "map": map_json(&map),
+            "policy": dir.display().to_string(),
+            "subgoals": subgoals.name(),
+            "success": ep.success,
+            "reached": ep.reached,
+            "collisions": ep.collisions,
+            "steps": ep.steps,
+            "step_limit": ep.step_limit,
+            "path_length": ep.path_length,
+            "optimal_length": optimal.length,
+            "path_over_optimal": ep.success.then(|| ep.path_length / optimal.length),
+            "decisions_per_second": ep.decisions_per_second(),
+            "planning_seconds": ep.planning_seconds,
+            "waypoints": waypoints_json(&ep.waypoints),
+            "plot": args.plot.as_ref().map(|p| p.display().to_string()),
+        }));
+    } else {
+        println!(
+            "{} on {} ({}), subgoals {}",
+            dir.display(),
+            map.name(),
+            args.map.display(),
+            subgoals.name()
+        );
+        println!(
+            "  outcome         {}",
+            if ep.success {
+                "reaches the goal".to_string()
+            } else if ep.reached {
+                format!("reaches the goal after {} blocked moves", ep.collisions)
+            } else {
+                format!(
+                    "does not reach the goal in {} steps ({} blocked moves)",
+                    ep.step_limit, ep.collisions
+                )
+            }
+        );
+        println!(
+            "  path length     {:.3} (optimal {:.3}{})",
+            ep.path_length,
+            optimal.length,
+            if ep.success {
+                format!(", ratio {:.4}", ep.path_length / optimal.length)
+            } else {
+                String::new()
+            }
+        );
+        println!("  steps           {} of {}", ep.steps, ep.step_limit);
+        println!(
+            "  decisions       {:.0} per second",
+            ep.decisions_per_second()
+        );
+        if let Some(out) = &args.plot {
+            println!("  plot            {}", out.display());
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}

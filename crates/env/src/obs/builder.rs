@@ -1,0 +1,150 @@
+//! [`ObservationBuilder`]: writes the agent's input for one map.
+
+use rlpath_map::{Map, Point};
+
+use super::config::ObservationConfig;
+use super::scale;
+use crate::error::Error;
+
+/// Builds observations for one map; holds the precomputed ray directions.
+#[derive(Clone, Debug)]
+pub struct ObservationBuilder {
+    config: ObservationConfig,
+    width: f64,
+    height: f64,
+    rays: Vec<Point>,
+    max_range: f64,
+    frequencies: usize,
+    /// The `ego` kind's cap on the goal's distance (unused by the other kinds).
+    goal_range: f64,
+}
+
+/// `n` unit vectors evenly spaced over the full circle, the first along +x.
+fn ray_directions(n: u32) -> Vec<Point> {
+    let n = n as usize;
+    (0..n)
+        .map(|k| {
+            let a = std::f64::consts::TAU * k as f64 / n as f64;
+            Point::new(a.cos(), a.sin())
+        })
+        .collect()
+}
+
+impl ObservationBuilder {
+    /// A builder of `config`'s observation on `map` (the position kinds scale by its size).
+    pub fn new(config: ObservationConfig, map: &Map) -> Result<Self, Error> {
+        config.validate()?;
+        let (rays, max_range, goal_range) = match &config {
+            ObservationConfig::Position | ObservationConfig::Fourier { .. } => {
+                (Vec::new(), 1.0, 1.0)
+            }
+            ObservationConfig::RangeSensors {
+                rays, max_range, ..
+            } => (ray_directions(*rays), *max_range, 1.0),
+            ObservationConfig::Ego {
+                rays,
+                max_range,
+                goal_range,
+                ..
+            } => (ray_directions(*rays), *max_range, *goal_range),
+        };
+        let frequencies = config.frequencies();
+        Ok(Self {
+            config,
+            frequencies,
+            width: map.width(),
+            height: map.height(),
+            rays,
+            max_range,
+            goal_range,
+        })
+    }
+
+    /// The same builder for another map (the size the position kinds scale by).
+    pub fn for_map(&self, map: &Map) -> Self {
+        Self {
+            width: map.width(),
+            height: map.height(),
+            ..self.clone()
+        }
+    }
+
+    pub fn config(&self) -> &ObservationConfig {
+        &self.config
+    }
+
+    /// Length of the goal-free observation.
+    pub fn dim(&self) -> usize {
+        self.config.dim()
+    }
+
+    /// Writes the goal-free observation at `pos` into `out[..self.dim()]`; `last_action`
+    /// (the previous action in [-1, 1]) is used by the `ego` kind with `last_action` only.
+    pub fn write_observation(&self, map: &Map, pos: Point, last_action: [f32; 2], out: &mut [f32]) {
+        if let ObservationConfig::Ego {
+            last_action: with, ..
+        } = self.config
+        {
+            let n = self.rays.len();
+            self.write_readings(map, pos, &mut out[..n]);
+            if with {
+                out[n..n + 2].copy_from_slice(&last_action);
+            }
+            return;
+        }
+        out[0] = scale(pos.x, self.width);
+        out[1] = scale(pos.y, self.height);
+        self.write_readings(map, pos, &mut out[2..2 + self.rays.len()]);
+        let (x, y) = (out[0], out[1]);
+        self.write_features(x, y, &mut out[2 + self.rays.len()..self.dim()]);
+    }
+
+    /// The range readings at `pos`, scaled to [-1, 1] by the range.
+    fn write_readings(&self, map: &Map, pos: Point, out: &mut [f32]) {
+        for (o, dir) in out.iter_mut().zip(&self.rays) {
+            let d = map.ray_distance(pos, *dir, self.max_range);
+            *o = scale(d, self.max_range);
+        }
+    }
+
+    /// Length of the goal as the agent sees it: `(gx, gy)` scaled, then its Fourier
+    /// features when the configuration has any (`frequencies` above 0); for the `ego`
+    /// kind its capped distance and direction from the robot (3).
+    pub fn goal_dim(&self) -> usize {
+        self.config.goal_dim()
+    }
+
+    /// Fourier features of the scaled point `(x, y)` into `out[..4 * frequencies]`.
+    fn write_features(&self, x: f32, y: f32, out: &mut [f32]) {
+        let (x, y) = (f64::from(x), f64::from(y));
+        for (k, f) in out.chunks_exact_mut(4).take(self.frequencies).enumerate() {
+            let w = std::f64::consts::PI * (1u64 << k) as f64;
+            let (sx, cx) = (w * x).sin_cos();
+            let (sy, cy) = (w * y).sin_cos();
+            f.copy_from_slice(&[sx as f32, cx as f32, sy as f32, cy as f32]);
+        }
+    }
+
+    /// Writes `goal` as the agent sees it from `at` into `out[..self.goal_dim()]`: scaled
+    /// (and its features) for the position kinds, which ignore `at`; relative to `at` for
+    /// the `ego` kind.
+    pub fn write_goal(&self, at: Point, goal: Point, out: &mut [f32]) {
+        if let ObservationConfig::Ego { .. } = self.config {
+            let (dx, dy) = (goal.x - at.x, goal.y - at.y);
+            let d = dx.hypot(dy);
+            out[0] = scale(d.min(self.goal_range), self.goal_range);
+            let (ux, uy) = if d > 0.0 {
+                (dx / d, dy / d)
+            } else {
+                (0.0, 0.0)
+            };
+            out[1] = ux as f32;
+            out[2] = uy as f32;
+            return;
+        }
+        out[0] = scale(goal.x, self.width);
+        out[1] = scale(goal.y, self.height);
+        let (x, y) = (out[0], out[1]);
+        self.write_features(x, y, &mut out[2..self.goal_dim()]);
+    }
+}

@@ -1,0 +1,209 @@
+//! [`ObservationConfig`]: which observation the agent gets, and the sizes of its parts.
+
+use serde::{Deserialize, Serialize};
+
+use rlpath_core::FieldError;
+
+/// Which observation the agent gets.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, Default)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum ObservationConfig {
+    /// `(x, y)` scaled; with the goal, the agent's input is `(x, y, gx, gy)`.
+    #[default]
+    Position,
+    /// `(x, y)` scaled, then `rays` range readings evenly spaced over the full circle
+    /// (the first along +x), each the free distance to the nearest grown obstacle or
+    /// border, capped at `max_range` and scaled to [-1, 1]; then, with `frequencies`
+    /// above 0, the Fourier features of [`ObservationConfig::Fourier`].
+    RangeSensors {
+        rays: u32,
+        max_range: f64,
+        /// Fourier octaves of the position and goal after the readings (0: none).
+        #[serde(default)]
+        frequencies: u32,
+        /// Whether the actor sees the Fourier features too (it always sees the readings).
+        #[serde(default)]
+        actor_features: bool,
+    },
+    /// `(x, y)` scaled, then Fourier features of the scaled position:
+    /// `sin(pi 2^k x), cos(pi 2^k x), sin(pi 2^k y), cos(pi 2^k y)` for `k < frequencies`
+    /// (Tancik et al. 2020: a low-dimensional input so encoded lets a small network learn
+    /// the sharp edges obstacles put in the value function).
+    Fourier {
+        frequencies: u32,
+        /// Whether the actor (policy network) sees the features too; by default only the
+        /// critics do, and the actor gets the bare position, readings and goal, which
+        /// keeps the policy smooth.
+        #[serde(default)]
+        actor_features: bool,
+    },
+    /// What transfers between maps: nothing absolute. The goal-free observation is
+    /// `rays` range readings as in [`ObservationConfig::RangeSensors`] (capped at
+    /// `max_range`, scaled to [-1, 1]), then, with `last_action`, the previous action in
+    /// [-1, 1] (zeros at the start); the goal is seen relative to the robot: its distance
+    /// capped at `goal_range` and scaled to [-1, 1], then the unit vector towards it
+    /// (zeros on the goal). No input depends on the world's size or on absolute
+    /// coordinates, so a policy trained on some maps can be run on any other.
+    Ego {
+        #[serde(default = "default_ego_rays")]
+        rays: u32,
+        #[serde(default = "default_ego_range")]
+        max_range: f64,
+        #[serde(default = "default_goal_range")]
+        goal_range: f64,
+        #[serde(default)]
+        last_action: bool,
+    },
+}
+
+/// Rays of the `ego` observation by default.
+pub const DEFAULT_EGO_RAYS: u32 = 32;
+/// Range of the `ego` observation's readings by default, in world units.
+pub const DEFAULT_EGO_RANGE: f64 = 5.0;
+/// Distance at which the `ego` observation caps the goal's distance by default.
+pub const DEFAULT_GOAL_RANGE: f64 = 10.0;
+
+fn default_ego_rays() -> u32 {
+    DEFAULT_EGO_RAYS
+}
+fn default_ego_range() -> f64 {
+    DEFAULT_EGO_RANGE
+}
+fn default_goal_range() -> f64 {
+    DEFAULT_GOAL_RANGE
+}
+
+fn positive(field: &'static str, v: f64) -> Result<(), FieldError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(FieldError::new(
+            field,
+            format!("must be a positive finite number, found {v}"),
+        ))
+    }
+}
+
+impl ObservationConfig {
+    /// Checks the fields.
+    pub fn validate(&self) -> Result<(), FieldError> {
+        let rays = match self {
+            ObservationConfig::RangeSensors {
+                rays, max_range, ..
+            } => {
+                positive("observation.max_range", *max_range)?;
+                Some(*rays)
+            }
+            ObservationConfig::Ego {
+                rays,
+                max_range,
+                goal_range,
+                ..
+            } => {
+                positive("observation.max_range", *max_range)?;
+                positive("observation.goal_range", *goal_range)?;
+                Some(*rays)
+            }
+            _ => None,
+        };
+        if let Some(rays) = rays {
+            if rays == 0 || rays > 360 {
+                return Err(FieldError::new(
+                    "observation.rays",
+                    format!("must be between 1 and 360, found {rays}"),
+                ));
+            }
+        }
+        // Fourier features are the point of the `fourier` kind; range sensors may go without.
+        let min = match self {
+            ObservationConfig::Position | ObservationConfig::Ego { .. } => return Ok(()),
+            ObservationConfig::RangeSensors { .. } => 0,
+            ObservationConfig::Fourier { .. } => 1,
+        };
+        let f = self.frequencies();
+        if !(min..=16).contains(&f) {
+            return Err(FieldError::new(
+                "observation.frequencies",
+                format!("must be between {min} and 16, found {f}"),
+            ));
+        }
+        Ok(())
+    }
+
+    /// Length of the goal-free observation.
+    pub fn dim(&self) -> usize {
+        match self {
+            ObservationConfig::Ego {
+                rays, last_action, ..
+            } => *rays as usize + if *last_action { 2 } else { 0 },
+            _ => 2 + self.rays() + 4 * self.frequencies(),
+        }
+    }
+
+    /// Whether the observation holds the previous action (the `ego` kind's option).
+    pub fn last_action(&self) -> bool {
+        matches!(
+            self,
+            ObservationConfig::Ego {
+                last_action: true,
+                ..
+            }
+        )
+    }
+
+    /// Whether nothing in the input depends on the world's size or absolute position
+    /// (the `ego` kind), so the policy can be run on maps it was not trained on.
+    pub fn is_transferable(&self) -> bool {
+        matches!(self, ObservationConfig::Ego { .. })
+    }
+
+    /// Fourier octaves of the position and of the goal (0 without features).
+    pub fn frequencies(&self) -> usize {
+        match self {
+            ObservationConfig::Position | ObservationConfig::Ego { .. } => 0,
+            ObservationConfig::RangeSensors { frequencies, .. }
+            | ObservationConfig::Fourier { frequencies, .. } => *frequencies as usize,
+        }
+    }
+
+    /// Range readings in the observation (0 without sensors).
+    pub fn rays(&self) -> usize {
+        match self {
+            ObservationConfig::RangeSensors { rays, .. } | ObservationConfig::Ego { rays, .. } => {
+                *rays as usize
+            }
+            _ => 0,
+        }
+    }
+
+    /// Length of the goal as the agent sees it (`(gx, gy)`, plus its Fourier features).
+    pub fn goal_dim(&self) -> usize {
+        match self {
+            ObservationConfig::Ego { .. } => 3,
+            _ => 2 + 4 * self.frequencies(),
+        }
+    }
+
+    /// The input columns an actor sees, when not all of them: Fourier features are the
+    /// critics' privilege unless `actor_features`, so the actor gets the bare position,
+    /// the range readings if any, and the bare goal.
+    pub fn actor_columns(&self) -> Option<Vec<usize>> {
+        let actor_features = match self {
+            ObservationConfig::Position | ObservationConfig::Ego { .. } => return None,
+            ObservationConfig::RangeSensors { actor_features, .. }
+            | ObservationConfig::Fourier { actor_features, .. } => *actor_features,
+        };
+        if actor_features || self.frequencies() == 0 {
+            return None;
+        }
+        let od = self.dim();
+        let mut cols: Vec<usize> = (0..2 + self.rays()).collect();
+        cols.extend([od, od + 1]);
+        Some(cols)
+    }
+
+    /// Length of the agent's whole input: observation, then goal.
+    pub fn input_dim(&self) -> usize {
+        self.dim() + self.goal_dim()
+    }
+}

@@ -1,0 +1,269 @@
+//! Unit tests of the observation kinds.
+use super::*;
+use rlpath_map::{Map, Point};
+
+#[test]
+fn scale_roundtrip_and_range() {
+    assert_eq!(scale(0.0, 20.0), -1.0);
+    assert_eq!(scale(20.0, 20.0), 1.0);
+    assert_eq!(scale(10.0, 20.0), 0.0);
+    assert!((unscale(scale(3.7, 20.0), 20.0) - 3.7).abs() < 1e-5);
+}
+
+#[test]
+fn bad_range_config_is_named() {
+    let c = ObservationConfig::RangeSensors {
+        rays: 0,
+        max_range: 5.0,
+        frequencies: 0,
+        actor_features: false,
+    };
+    assert!(c
+        .validate()
+        .unwrap_err()
+        .to_string()
+        .contains("observation.rays"));
+}
+
+/// An obstacle-free map 20 wide and `height` high, start (1, 1), goal (15, 5).
+fn empty_map(height: f64) -> Map {
+    rlpath_map::parse_map(
+        &format!(
+            "width = 20.0\nheight = {height:?}\nrobot_radius = 0.25\ngoal_tolerance = 0.5\n\
+             start = [1.0, 1.0]\ngoal = [15.0, 5.0]\n"
+        ),
+        None,
+    )
+    .unwrap()
+}
+
+#[test]
+fn range_sensors_with_fourier_features() {
+    let map = empty_map(20.0);
+    let cfg = |frequencies, actor_features| ObservationConfig::RangeSensors {
+        rays: 4,
+        max_range: 3.0,
+        frequencies,
+        actor_features,
+    };
+    // Position, 4 readings, 2 octaves of 4 features; the goal and its 8 features.
+    let c = cfg(2, false);
+    assert_eq!((c.dim(), c.goal_dim(), c.input_dim()), (14, 10, 24));
+    // The actor: position, readings, bare goal; never the features.
+    assert_eq!(c.actor_columns(), Some(vec![0, 1, 2, 3, 4, 5, 14, 15]));
+    assert_eq!(cfg(2, true).actor_columns(), None);
+    assert_eq!(cfg(0, false).actor_columns(), None, "nothing to hide");
+    assert_eq!(cfg(0, false).input_dim(), 8);
+
+    let b = ObservationBuilder::new(c.clone(), &map).unwrap();
+    let mut o = vec![0.0f32; 14];
+    b.write_observation(&map, Point::new(1.0, 10.0), [0.0; 2], &mut o);
+    // +x: free for 3 (capped) -> 1; -x: the border 0.75 away.
+    assert_eq!(o[2], 1.0);
+    assert!((o[4] - (2.0 * 0.75 / 3.0 - 1.0) as f32).abs() < 1e-6);
+    let f = ObservationBuilder::new(
+        ObservationConfig::Fourier {
+            frequencies: 2,
+            actor_features: false,
+        },
+        &map,
+    )
+    .unwrap();
+    let mut fo = vec![0.0f32; 10];
+    f.write_observation(&map, Point::new(1.0, 10.0), [0.0; 2], &mut fo);
+    assert_eq!(&o[..2], &fo[..2]);
+    assert_eq!(&o[6..], &fo[2..], "the same features, after the readings");
+    let (mut g, mut fg) = (vec![0.0f32; 10], vec![0.0f32; 10]);
+    b.write_goal(Point::default(), Point::new(15.0, 5.0), &mut g);
+    f.write_goal(Point::default(), Point::new(15.0, 5.0), &mut fg);
+    assert_eq!(g, fg);
+
+    let too_many = cfg(17, false).validate().unwrap_err().to_string();
+    assert!(too_many.contains("observation.frequencies"), "{too_many}");
+    assert!(cfg(0, false).validate().is_ok() && cfg(16, true).validate().is_ok());
+}
+
+#[test]
+fn fourier_features_encode_position_and_goal() {
+    let map = empty_map(10.0);
+    let b = ObservationBuilder::new(
+        ObservationConfig::Fourier {
+            frequencies: 3,
+            actor_features: false,
+        },
+        &map,
+    )
+    .unwrap();
+    assert_eq!(b.dim(), 14);
+    assert_eq!(b.goal_dim(), 14);
+    assert_eq!(
+        ObservationConfig::Fourier {
+            frequencies: 3,
+            actor_features: false
+        }
+        .dim(),
+        14
+    );
+    assert_eq!(
+        ObservationConfig::Fourier {
+            frequencies: 3,
+            actor_features: false
+        }
+        .input_dim(),
+        28
+    );
+    assert_eq!(ObservationConfig::Position.input_dim(), 4);
+    let f3 = ObservationConfig::Fourier {
+        frequencies: 3,
+        actor_features: false,
+    };
+    assert_eq!(f3.actor_columns(), Some(vec![0, 1, 14, 15]));
+    let all = ObservationConfig::Fourier {
+        frequencies: 3,
+        actor_features: true,
+    };
+    assert_eq!(all.actor_columns(), None);
+    assert_eq!(ObservationConfig::Position.actor_columns(), None);
+    let mut o = vec![0.0f32; 14];
+    b.write_observation(&map, Point::new(15.0, 2.5), [0.0; 2], &mut o);
+    let (x, y) = (0.5f64, -0.5f64);
+    assert_eq!(&o[..2], &[x as f32, y as f32]);
+    for k in 0..3 {
+        let w = std::f64::consts::PI * f64::from(1u32 << k);
+        let want = [(w * x).sin(), (w * x).cos(), (w * y).sin(), (w * y).cos()];
+        for (j, v) in want.iter().enumerate() {
+            assert!(
+                (f64::from(o[2 + 4 * k + j]) - v).abs() < 1e-6,
+                "k {k} j {j}"
+            );
+        }
+    }
+    let mut g = vec![0.0f32; 14];
+    b.write_goal(Point::default(), Point::new(15.0, 2.5), &mut g);
+    assert_eq!(g, o, "a goal is encoded as a position is");
+    let bad = ObservationConfig::Fourier {
+        frequencies: 0,
+        actor_features: false,
+    };
+    assert!(bad
+        .validate()
+        .unwrap_err()
+        .to_string()
+        .contains("observation.frequencies"));
+}
+
+fn ego(last_action: bool) -> ObservationConfig {
+    ObservationConfig::Ego {
+        rays: 8,
+        max_range: 3.0,
+        goal_range: 10.0,
+        last_action,
+    }
+}
+
+/// A `w` x `h` world with one 2 x 2 block whose lower-left corner is at `(bx, by)`.
+fn block_map(w: f64, h: f64, bx: f64, by: f64) -> Map {
+    rlpath_map::parse_map(
+        &format!(
+            "width = {w:?}\nheight = {h:?}\nstart = [{:?}, {:?}]\ngoal = [{:?}, {:?}]\n\
+             [[obstacles]]\nmin = [{bx:?}, {by:?}]\nmax = [{:?}, {:?}]\n",
+            bx - 1.0,
+            by + 1.0,
+            bx + 4.0,
+            by + 1.0,
+            bx + 2.0,
+            by + 2.0
+        ),
+        None,
+    )
+    .unwrap()
+}
+
+#[test]
+fn ego_sizes_and_defaults() {
+    let c = ego(false);
+    assert_eq!((c.dim(), c.goal_dim(), c.input_dim()), (8, 3, 11));
+    assert_eq!(ego(true).dim(), 10);
+    assert!(c.is_transferable() && !ObservationConfig::Position.is_transferable());
+    assert_eq!(c.actor_columns(), None);
+    let d: ObservationConfig = toml::from_str("kind = \"ego\"").unwrap();
+    assert_eq!(
+        d,
+        ObservationConfig::Ego {
+            rays: DEFAULT_EGO_RAYS,
+            max_range: DEFAULT_EGO_RANGE,
+            goal_range: DEFAULT_GOAL_RANGE,
+            last_action: false
+        }
+    );
+    let bad = ObservationConfig::Ego {
+        rays: 8,
+        max_range: 3.0,
+        goal_range: f64::NAN,
+        last_action: false,
+    };
+    assert!(bad
+        .validate()
+        .unwrap_err()
+        .to_string()
+        .contains("observation.goal_range"));
+}
+
+#[test]
+fn ego_goal_is_relative_and_capped() {
+    let map = block_map(20.0, 20.0, 8.0, 8.0);
+    let b = ObservationBuilder::new(ego(false), &map).unwrap();
+    let mut g = [0.0f32; 3];
+    b.write_goal(Point::new(1.0, 1.0), Point::new(4.0, 5.0), &mut g);
+    assert!((g[0] - (2.0 * 5.0 / 10.0 - 1.0) as f32).abs() < 1e-6);
+    assert!(
+        (g[1] - 0.6).abs() < 1e-6 && (g[2] - 0.8).abs() < 1e-6,
+        "{g:?}"
+    );
+    b.write_goal(Point::new(1.0, 1.0), Point::new(19.0, 1.0), &mut g);
+    assert_eq!(g, [1.0, 1.0, 0.0], "capped at the goal range");
+    b.write_goal(Point::new(3.0, 3.0), Point::new(3.0, 3.0), &mut g);
+    assert_eq!(g, [-1.0, 0.0, 0.0], "on the goal");
+    let with = ObservationBuilder::new(ego(true), &map).unwrap();
+    let mut o = [0.0f32; 10];
+    with.write_observation(&map, Point::new(5.0, 9.0), [0.25, -1.0], &mut o);
+    assert_eq!(&o[8..], &[0.25, -1.0]);
+}
+
+/// The same local situation in a map, its translated copy and its enlarged copy gives the
+/// same input: nothing depends on the world's size or on absolute coordinates.
+#[test]
+fn ego_inputs_are_invariant_to_translation_and_world_size() {
+    let cases = [
+        block_map(20.0, 20.0, 8.0, 8.0),
+        block_map(20.0, 20.0, 11.5, 6.25),
+        block_map(40.0, 25.0, 20.0, 13.0),
+    ];
+    let mut inputs = Vec::new();
+    for map in &cases {
+        let b = ObservationBuilder::new(ego(true), map).unwrap();
+        let o0 = map.obstacles()[0].min;
+        let pos = Point::new(o0.x - 1.0, o0.y + 1.0);
+        let goal = Point::new(o0.x + 4.0, o0.y + 1.0);
+        let mut v = vec![0.0f32; 13];
+        b.write_observation(map, pos, [0.5, 0.5], &mut v[..10]);
+        b.write_goal(pos, goal, &mut v[10..]);
+        inputs.push(v);
+    }
+    // The block is 1 unit (0.75 grown) to the right of the robot; the others are free.
+    assert!(inputs[0][0] < 0.0, "{:?}", inputs[0]);
+    for v in &inputs[1..] {
+        for (a, b) in inputs[0].iter().zip(v) {
+            assert!((a - b).abs() < 1e-5, "{:?} vs {v:?}", inputs[0]);
+        }
+    }
+    // The position kinds are not invariant: the check above can fail.
+    let p = |map: &Map| {
+        let b = ObservationBuilder::new(ObservationConfig::Position, map).unwrap();
+        let mut v = [0.0f32; 2];
+        let o0 = map.obstacles()[0].min;
+        b.write_observation(map, Point::new(o0.x - 1.0, o0.y + 1.0), [0.0; 2], &mut v);
+        v
+    };
+    assert_ne!(p(&cases[0]), p(&cases[1]));
+}

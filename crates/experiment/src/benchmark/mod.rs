@@ -1,0 +1,388 @@
+//! Benchmarks of policies and planners on the same episodes: what `rlpath benchmark`
+//! runs.
+//!
+//! A [`Suite`] is a list of [`BenchEpisode`]s (a map, a start, a goal and the exact
+//! shortest path's length), read from a directory of map files, generated from a map
+//! family's split, or taken from a MovingAI scenario file ([`suite`]). Every method runs
+//! every episode; [`summarise`] folds the results per method and group (the family, the
+//! scenario's map, the directory) into the measures of the navigation literature:
+//!
+//! - success rate: reached the goal with no blocked move (PATHWORLD.md's success; a
+//!   planner succeeds when it returns a valid path);
+//! - collision rate: episodes with a blocked move; time-out rate: episodes that did not
+//!   reach the goal in their step limit (a planner that returns no path times out);
+//! - SPL (Anderson et al. 2018): the mean of `S_i L_i / max(L_i, P_i)`, `L_i` the exact
+//!   shortest length to the goal region, `P_i` the length of the path taken up to the
+//!   goal region (a planner's polyline is cut where it first enters the region);
+//! - mean path over optimal on the successes (`P_i` over the exact length to the goal);
+//! - time per decision: a policy's mean time per step (observation and network), a
+//!   planner's time for its whole plan (its one decision).
+
+pub mod output;
+pub mod suite;
+
+use std::time::Instant;
+
+use rlpath_map::{Map, Point};
+use rlpath_planners::{GridAstar, PlannerKind};
+use rlpath_train::metrics::{optimal_to_region, spl_term};
+use serde::{Deserialize, Serialize};
+
+use crate::error::ExperimentError;
+use crate::navigate::{Navigator, Subgoals};
+
+pub use output::{table_markdown, write_benchmark};
+pub use suite::{BenchEpisode, Suite, SuiteOptions, SuiteSpec};
+
+/// A method of a benchmark.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Method {
+    /// The loaded policy, with or without A* subgoals.
+    Policy(Subgoals),
+    /// A classical planner.
+    Planner(PlannerKind),
+}
+
+impl Method {
+    /// The method's name in tables: `navigator`, `navigator+astar`, or the planner's.
+    pub fn name(&self) -> String {
+        match self {
+            Method::Policy(Subgoals::None) => "navigator".into(),
+            Method::Policy(s) => format!("navigator+{}", s.name()),
+            Method::Planner(k) => k.name().into(),
+        }
+    }
+}
+
+/// One method on one episode.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct EpisodeResult {
+    pub method: String,
+    pub group: String,
+    pub map: String,
+    /// The episode's index in the suite.
+    pub index: usize,
+    pub start_x: f64,
+    pub start_y: f64,
+    pub goal_x: f64,
+    pub goal_y: f64,
+    pub success: bool,
+    pub collided: bool,
+    pub timed_out: bool,
+    /// The path taken (a policy's to where it stopped; a planner's to the goal region).
+    pub path_length: f64,
+    /// The exact shortest path's length to the goal.
+    pub optimal_length: f64,
+    /// The exact shortest length to the goal region.
+    pub optimal_to_region: f64,
+    /// The published optimum, for MovingAI scenario rows (8-connected grid length).
+    pub published_length: Option<f64>,
+    pub spl: f64,
+    pub steps: u32,
+    /// Seconds per decision (see the [module docs](self)).
+    pub seconds_per_decision: f64,
+}
+
+/// The measures of one method on one group of episodes (or on all: group `all`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct MethodSummary {
+    pub method: String,
+    pub group: String,
+    pub episodes: usize,
+    pub success_rate: f64,
+    pub collision_rate: f64,
+    pub timeout_rate: f64,
+    pub spl: f64,
+    /// Mean path length over the exact optimum, on the successes (`None` without any).
+    pub mean_path_ratio: Option<f64>,
+    /// Mean seconds per decision.
+    pub seconds_per_decision: f64,
+}
+
+/// Runs `methods` on every episode of `suite`; `policy` is needed for the policy methods.
+/// `on_episode` is called after each (method, episode), for progress.
+///
+/// # Errors
+/// A policy method without a policy; an episode the policy cannot run (a start or goal
+/// that is not free).
+pub fn run_benchmark(
+    suite: &Suite,
+    methods: &[Method],
+    mut policy: Option<&mut Navigator>,
+    seed: u64,
+    mut on_episode: impl FnMut(&EpisodeResult),
+) -> Result<Vec<EpisodeResult>, ExperimentError> {
+    let mut out = Vec::with_capacity(suite.episodes.len() * methods.len());
+    for method in methods {
+        for (index, ep) in suite.episodes.iter().enumerate() {
+            let r = match method {
+                Method::Policy(subgoals) => {
+                    let nav = policy.as_deref_mut().ok_or_else(|| {
+                        ExperimentError::Usage("a policy method needs --policy".into())
+                    })?;
+                    run_policy(nav, ep, index, *subgoals, &method.name())?
+                }
+                Method::Planner(kind) => run_one_planner(ep, index, *kind, seed)?,
+            };
+            on_episode(&r);
+            out.push(r);
+        }
+    }
+    Ok(out)
+}
+
+fn base(ep: &BenchEpisode, index: usize, method: &str) -> EpisodeResult {
+    EpisodeResult {
+        method: method.to_string(),
+        group: ep.group.clone(),
+        map: ep.map.name().to_string(),
+        index,
+        start_x: ep.start.x,
+        start_y: ep.start.y,
+        goal_x: ep.goal.x,
+        goal_y: ep.goal.y,
+        success: false,
+        collided: false,
+        timed_out: false,
+        path_length: 0.0,
+        optimal_length: ep.optimal_length,
+        optimal_to_region: region_optimum(&ep.map, ep.goal, ep.optimal_length),
+        published_length: ep.published_length,
+        spl: 0.0,
+        steps: 0,
+        seconds_per_decision: 0.0,
+    }
+}
+
+/// The exact shortest length to the region around `goal` (which may not be the map's).
+fn region_optimum(map: &Map, goal: Point, optimal: f64) -> f64 {
+    if goal == map.goal() {
+        optimal_to_region(map, optimal)
+    } else {
+        match crate::navigate::with_pair(map, map.start(), goal) {
+            Ok(m) => optimal_to_region(&m, optimal),
+            Err(_) => optimal,
+        }
+    }
+}
+
+fn run_policy(
+    nav: &mut Navigator,
+    ep: &BenchEpisode,
+    index: usize,
+    subgoals: Subgoals,
+    name: &str,
+) -> Result<EpisodeResult, ExperimentError> {
+    let e = nav.run(&ep.map, ep.start, ep.goal, ep.optimal_length, subgoals)?;
+    let mut r = base(ep, index, name);
+    r.success = e.success;
+    r.collided = e.collisions > 0;
+    r.timed_out = !e.reached;
+    r.path_length = e.path_length;
+    r.steps = e.steps;
+    r.spl = spl_term(e.success, r.optimal_to_region, e.path_length);
+    r.seconds_per_decision = if e.steps > 0 {
+        e.decision_seconds / f64::from(e.steps)
+    } else {
+        0.0
+    };
+    Ok(r)
+}
+
+fn run_one_planner(
+    ep: &BenchEpisode,
+    index: usize,
+    kind: PlannerKind,
+    seed: u64,
+) -> Result<EpisodeResult, ExperimentError> {
+    let map = crate::navigate::with_pair(&ep.map, ep.start, ep.goal)?;
+    let planner = kind.build(GridAstar::DEFAULT_RESOLUTION, seed);
+    let t0 = Instant::now();
+    let plan = planner.plan(&map);
+    let seconds = t0.elapsed().as_secs_f64();
+    let mut r = base(ep, index, kind.name());
+    r.seconds_per_decision = seconds;
+    r.steps = 1;
+    match plan {
+        Ok(p) if p.is_valid_on(&map) => {
+            r.success = true;
+            r.path_length = length_to_region(&p.waypoints, ep.goal, map.goal_tolerance());
+            r.spl = spl_term(true, r.optimal_to_region, r.path_length);
+        }
+        Ok(_) => r.collided = true,
+        Err(_) => r.timed_out = true,
+    }
+    Ok(r)
+}
+
+/// The length of `points` up to where it first comes within `tolerance` of `goal`.
+pub fn length_to_region(points: &[Point], goal: Point, tolerance: f64) -> f64 {
+    let mut length = 0.0;
+    for w in points.windows(2) {
+        let (p, q) = (w[0], w[1]);
+        if p.dist(goal) <= tolerance {
+            return length;
+        }
+        let d = p.dist(q);
+        // The first t in [0, 1] with |p + t (q - p) - goal| = tolerance, if any.
+        let (dx, dy) = (q.x - p.x, q.y - p.y);
+        let (fx, fy) = (p.x - goal.x, p.y - goal.y);
+        let a = dx * dx + dy * dy;
+        let b = 2.0 * (fx * dx + fy * dy);
+        let c = fx * fx + fy * fy - tolerance * tolerance;
+        let disc = b * b - 4.0 * a * c;
+        if a > 0.0 && disc >= 0.0 {
+            let t = (-b - disc.sqrt()) / (2.0 * a);
+            if (0.0..=1.0).contains(&t) {
+                return length + t * d;
+            }
+        }
+        length += d;
+    }
+    length
+}
+
+/// The measures per (method, group), then per method over all groups (group `all`), in
+/// the order the methods and groups first appear.
+pub fn summarise(results: &[EpisodeResult]) -> Vec<MethodSummary> {
+    let mut keys: Vec<(String, String)> = Vec::new();
+    for r in results {
+        for g in [r.group.clone(), "all".to_string()] {
+            let k = (r.method.clone(), g);
+            if !keys.contains(&k) {
+                keys.push(k);
+            }
+        }
+    }
+    let groups: Vec<&String> = {
+        let mut g: Vec<&String> = Vec::new();
+        for r in results {
+            if !g.contains(&&r.group) {
+                g.push(&r.group);
+            }
+        }
+        g
+    };
+    // With one group, `all` is the same numbers: leave it out.
+    if groups.len() == 1 {
+        keys.retain(|(_, g)| g != "all");
+    }
+    keys.sort_by_key(|(m, g)| {
+        let mi = results.iter().position(|r| &r.method == m).unwrap_or(0);
+        let gi = groups.iter().position(|x| *x == g).unwrap_or(usize::MAX);
+        (mi, gi)
+    });
+    keys.into_iter()
+        .map(|(method, group)| {
+            let rs: Vec<&EpisodeResult> = results
+                .iter()
+                .filter(|r| r.method == method && (group == "all" || r.group == group))
+                .collect();
+            summary_of(&method, &group, &rs)
+        })
+        .collect()
+}
+
+fn summary_of(method: &str, group: &str, rs: &[&EpisodeResult]) -> MethodSummary {
+    let n = rs.len().max(1) as f64;
+    let rate = |f: &dyn Fn(&EpisodeResult) -> bool| rs.iter().filter(|r| f(r)).count() as f64 / n;
+    let ratios: Vec<f64> = rs
+        .iter()
+        .filter(|r| r.success && r.optimal_length > 0.0)
+        .map(|r| r.path_length / r.optimal_length)
+        .collect();
+    MethodSummary {
+        method: method.to_string(),
+        group: group.to_string(),
+        episodes: rs.len(),
+        success_rate: rate(&|r| r.success),
+        collision_rate: rate(&|r| r.collided),
+        timeout_rate: rate(&|r| r.timed_out),
+        spl: rs.iter().map(|r| r.spl).sum::<f64>() / n,
+        mean_path_ratio: (!ratios.is_empty())
+            .then(|| ratios.iter().sum::<f64>() / ratios.len() as f64),
+        seconds_per_decision: rs.iter().map(|r| r.seconds_per_decision).sum::<f64>() / n,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_path_is_cut_where_it_enters_the_goal_region() {
+        let pts = [Point::new(0.0, 0.0), Point::new(10.0, 0.0)];
+        let l = length_to_region(&pts, Point::new(10.0, 0.0), 0.5);
+        assert!((l - 9.5).abs() < 1e-12, "{l}");
+        let bent = [
+            Point::new(0.0, 0.0),
+            Point::new(4.0, 0.0),
+            Point::new(4.0, 4.0),
+        ];
+        let l = length_to_region(&bent, Point::new(4.0, 4.0), 1.0);
+        assert!((l - 7.0).abs() < 1e-12, "{l}");
+        // Never entering: the whole length.
+        assert_eq!(length_to_region(&pts, Point::new(5.0, 5.0), 0.5), 10.0);
+    }
+
+    fn result(method: &str, group: &str, success: bool, collided: bool, spl: f64) -> EpisodeResult {
+        EpisodeResult {
+            method: method.into(),
+            group: group.into(),
+            map: "m".into(),
+            index: 0,
+            start_x: 0.0,
+            start_y: 0.0,
+            goal_x: 1.0,
+            goal_y: 1.0,
+            success,
+            collided,
+            timed_out: !success && !collided,
+            path_length: 12.0,
+            optimal_length: 10.0,
+            optimal_to_region: 9.5,
+            published_length: None,
+            spl,
+            steps: 10,
+            seconds_per_decision: 1e-5,
+        }
+    }
+
+    #[test]
+    fn summaries_per_method_and_group_with_all() {
+        let rs = vec![
+            result("navigator", "rooms", true, false, 0.8),
+            result("navigator", "rooms", false, true, 0.0),
+            result("navigator", "maze", false, false, 0.0),
+            result("exact", "rooms", true, false, 1.0),
+        ];
+        let s = summarise(&rs);
+        let names: Vec<(String, String)> = s
+            .iter()
+            .map(|m| (m.method.clone(), m.group.clone()))
+            .collect();
+        assert_eq!(
+            names,
+            [
+                ("navigator", "rooms"),
+                ("navigator", "maze"),
+                ("navigator", "all"),
+                ("exact", "rooms"),
+                ("exact", "all")
+            ]
+            .map(|(a, b)| (a.to_string(), b.to_string()))
+        );
+        let rooms = &s[0];
+        assert_eq!(rooms.episodes, 2);
+        assert_eq!(
+            (rooms.success_rate, rooms.collision_rate, rooms.timeout_rate),
+            (0.5, 0.5, 0.0)
+        );
+        assert!((rooms.spl - 0.4).abs() < 1e-12);
+        assert_eq!(rooms.mean_path_ratio, Some(1.2));
+        let all = &s[2];
+        assert_eq!(all.episodes, 3);
+        assert!((all.timeout_rate - 1.0 / 3.0).abs() < 1e-12);
+        assert_eq!(s[1].mean_path_ratio, None);
+    }
+}

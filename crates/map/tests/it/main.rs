@@ -1,0 +1,7 @@
+//! rlpath-map's integration tests, one binary (one link) for all of them.
+
+#[path = "../../../../tests/fuzz/harness.rs"]
+mod harness;
+
+mod fuzz_movingai;
+mod movingai;
