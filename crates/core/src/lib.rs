@@ -8,7 +8,8 @@
 //!   agents save and load; [`first_non_finite`].
 //! - [`Batch`]: the minibatch replay buffers fill and agents learn from; [`BatchError`].
 //! - [`FieldError`]: the error of every configuration section's `validate`.
-//! - [`exact`]: fixed-length arrays read from files with exactly their length.
+//! - [`exact`]: fixed-length arrays read from files with exactly their length;
+//!   [`line_of`]: the line of a byte offset, for errors.
 
 pub mod atomic;
 pub mod batch;
@@ -16,9 +17,11 @@ pub mod exact;
 pub mod field;
 pub mod hash;
 pub mod tensor;
+pub mod text;
 
 pub use atomic::{is_atomic_temp, write_atomic, write_atomic_with};
 pub use batch::{Batch, BatchError};
 pub use field::FieldError;
 pub use hash::{fnv1a64, fnv1a64_hex, Fnv1a, HashingWriter};
 pub use tensor::{first_non_finite, Tensor, TensorMap};
+pub use text::line_of;

@@ -216,7 +216,13 @@ pub fn with_pair(map: &Map, start: Point, goal: Point) -> Result<Map, Experiment
     Ok(Map::new(spec)?)
 }
 
-/// The grid A* path the subgoals follow.
+/// Extra clearance the subgoal path keeps where it can, in world units: carrots on a path
+/// that grazes the grown obstacles would lead the policy into their edges.
+pub const SUBGOAL_MARGIN: f64 = 0.25;
+
+/// The grid A* path the subgoals follow: planned with [`SUBGOAL_MARGIN`] more clearance
+/// than the robot's (keeping the start and goal free of it), or with the robot's own
+/// clearance where the wider one finds no way.
 fn subgoal_path(
     map: &Map,
     start: Point,
@@ -224,7 +230,15 @@ fn subgoal_path(
     resolution: f64,
 ) -> Result<Vec<Point>, ExperimentError> {
     let m = with_pair(map, start, goal)?;
-    let plan = GridAstar::new(resolution).plan(&m).map_err(|e| {
+    let planner = GridAstar::new(resolution);
+    let mut wide = m.spec().clone();
+    wide.robot_radius += SUBGOAL_MARGIN;
+    if let Ok(w) = Map::new(wide) {
+        if let Ok(plan) = planner.plan(&w) {
+            return Ok(densify(&plan.waypoints, 0.25));
+        }
+    }
+    let plan = planner.plan(&m).map_err(|e| {
         ExperimentError::Usage(format!(
             "{}: no grid path for the subgoals at resolution {resolution}: {e}",
             map.name()

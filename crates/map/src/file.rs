@@ -14,6 +14,7 @@
 //! max = [4.0, 11.0]
 //! ```
 
+use rlpath_core::line_of;
 use serde::Deserialize;
 use std::ops::Range;
 use std::path::Path;
@@ -45,14 +46,6 @@ struct RawMap {
     goal_tolerance: Option<Spanned<f64>>,
     #[serde(default)]
     obstacles: Vec<Spanned<RawObstacle>>,
-}
-
-fn line_of(src: &str, offset: usize) -> usize {
-    src.as_bytes()[..offset.min(src.len())]
-        .iter()
-        .filter(|&&b| b == b'\n')
-        .count()
-        + 1
 }
 
 impl RawMap {

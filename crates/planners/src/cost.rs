@@ -60,3 +60,31 @@ mod tests {
         assert!(Cost::zero().is_zero());
     }
 }
+
+/// An entry of a hand-written A* open list (`BinaryHeap`, a max-heap): the smallest `f`
+/// comes first, then the largest `g`, then the smallest node index, so the search is
+/// deterministic.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Open {
+    pub f: f64,
+    pub g: f64,
+    pub node: usize,
+}
+
+impl Eq for Open {}
+
+impl Ord for Open {
+    fn cmp(&self, other: &Self) -> Ordering {
+        other
+            .f
+            .total_cmp(&self.f)
+            .then(self.g.total_cmp(&other.g))
+            .then(other.node.cmp(&self.node))
+    }
+}
+
+impl PartialOrd for Open {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}

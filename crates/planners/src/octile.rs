@@ -28,8 +28,9 @@
 //! touched, so many queries on one grid allocate nothing after the first.
 
 use rlpath_map::movingai::{Cell, GridMap};
-use std::cmp::Ordering;
 use std::collections::BinaryHeap;
+
+use crate::cost::Open;
 use std::f64::consts::SQRT_2;
 
 /// A shortest grid path: its length, its step counts and its cells.
@@ -58,34 +59,6 @@ const DIRECTIONS: [(i8, i8); 8] = [
     (-1, 1),
     (-1, -1),
 ];
-
-/// An open-list entry: f (then g, larger first) decides; the node index breaks ties, so
-/// the search is deterministic.
-#[derive(Clone, Copy, Debug, PartialEq)]
-struct Open {
-    f: f64,
-    g: f64,
-    node: usize,
-}
-
-impl Eq for Open {}
-
-impl Ord for Open {
-    fn cmp(&self, other: &Self) -> Ordering {
-        // BinaryHeap is a max-heap: the smallest f must compare greatest.
-        other
-            .f
-            .total_cmp(&self.f)
-            .then(self.g.total_cmp(&other.g))
-            .then(other.node.cmp(&self.node))
-    }
-}
-
-impl PartialOrd for Open {
-    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
-        Some(self.cmp(other))
-    }
-}
 
 fn cost((straight, diagonal): (u64, u64)) -> f64 {
     straight as f64 + diagonal as f64 * SQRT_2

@@ -29,9 +29,9 @@
 
 use rlpath_map::{Map, Point, Rect, Segment};
 use std::cell::OnceCell;
-use std::cmp::Ordering;
 use std::collections::{BinaryHeap, HashMap};
 
+use crate::cost::Open;
 use crate::error::Error;
 use crate::plan::Plan;
 
@@ -284,32 +284,6 @@ pub struct VisibilityGraph<'m> {
     tangents: Vec<Tangents>,
     /// Per corner, once computed: the corners it sees along tangent edges, with lengths.
     edges: Vec<OnceCell<Vec<(u32, f64)>>>,
-}
-
-/// An open-list entry: smallest f first, then largest g, then smallest node.
-#[derive(Clone, Copy, Debug, PartialEq)]
-struct Open {
-    f: f64,
-    g: f64,
-    node: usize,
-}
-
-impl Eq for Open {}
-
-impl Ord for Open {
-    fn cmp(&self, other: &Self) -> Ordering {
-        other
-            .f
-            .total_cmp(&self.f)
-            .then(self.g.total_cmp(&other.g))
-            .then(other.node.cmp(&self.node))
-    }
-}
-
-impl PartialOrd for Open {
-    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
-        Some(self.cmp(other))
-    }
 }
 
 fn key(p: Point) -> (u64, u64) {

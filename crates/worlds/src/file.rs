@@ -3,6 +3,7 @@
 //! own, then `--set maps.KEY=VALUE` overrides). Every error names the key and where it
 //! was given (the file and line, or the `--set`).
 
+use rlpath_core::line_of;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
@@ -10,15 +11,6 @@ use serde::Deserialize;
 
 use crate::error::WorldsError;
 use crate::spec::{Family, FamilySpec};
-
-/// The line (from 1) of byte `offset` in `src`.
-fn line_of(src: &str, offset: usize) -> usize {
-    src.as_bytes()[..offset.min(src.len())]
-        .iter()
-        .filter(|&&b| b == b'\n')
-        .count()
-        + 1
-}
 
 /// `(section, key)` of each `key = value` line (comments dropped), by line number.
 fn assignments(src: &str) -> impl Iterator<Item = (usize, String, String)> + '_ {

@@ -25,7 +25,8 @@ use super::UsageError;
 pub struct Args {
     /// What to run on (repeatable): a family name (sparse, clutter, rooms, maze, doors:
     /// its defaults), a family spec file (TOML), a MovingAI `.scen` file (its `.map`
-    /// beside it), or a directory of map files (each with its start and goal).
+    /// beside it), a directory of map files (each with its start and goal), or one map
+    /// file (TOML or `.map`: its own start and goal, then random pairs up to --count).
     #[arg(long, required = true)]
     pub suite: Vec<String>,
     /// The policy: a run or policy directory (default: the bundled navigator). With
@@ -43,7 +44,7 @@ pub struct Args {
     /// Family suites: the split to draw maps from.
     #[arg(long, default_value = "test", value_parser = |s: &str| s.parse::<Split>().map_err(|e| e.to_string()))]
     pub split: Split,
-    /// Family suites: how many maps.
+    /// Family suites: how many maps; one-map suites: how many episodes.
     #[arg(long, default_value_t = 200)]
     pub count: usize,
     /// Scenario suites: rows drawn (by --seed) from each file; all when not given.

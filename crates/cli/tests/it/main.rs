@@ -8,5 +8,6 @@ mod compare_cli;
 mod gen_maps_cli;
 mod interrupt_cli;
 mod movingai_cli;
+mod navigator_cli;
 mod reliability_cli;
 mod train_cli;

@@ -93,7 +93,8 @@ pub struct MethodSummary {
     pub collision_rate: f64,
     pub timeout_rate: f64,
     pub spl: f64,
-    /// Mean path length over the exact optimum, on the successes (`None` without any).
+    /// Mean path length over the exact optimum (both to the goal region), on the successes
+    /// (`None` without any).
     pub mean_path_ratio: Option<f64>,
     /// Mean seconds per decision.
     pub seconds_per_decision: f64,
@@ -288,8 +289,8 @@ fn summary_of(method: &str, group: &str, rs: &[&EpisodeResult]) -> MethodSummary
     let rate = |f: &dyn Fn(&EpisodeResult) -> bool| rs.iter().filter(|r| f(r)).count() as f64 / n;
     let ratios: Vec<f64> = rs
         .iter()
-        .filter(|r| r.success && r.optimal_length > 0.0)
-        .map(|r| r.path_length / r.optimal_length)
+        .filter(|r| r.success && r.optimal_to_region > 0.0)
+        .map(|r| r.path_length / r.optimal_to_region)
         .collect();
     MethodSummary {
         method: method.to_string(),
@@ -340,7 +341,7 @@ mod tests {
             timed_out: !success && !collided,
             path_length: 12.0,
             optimal_length: 10.0,
-            optimal_to_region: 9.5,
+            optimal_to_region: 10.0,
             published_length: None,
             spl,
             steps: 10,

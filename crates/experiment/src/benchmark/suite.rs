@@ -11,7 +11,7 @@ use rand_chacha::ChaCha8Rng;
 use rlpath_map::movingai::{load_scenarios, GridMapOptions};
 use rlpath_map::{load_map, Map, Point};
 use rlpath_planners::{exact_shortest_path, validate_reachable};
-use rlpath_worlds::{map_files_in, Family, FamilySpec, Split};
+use rlpath_worlds::{draw_pair, map_files_in, Family, FamilySpec, Split};
 
 use crate::error::ExperimentError;
 
@@ -49,6 +49,13 @@ pub enum SuiteSpec {
         count: usize,
         seed: u64,
     },
+    /// One map file (TOML or MovingAI `.map`): its own start and goal, then `count - 1`
+    /// random free, reachable pairs drawn by `seed` at least [`PAIR_MIN_DISTANCE`] apart.
+    Pairs {
+        path: PathBuf,
+        count: usize,
+        seed: u64,
+    },
     /// Rows of a MovingAI scenario file (its map beside it): all, or `limit` drawn by
     /// `seed`.
     Scenarios {
@@ -58,11 +65,14 @@ pub enum SuiteSpec {
     },
 }
 
+/// The least start-goal distance of the random pairs of a one-map suite.
+pub const PAIR_MIN_DISTANCE: f64 = 5.0;
+
 /// The options a suite argument is read with.
 #[derive(Clone, Copy, Debug)]
 pub struct SuiteOptions {
     pub split: Split,
-    /// Maps of a family suite.
+    /// Maps of a family suite, episodes of a one-map suite.
     pub count: usize,
     /// Rows of a scenario suite, or maps of a directory (all when `None`).
     pub limit: Option<usize>,
@@ -71,8 +81,9 @@ pub struct SuiteOptions {
 
 impl SuiteSpec {
     /// Reads a `--suite` argument: a family name (`rooms`, with its defaults), a family
-    /// spec file (`*.toml` with `family = ...`, or a `[maps]` table), a MovingAI `.scen`
-    /// file, or a directory of map files.
+    /// spec file (`*.toml` with `family = ...`, or a `[maps]` table), a map file (TOML
+    /// with a `start`, or a MovingAI `.map`), a MovingAI `.scen` file, or a directory of
+    /// map files.
     ///
     /// # Errors
     /// A usage error naming the argument when it is none of them.
@@ -87,6 +98,13 @@ impl SuiteSpec {
         }
         if path.is_dir() {
             return Ok(SuiteSpec::Dir(path.to_path_buf()));
+        }
+        if path.is_file() && is_map_file(path) {
+            return Ok(SuiteSpec::Pairs {
+                path: path.to_path_buf(),
+                count: o.count,
+                seed: o.seed,
+            });
         }
         let spec = if path.is_file() {
             FamilySpec::from_file(path)
@@ -169,8 +187,53 @@ impl SuiteSpec {
                 })
             }
             SuiteSpec::Scenarios { path, limit, seed } => load_scenario_suite(path, *limit, *seed),
+            SuiteSpec::Pairs { path, count, seed } => load_pairs_suite(path, *count, *seed),
         }
     }
+}
+
+/// A MovingAI `.map`, or a TOML file that is a map (it has a `start`) rather than a
+/// family spec.
+fn is_map_file(path: &Path) -> bool {
+    match path.extension().and_then(|e| e.to_str()) {
+        Some(e) if e.eq_ignore_ascii_case("map") => true,
+        Some("toml") => std::fs::read_to_string(path)
+            .ok()
+            .and_then(|t| t.parse::<toml::Table>().ok())
+            .is_some_and(|t| t.contains_key("start")),
+        _ => false,
+    }
+}
+
+fn load_pairs_suite(path: &Path, count: usize, seed: u64) -> Result<Suite, ExperimentError> {
+    let map = Arc::new(load_map(path)?);
+    let own = validate_reachable(&map)?;
+    let group = map.name().to_string();
+    let mut episodes = vec![BenchEpisode {
+        group: group.clone(),
+        map: map.clone(),
+        start: map.start(),
+        goal: map.goal(),
+        optimal_length: own.length,
+        published_length: None,
+    }];
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    while episodes.len() < count {
+        let (start, goal, optimal_length) = draw_pair(&map, PAIR_MIN_DISTANCE, &mut rng, 10_000)
+            .map_err(|e| ExperimentError::Usage(format!("{}: {e}", path.display())))?;
+        episodes.push(BenchEpisode {
+            group: group.clone(),
+            map: map.clone(),
+            start,
+            goal,
+            optimal_length,
+            published_length: None,
+        });
+    }
+    Ok(Suite {
+        name: path.display().to_string(),
+        episodes,
+    })
 }
 
 fn load_scenario_suite(

@@ -103,14 +103,7 @@ pub(crate) fn key_line(src: &str, key: &str) -> Option<usize> {
     None
 }
 
-/// The line (from 1) of byte `offset` in `src`.
-pub(crate) fn line_of(src: &str, offset: usize) -> usize {
-    src.as_bytes()[..offset.min(src.len())]
-        .iter()
-        .filter(|&&b| b == b'\n')
-        .count()
-        + 1
-}
+pub(crate) use rlpath_core::line_of;
 
 #[cfg(test)]
 mod tests {

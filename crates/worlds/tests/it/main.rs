@@ -3,6 +3,7 @@
 
 mod common;
 mod determinism;
+mod distribution;
 mod errors;
 mod families;
 mod validity;

@@ -1,0 +1,264 @@
+//! Training over a map distribution, `rlpath navigate` and `rlpath benchmark`, as a user
+//! runs them, on tiny budgets.
+
+use std::path::{Path, PathBuf};
+
+use serde_json::Value;
+
+use crate::common::{predicate, rlpath, root, TINY};
+
+/// A config training over generated sparse maps with the transferable observation.
+fn maps_config(dir: &Path) -> PathBuf {
+    let p = dir.join("over-maps.toml");
+    std::fs::write(
+        &p,
+        "algo = \"her-sac\"\nepisodes = 6\n[env]\nmax_steps = \"auto\"\n\
+         [observation]\nkind = \"ego\"\nrays = 8\n[maps]\nfamily = \"sparse\"\nwidth = 12.0\n\
+         height = 10.0\neval_episodes = 3\n",
+    )
+    .expect("config written");
+    p
+}
+
+/// Trains over the maps of `maps_config` into `out`; returns summary.json with run_dir.
+fn train_over_maps(out: &Path) -> Value {
+    let cfg = maps_config(out);
+    let output = rlpath()
+        .args(["train", "--json", "--config"])
+        .arg(&cfg)
+        .arg("--out")
+        .arg(out)
+        .args(
+            TINY.chunks(2)
+                .filter(|pair| !pair[1].starts_with("env.max_steps"))
+                .flatten(),
+        )
+        .output()
+        .expect("runs");
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    serde_json::from_slice(&output.stdout).expect("summary JSON")
+}
+
+#[test]
+fn a_run_over_a_family_is_named_by_it_and_evaluates_on_its_validation_maps() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let s = train_over_maps(dir.path());
+    assert_eq!(s["map"], "sparse");
+    assert_eq!(s["episodes"], 6);
+    let rate = s["final_success_rate"].as_f64().expect("a success rate");
+    assert!((0.0..=1.0).contains(&rate));
+    assert!(s["final_spl"].as_f64().is_some());
+    let run = PathBuf::from(s["run_dir"].as_str().expect("run_dir"));
+    assert!(run
+        .file_name()
+        .and_then(|n| n.to_str())
+        .is_some_and(|n| n.starts_with("sparse__her-sac__0__")));
+    let evals = std::fs::read_to_string(run.join("evals.csv")).expect("evals.csv");
+    let header = evals.lines().next().unwrap_or_default();
+    assert!(header.ends_with("episodes,success_rate,spl"), "{header}");
+    assert!(
+        evals.lines().nth(1).is_some_and(|l| l.contains(",3,")),
+        "{evals}"
+    );
+    let config = std::fs::read_to_string(run.join("config.toml")).expect("config.toml");
+    assert!(config.contains("[maps]") && config.contains("family = \"sparse\""));
+    // The run resumes like any other (it is complete: nothing to do).
+    rlpath()
+        .args(["train", "--resume"])
+        .arg(&run)
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("complete already"));
+}
+
+#[test]
+fn a_map_with_a_maps_section_and_bad_family_parameters_are_usage_errors() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let cfg = maps_config(dir.path());
+    rlpath()
+        .args(["train", "--config"])
+        .arg(&cfg)
+        .arg("--map")
+        .arg(root().join("maps/map1.toml"))
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("[maps]"));
+    rlpath()
+        .args(["train", "--config"])
+        .arg(&cfg)
+        .args(["--set", "maps.door_width=[0.1, 0.2]"])
+        .arg("--out")
+        .arg(dir.path())
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("door_width"));
+    rlpath()
+        .args(["train", "--algo", "her-sac", "--out"])
+        .arg(dir.path())
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("--map is required"));
+}
+
+#[test]
+fn navigate_and_benchmark_run_a_policy_beside_the_planners() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let s = train_over_maps(dir.path());
+    let run = PathBuf::from(s["run_dir"].as_str().expect("run_dir"));
+    let plot = dir.path().join("nav.png");
+    let out = rlpath()
+        .args(["navigate", "--json", "--policy"])
+        .arg(&run)
+        .arg("--map")
+        .arg(root().join("maps/map2.toml"))
+        .args(["--start", "1,1", "--goal", "18,3", "--plot"])
+        .arg(&plot)
+        .output()
+        .expect("runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    for key in [
+        "success",
+        "path_length",
+        "optimal_length",
+        "steps",
+        "collisions",
+        "decisions_per_second",
+    ] {
+        assert!(!v[key].is_null(), "{key} in {v}");
+    }
+    assert!(v["steps"].as_u64().is_some_and(|n| n >= 1));
+    assert!(plot.is_file());
+    // Subgoals on a MovingAI map (its default start and goal).
+    rlpath()
+        .args(["navigate", "--subgoals", "astar", "--policy"])
+        .arg(&run)
+        .arg("--map")
+        .arg(root().join("../shared/benchmarks/movingai/maze-32-32-4.map"))
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("subgoals astar"));
+    // A start inside an obstacle is an error naming it.
+    rlpath()
+        .args(["navigate", "--policy"])
+        .arg(&run)
+        .arg("--map")
+        .arg(root().join("maps/map1.toml"))
+        .args(["--start", "2,10"])
+        .assert()
+        .code(1)
+        .stderr(predicate::str::contains("start"));
+
+    let bench = dir.path().join("bench");
+    let out = rlpath()
+        .args([
+            "benchmark",
+            "--json",
+            "--suite",
+            "doors",
+            "--count",
+            "3",
+            "--subgoals",
+            "astar",
+        ])
+        .args(["--planners", "exact,apf", "--policy"])
+        .arg(&run)
+        .arg("--out")
+        .arg(&bench)
+        .output()
+        .expect("runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let table: Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    let rows = table.as_array().expect("rows");
+    let methods: Vec<&str> = rows.iter().filter_map(|r| r["method"].as_str()).collect();
+    assert_eq!(methods, ["navigator", "navigator+astar", "exact", "apf"]);
+    for r in rows {
+        for key in [
+            "episodes",
+            "success_rate",
+            "collision_rate",
+            "timeout_rate",
+            "spl",
+            "mean_path_ratio",
+        ] {
+            assert!(r.get(key).is_some(), "{key} in {r}");
+        }
+        assert_eq!(r["episodes"], 3);
+    }
+    let exact = &rows[2];
+    assert_eq!(exact["success_rate"], 1.0);
+    assert!(
+        (exact["spl"].as_f64().unwrap_or(0.0) - 1.0).abs() < 1e-9,
+        "{exact}"
+    );
+    for f in ["episodes.csv", "table.csv", "table.md", "table.json"] {
+        assert!(bench.join(f).is_file(), "{f}");
+    }
+    assert_eq!(
+        std::fs::read_to_string(bench.join("episodes.csv"))
+            .expect("episodes.csv")
+            .lines()
+            .count(),
+        1 + 4 * 3
+    );
+}
+
+#[test]
+fn benchmark_reads_scenario_files_and_names_a_bad_suite() {
+    let scen = root().join("../shared/benchmarks/movingai/room-32-32-4-random-1.scen");
+    let out = rlpath()
+        .args([
+            "benchmark",
+            "--json",
+            "--policy",
+            "none",
+            "--planners",
+            "exact,astar",
+        ])
+        .arg("--suite")
+        .arg(&scen)
+        .args(["--limit", "4", "--seed", "1"])
+        .output()
+        .expect("runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let rows: Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    let rows = rows.as_array().expect("rows");
+    assert_eq!(rows.len(), 2);
+    assert_eq!(rows[0]["group"], "room-32-32-4");
+    assert_eq!(rows[0]["episodes"], 4);
+    assert_eq!(rows[0]["success_rate"], 1.0);
+    rlpath()
+        .args(["benchmark", "--policy", "none", "--suite", "castle"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("castle"));
+    rlpath()
+        .args([
+            "benchmark",
+            "--policy",
+            "none",
+            "--planners",
+            "dijkstra",
+            "--suite",
+            "rooms",
+        ])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("dijkstra"));
+}

@@ -1,0 +1,3 @@
+//! rlpath-experiment's integration tests, one binary.
+
+mod generalist;
