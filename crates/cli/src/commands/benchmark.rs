@@ -1,15 +1,18 @@
 //! `rlpath benchmark`: a policy and classical planners on the same episodes, with
-//! success, collision and time-out rates, SPL, path over optimal and time per decision.
+//! success, collision and time-out rates, SPL, path over optimal and time per decision;
+//! with `--out`, its files and figures.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::Context;
 use rlpath_experiment::benchmark::{
-    run_benchmark, summarise, table_markdown, write_benchmark, Method, SuiteOptions, SuiteSpec,
+    choose_examples, run_benchmark_with_examples, summarise, table_markdown, write_benchmark,
+    Method, SuiteOptions, SuiteSpec,
 };
 use rlpath_experiment::{Navigator, Subgoals};
 use rlpath_planners::PlannerKind;
+use rlpath_report::figures::benchmark::write_benchmark_figures;
 use rlpath_worlds::Split;
 
 use super::navigate::policy_dir;
@@ -53,7 +56,9 @@ pub struct Args {
     /// Seed of the family maps, the scenario rows drawn and the sampling planners.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
-    /// Directory for episodes.csv and the tables (table.csv, table.md, table.json).
+    /// Directory for episodes.csv, the tables (table.csv, table.md, table.json) and the
+    /// figures (success_by_group, spl_by_group, success_by_length, example_paths; .png
+    /// and .svg).
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Print the table as JSON on stdout (no progress bar).
@@ -63,6 +68,9 @@ pub struct Args {
     #[arg(long)]
     pub quiet: bool,
 }
+
+/// Example episodes in the figure of paths, at most.
+const EXAMPLES: usize = 6;
 
 fn methods(args: &Args) -> anyhow::Result<(Vec<Method>, bool)> {
     let with_policy = args.policy.as_deref() != Some(std::path::Path::new("none"));
@@ -111,24 +119,43 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     } else {
         None
     };
-    let mut results = Vec::new();
-    for s in &args.suite {
-        let spec = SuiteSpec::parse(s, options)?;
-        let suite = spec.load().with_context(|| format!("--suite {s}"))?;
+    let suites = args
+        .suite
+        .iter()
+        .map(|s| {
+            let spec = SuiteSpec::parse(s, options)?;
+            spec.load().with_context(|| format!("--suite {s}"))
+        })
+        .collect::<anyhow::Result<Vec<_>>>()?;
+    // The figures' example episodes (only drawn with --out).
+    let keep = if args.out.is_some() {
+        choose_examples(&suites, EXAMPLES)
+    } else {
+        vec![Vec::new(); suites.len()]
+    };
+    let (mut results, mut examples) = (Vec::new(), Vec::new());
+    for (suite, keep) in suites.iter().zip(&keep) {
         let total = (suite.episodes.len() * methods.len()) as u64;
         let bar = Bar::new(
             total,
             &format!("benchmark {}", suite.name),
             args.json || args.quiet,
         );
-        let r = run_benchmark(&suite, &methods, policy.as_mut(), args.seed, |_| bar.inc())?;
+        let (r, x) =
+            run_benchmark_with_examples(suite, &methods, policy.as_mut(), args.seed, keep, |_| {
+                bar.inc()
+            })?;
         bar.finish();
         results.extend(r);
+        examples.extend(x);
     }
     let summaries = summarise(&results);
+    let mut figures = Vec::new();
     if let Some(out) = &args.out {
         write_benchmark(out, &results, &summaries)
             .with_context(|| format!("writing the benchmark to {}", out.display()))?;
+        figures = write_benchmark_figures(out, &results, &examples)
+            .with_context(|| format!("drawing the benchmark's figures in {}", out.display()))?;
     }
     if args.json {
         print_json(&serde_json::to_value(&summaries)?);
@@ -136,6 +163,16 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         print!("{}", table_markdown(&summaries));
         if let Some(out) = &args.out {
             println!("\nepisodes and tables in {}", out.display());
+            let png: Vec<_> = figures
+                .iter()
+                .filter(|p| p.extension().is_some_and(|e| e == "png"))
+                .collect();
+            if !png.is_empty() {
+                println!("figures (each also as .svg):");
+                for p in png {
+                    println!("  {}", p.display());
+                }
+            }
         }
     }
     Ok(ExitCode::SUCCESS)

@@ -206,6 +206,14 @@ fn navigate_and_benchmark_run_a_policy_beside_the_planners() {
     for f in ["episodes.csv", "table.csv", "table.md", "table.json"] {
         assert!(bench.join(f).is_file(), "{f}");
     }
+    for f in [
+        "success_by_group",
+        "spl_by_group",
+        "success_by_length",
+        "example_paths",
+    ] {
+        assert!(bench.join(format!("{f}.png")).is_file(), "{f}.png");
+    }
     assert_eq!(
         std::fs::read_to_string(bench.join("episodes.csv"))
             .expect("episodes.csv")

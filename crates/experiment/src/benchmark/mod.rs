@@ -17,6 +17,9 @@
 //! - mean path over optimal on the successes (`P_i` over the exact length to the goal);
 //! - time per decision: a policy's mean time per step (observation and network), a
 //!   planner's time for its whole plan (its one decision).
+//!
+//! [`run_benchmark_with_examples`] also keeps a few episodes ([`choose_examples`]) with
+//! every method's path ([`Example`]), for the figures; `episodes.csv` holds no paths.
 
 pub mod output;
 pub mod suite;
@@ -24,7 +27,7 @@ pub mod suite;
 use std::time::Instant;
 
 use rlpath_map::{Map, Point};
-use rlpath_planners::{GridAstar, PlannerKind};
+use rlpath_planners::{exact_shortest_path, GridAstar, PlannerKind};
 use rlpath_train::metrics::{optimal_to_region, spl_term};
 use serde::{Deserialize, Serialize};
 
@@ -100,6 +103,61 @@ pub struct MethodSummary {
     pub seconds_per_decision: f64,
 }
 
+/// The path one method took on an example episode.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MethodPath {
+    pub method: String,
+    /// A policy method (the loaded policy, with or without subgoals), not a planner.
+    pub policy: bool,
+    pub success: bool,
+    /// A policy's every position from the start; a planner's polyline (empty when it found
+    /// no valid path).
+    pub waypoints: Vec<Point>,
+}
+
+/// An episode kept with every method's path (for figures; not written to
+/// `episodes.csv`).
+#[derive(Clone, Debug)]
+pub struct Example {
+    /// The episode's index in its suite.
+    pub index: usize,
+    pub episode: BenchEpisode,
+    /// The exact shortest path, start to goal (empty if none was found).
+    pub exact: Vec<Point>,
+    /// One per method, in the order of the methods.
+    pub paths: Vec<MethodPath>,
+}
+
+/// Which episodes of `suites` to keep as examples, at most `max` in all: for each suite
+/// the indices of its chosen episodes. Every group gets its first episodes, as many as
+/// `max` shares out among the groups (at least one each while any are left).
+pub fn choose_examples(suites: &[Suite], max: usize) -> Vec<Vec<usize>> {
+    let mut groups: Vec<&str> = Vec::new();
+    for ep in suites.iter().flat_map(|s| &s.episodes) {
+        if !groups.contains(&ep.group.as_str()) {
+            groups.push(&ep.group);
+        }
+    }
+    let per_group = (max / groups.len().max(1)).max(1);
+    let mut taken = vec![0usize; groups.len()];
+    let mut total = 0;
+    suites
+        .iter()
+        .map(|s| {
+            let mut keep = Vec::new();
+            for (i, ep) in s.episodes.iter().enumerate() {
+                let g = groups.iter().position(|g| *g == ep.group).unwrap_or(0);
+                if total < max && taken[g] < per_group {
+                    taken[g] += 1;
+                    total += 1;
+                    keep.push(i);
+                }
+            }
+            keep
+        })
+        .collect()
+}
+
 /// Runs `methods` on every episode of `suite`; `policy` is needed for the policy methods.
 /// `on_episode` is called after each (method, episode), for progress.
 ///
@@ -109,14 +167,47 @@ pub struct MethodSummary {
 pub fn run_benchmark(
     suite: &Suite,
     methods: &[Method],
+    policy: Option<&mut Navigator>,
+    seed: u64,
+    on_episode: impl FnMut(&EpisodeResult),
+) -> Result<Vec<EpisodeResult>, ExperimentError> {
+    run_benchmark_with_examples(suite, methods, policy, seed, &[], on_episode).map(|(r, _)| r)
+}
+
+/// [`run_benchmark`], keeping the episodes of `suite` at the indices `examples` (see
+/// [`choose_examples`]) with every method's path, in the order of `examples`.
+///
+/// # Errors
+/// As [`run_benchmark`].
+pub fn run_benchmark_with_examples(
+    suite: &Suite,
+    methods: &[Method],
     mut policy: Option<&mut Navigator>,
     seed: u64,
+    examples: &[usize],
     mut on_episode: impl FnMut(&EpisodeResult),
-) -> Result<Vec<EpisodeResult>, ExperimentError> {
+) -> Result<(Vec<EpisodeResult>, Vec<Example>), ExperimentError> {
+    let mut kept: Vec<Example> = examples
+        .iter()
+        .filter_map(|&index| {
+            let episode = suite.episodes.get(index)?.clone();
+            let exact = crate::navigate::with_pair(&episode.map, episode.start, episode.goal)
+                .ok()
+                .and_then(|m| exact_shortest_path(&m).ok())
+                .map(|p| p.waypoints)
+                .unwrap_or_default();
+            Some(Example {
+                index,
+                episode,
+                exact,
+                paths: Vec::with_capacity(methods.len()),
+            })
+        })
+        .collect();
     let mut out = Vec::with_capacity(suite.episodes.len() * methods.len());
     for method in methods {
         for (index, ep) in suite.episodes.iter().enumerate() {
-            let r = match method {
+            let (r, waypoints) = match method {
                 Method::Policy(subgoals) => {
                     let nav = policy.as_deref_mut().ok_or_else(|| {
                         ExperimentError::Usage("a policy method needs --policy".into())
@@ -126,10 +217,18 @@ pub fn run_benchmark(
                 Method::Planner(kind) => run_one_planner(ep, index, *kind, seed)?,
             };
             on_episode(&r);
+            for x in kept.iter_mut().filter(|x| x.index == index) {
+                x.paths.push(MethodPath {
+                    method: r.method.clone(),
+                    policy: matches!(method, Method::Policy(_)),
+                    success: r.success,
+                    waypoints: waypoints.clone(),
+                });
+            }
             out.push(r);
         }
     }
-    Ok(out)
+    Ok((out, kept))
 }
 
 fn base(ep: &BenchEpisode, index: usize, method: &str) -> EpisodeResult {
@@ -173,7 +272,7 @@ fn run_policy(
     index: usize,
     subgoals: Subgoals,
     name: &str,
-) -> Result<EpisodeResult, ExperimentError> {
+) -> Result<(EpisodeResult, Vec<Point>), ExperimentError> {
     let e = nav.run(&ep.map, ep.start, ep.goal, ep.optimal_length, subgoals)?;
     let mut r = base(ep, index, name);
     r.success = e.success;
@@ -187,7 +286,7 @@ fn run_policy(
     } else {
         0.0
     };
-    Ok(r)
+    Ok((r, e.waypoints))
 }
 
 fn run_one_planner(
@@ -195,7 +294,7 @@ fn run_one_planner(
     index: usize,
     kind: PlannerKind,
     seed: u64,
-) -> Result<EpisodeResult, ExperimentError> {
+) -> Result<(EpisodeResult, Vec<Point>), ExperimentError> {
     let map = crate::navigate::with_pair(&ep.map, ep.start, ep.goal)?;
     let planner = kind.build(GridAstar::DEFAULT_RESOLUTION, seed);
     let t0 = Instant::now();
@@ -204,16 +303,23 @@ fn run_one_planner(
     let mut r = base(ep, index, kind.name());
     r.seconds_per_decision = seconds;
     r.steps = 1;
-    match plan {
+    let waypoints = match plan {
         Ok(p) if p.is_valid_on(&map) => {
             r.success = true;
             r.path_length = length_to_region(&p.waypoints, ep.goal, map.goal_tolerance());
             r.spl = spl_term(true, r.optimal_to_region, r.path_length);
+            p.waypoints
         }
-        Ok(_) => r.collided = true,
-        Err(_) => r.timed_out = true,
-    }
-    Ok(r)
+        Ok(_) => {
+            r.collided = true;
+            Vec::new()
+        }
+        Err(_) => {
+            r.timed_out = true;
+            Vec::new()
+        }
+    };
+    Ok((r, waypoints))
 }
 
 /// The length of `points` up to where it first comes within `tolerance` of `goal`.
@@ -347,6 +453,35 @@ mod tests {
             steps: 10,
             seconds_per_decision: 1e-5,
         }
+    }
+
+    #[test]
+    fn examples_share_out_among_the_groups_in_order() {
+        let map = std::sync::Arc::new(
+            rlpath_map::load_map(concat!(env!("CARGO_MANIFEST_DIR"), "/../../maps/map1.toml"))
+                .unwrap(),
+        );
+        let ep = |group: &str| BenchEpisode {
+            group: group.into(),
+            map: map.clone(),
+            start: map.start(),
+            goal: map.goal(),
+            optimal_length: 1.0,
+            published_length: None,
+        };
+        let suite = |groups: &[&str]| Suite {
+            name: "s".into(),
+            episodes: groups.iter().map(|g| ep(g)).collect(),
+        };
+        let suites = [
+            suite(&["a", "a", "a", "a"]),
+            suite(&["b", "c", "b", "c", "b"]),
+        ];
+        // Three groups, six examples: two each.
+        assert_eq!(choose_examples(&suites, 6), [vec![0, 1], vec![0, 1, 2, 3]]);
+        // More groups than examples: the first of the first groups.
+        assert_eq!(choose_examples(&suites, 2), [vec![0], vec![0]]);
+        assert_eq!(choose_examples(&[], 6), Vec::<Vec<usize>>::new());
     }
 
     #[test]

@@ -7,11 +7,14 @@
 //! - [`success`]: the fraction of seeds whose greedy evaluation succeeded, over episodes,
 //!   one line per algorithm and one panel per map;
 //! - [`paths`]: the final greedy path of every algorithm over a map, the exact shortest
-//!   path dashed.
+//!   path dashed;
+//! - [`benchmark`]: `rlpath benchmark`'s figures (success and SPL by group, success by
+//!   path length, example episodes), from its results in memory.
 //!
 //! This module holds what they share: the palette, panel captions and letters, the grid
 //! of panels, the legend strip and the over-seeds statistics.
 
+pub mod benchmark;
 pub mod episodes;
 pub mod paths;
 pub mod success;

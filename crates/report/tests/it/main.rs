@@ -1,3 +1,4 @@
 //! rlpath-report's integration tests, one binary (one link) for all of them.
 
+mod benchmark;
 mod render;
