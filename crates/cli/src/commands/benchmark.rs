@@ -24,7 +24,7 @@ use super::UsageError;
 #[command(after_help = "Examples:\n  \
     rlpath benchmark --suite rooms --suite maze --count 200 --planners exact,apf\n  \
     rlpath benchmark --suite ../shared/benchmarks/movingai/room-32-32-4-random-1.scen --limit 100\n  \
-    rlpath benchmark --suite maps/heldout --policy runs/RUN --subgoals astar --json")]
+    rlpath benchmark --suite bench/maps --policy runs/RUN --subgoals astar --json")]
 pub struct Args {
     /// What to run on (repeatable): a family name (sparse, clutter, rooms, maze, doors:
     /// its defaults), a family spec file (TOML), a MovingAI `.scen` file (its `.map`
