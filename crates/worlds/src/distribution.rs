@@ -208,23 +208,23 @@ impl MapDistribution {
 
     /// One goal tolerance for all maps (the relabelled reward has one).
     fn check_uniform(&self) -> Result<(), WorldsError> {
-        let mut maps = self.eval.iter().map(|e| e.map.as_ref());
-        let maps: Vec<&Map> = match &self.config.source {
-            MapSource::Families(_) => maps.by_ref().collect(),
-            _ => self.files.iter().map(|(m, _)| m.as_ref()).collect(),
-        };
-        if let Some(first) = maps.first() {
-            if let Some(other) = maps
+        // Generated maps: each family spec's tolerance; map files: each file's.
+        let tolerances: Vec<(String, f64)> = match &self.config.source {
+            MapSource::Families(specs) => specs
                 .iter()
-                .find(|m| m.goal_tolerance() != first.goal_tolerance())
-            {
+                .map(|s| (format!("of family {}", s.family.name()), s.goal_tolerance))
+                .collect(),
+            _ => self
+                .files
+                .iter()
+                .map(|(m, _)| (m.name().to_string(), m.goal_tolerance()))
+                .collect(),
+        };
+        if let Some((first, t0)) = tolerances.first() {
+            if let Some((other, t)) = tolerances.iter().find(|(_, t)| t != t0) {
                 return Err(WorldsError::Mixed(format!(
-                    "maps {} and {} have goal tolerances {} and {}: a run over many maps \
-                     needs one (its relabelled reward has one)",
-                    first.name(),
-                    other.name(),
-                    first.goal_tolerance(),
-                    other.goal_tolerance()
+                    "maps {first} and {other} have goal tolerances {t0} and {t}: a run over \
+                     many maps needs one (its relabelled reward has one)"
                 )));
             }
         }

@@ -178,6 +178,13 @@ fn a_pool_repeats_its_maps_and_files_get_random_pairs() {
         assert!(ep.map.point_free(ep.start) && ep.map.point_free(ep.goal));
         assert!(ep.start.dist(ep.goal) >= files.min_distance);
     }
+    let mixed = read(
+        "[maps]\n[[maps.mix]]\nfamily = \"sparse\"\n[[maps.mix]]\nfamily = \"rooms\"\n\
+         goal_tolerance = 0.8\n",
+    )
+    .unwrap();
+    let e = MapDistribution::new(&mixed).unwrap_err().to_string();
+    assert!(e.contains("goal tolerances 0.5 and 0.8"), "{e}");
     let missing = MapsConfig {
         source: MapSource::Dir(root.join("no-such-dir")),
         ..files.clone()
