@@ -195,6 +195,53 @@ fn stopped_and_resumed_runs_end_as_uninterrupted_ones_for_every_learner() {
     }
 }
 
+/// A run over generated maps (a pool of them and fresh ones, `max_steps = "auto"`, the ego
+/// observation), stopped and resumed, ends as the uninterrupted one: the distribution's
+/// draws, its cached pool and its evaluation episodes are rebuilt from the configuration.
+#[test]
+fn a_run_over_many_maps_resumes_as_if_never_stopped() {
+    let root = tempfile::tempdir().expect("tempdir");
+    for pool in [0, 3] {
+        let cfg = config(
+            11,
+            &[
+                "env.max_steps=\"auto\"",
+                "observation={kind = \"ego\", rays = 8}",
+                &format!(
+                    "maps={{family = \"sparse\", width = 12.0, height = 10.0, \
+                     eval_episodes = 2, pool = {pool}}}"
+                ),
+            ],
+        );
+        let t = Trainer::over_maps(cfg.clone()).expect("trainer over maps");
+        let map = t.map().clone();
+        let in_dir = |dir: &Path, extra: &mut [&mut dyn Callback]| {
+            let mut rd = RunDir::open(dir.to_path_buf(), &cfg, &map).expect("run dir");
+            let t = Trainer::over_maps(cfg.clone()).expect("trainer over maps");
+            let mut cbs: Vec<&mut dyn Callback> = vec![&mut rd];
+            for c in extra.iter_mut() {
+                cbs.push(&mut **c);
+            }
+            t.run(&mut cbs).expect("trains");
+            assert!(rd.take_error().is_none());
+        };
+        let whole = root.path().join(format!("whole-{pool}"));
+        in_dir(&whole, &mut []);
+        let parts = root.path().join(format!("parts-{pool}"));
+        in_dir(&parts, &mut [&mut StopAt(7)]);
+        let (mut rd, resume) = RunDir::resume(&parts).expect("resumable");
+        let t = Trainer::over_maps(resume.config).expect("trainer over maps");
+        let mut cbs: [&mut dyn Callback; 1] = [&mut rd];
+        t.resume(resume.state.expect("a state"), &mut cbs)
+            .expect("resumes");
+        assert!(rd.take_error().is_none());
+        assert_same_run(&whole, &parts);
+        let summary = json(&whole.join("summary.json"));
+        assert_eq!(summary["map"], "sparse");
+        assert!(summary["final_success_rate"].is_number());
+    }
+}
+
 #[test]
 fn resuming_from_an_earlier_checkpoint_drops_the_later_records() {
     // As after a SIGKILL: records reach episode 12, the state is that of episode 10.
