@@ -353,11 +353,95 @@ impl Map {
         }
         best.clamp(0.0, max_range)
     }
+
+    /// [`Map::ray_distance`] along each of `dirs` (unit vectors) into `out`, the same
+    /// numbers, faster on maps of many obstacles: only the grown obstacles that reach into
+    /// the square of half-side `max_range` (and a hair) around `p` are tried, since a
+    /// farther one can only be hit beyond the cap.
+    pub fn ray_distances(&self, p: Point, dirs: &[Point], max_range: f64, out: &mut [f64]) {
+        const MAX_NEAR: usize = 256;
+        let reach = max_range * (1.0 + 1e-9) + 1e-9;
+        let (lo, hi) = (
+            Point::new(p.x - reach, p.y - reach),
+            Point::new(p.x + reach, p.y + reach),
+        );
+        let mut near = [0u32; MAX_NEAR];
+        let mut n = 0;
+        for (i, g) in self.grown.iter().enumerate() {
+            if g.max.x >= lo.x && g.min.x <= hi.x && g.max.y >= lo.y && g.min.y <= hi.y {
+                if n == MAX_NEAR {
+                    // Too many to list: every obstacle, as `ray_distance` does.
+                    for (o, d) in out.iter_mut().zip(dirs) {
+                        *o = self.ray_distance(p, *d, max_range);
+                    }
+                    return;
+                }
+                near[n] = i as u32;
+                n += 1;
+            }
+        }
+        for (o, d) in out.iter_mut().zip(dirs) {
+            let mut best = ray_exit_rect(p, *d, &self.bounds).unwrap_or(0.0);
+            for &i in &near[..n] {
+                if let Some(t) = ray_rect(p, *d, &self.grown[i as usize]) {
+                    best = best.min(t);
+                }
+            }
+            *o = best.clamp(0.0, max_range);
+        }
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn ray_distances_equal_ray_distance_bit_for_bit() {
+        // A 30 x 30 world with a grid of small blocks, rays of ranges from short to long.
+        let obstacles = (0..36)
+            .map(|k| {
+                let (x, y) = (2.0 + 4.5 * (k % 6) as f64, 2.0 + 4.5 * (k / 6) as f64);
+                ObstacleSpec {
+                    min: [x, y],
+                    max: [x + 1.0 + 0.1 * (k % 3) as f64, y + 0.7],
+                }
+            })
+            .collect();
+        let map = Map::new(MapSpec {
+            name: "grid".into(),
+            width: 30.0,
+            height: 30.0,
+            start: [1.0, 1.0],
+            goal: [29.0, 29.0],
+            obstacles,
+            ..spec()
+        })
+        .unwrap();
+        let dirs: Vec<Point> = (0..32)
+            .map(|k| {
+                let a = std::f64::consts::TAU * k as f64 / 32.0;
+                Point::new(a.cos(), a.sin())
+            })
+            .collect();
+        let mut out = vec![0.0; 32];
+        for i in 0..400 {
+            let p = Point::new(
+                0.3 + 0.0731 * i as f64 % 29.4,
+                0.3 + 0.1379 * i as f64 % 29.4,
+            );
+            for range in [0.5, 3.0, 5.0, 40.0] {
+                map.ray_distances(p, &dirs, range, &mut out);
+                for (d, o) in dirs.iter().zip(&out) {
+                    assert_eq!(
+                        o.to_bits(),
+                        map.ray_distance(p, *d, range).to_bits(),
+                        "{p:?} {d:?} {range}"
+                    );
+                }
+            }
+        }
+    }
 
     fn spec() -> MapSpec {
         MapSpec {

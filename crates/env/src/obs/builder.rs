@@ -101,9 +101,14 @@ impl ObservationBuilder {
 
     /// The range readings at `pos`, scaled to [-1, 1] by the range.
     fn write_readings(&self, map: &Map, pos: Point, out: &mut [f32]) {
-        for (o, dir) in out.iter_mut().zip(&self.rays) {
-            let d = map.ray_distance(pos, *dir, self.max_range);
-            *o = scale(d, self.max_range);
+        const CHUNK: usize = 64;
+        let mut d = [0.0f64; CHUNK];
+        for (o, dirs) in out.chunks_mut(CHUNK).zip(self.rays.chunks(CHUNK)) {
+            let d = &mut d[..dirs.len()];
+            map.ray_distances(pos, dirs, self.max_range, d);
+            for (o, d) in o.iter_mut().zip(d.iter()) {
+                *o = scale(*d, self.max_range);
+            }
         }
     }
 
