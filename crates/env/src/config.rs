@@ -101,7 +101,9 @@ impl<'de> Deserialize<'de> for MaxSteps {
                     .map_err(|_| E::custom(format!("{v} steps is out of range")))
             }
             fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<MaxSteps, E> {
-                self.visit_i64(i64::try_from(v).unwrap_or(-1))
+                u32::try_from(v)
+                    .map(MaxSteps::Fixed)
+                    .map_err(|_| E::custom(format!("{v} steps is out of range")))
             }
             fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<MaxSteps, E> {
                 if v == "auto" {

@@ -153,7 +153,7 @@ impl Navigator {
             .limit(optimal_length, env.max_action());
         env.set_step_limit(step_limit);
         let t_plan = Instant::now();
-        let path = match subgoals {
+        let mut path = match subgoals {
             Subgoals::None => None,
             Subgoals::Astar {
                 resolution,
@@ -163,7 +163,6 @@ impl Navigator {
                 lookahead,
             )),
         };
-        let mut path = path;
         let planning_seconds = t_plan.elapsed().as_secs_f64();
         let (od, n) = (env.observation_dim(), env.obs_dim());
         let mut obs = vec![0.0f32; n];
@@ -208,14 +207,6 @@ impl Navigator {
     }
 }
 
-/// `map` with another start and goal (the planners plan between a map's own).
-pub fn with_pair(map: &Map, start: Point, goal: Point) -> Result<Map, ExperimentError> {
-    let mut spec = map.spec().clone();
-    spec.start = start.to_array();
-    spec.goal = goal.to_array();
-    Ok(Map::new(spec)?)
-}
-
 /// Extra clearance the subgoal path keeps where it can, in world units: carrots on a path
 /// that grazes the grown obstacles would lead the policy into their edges.
 pub const SUBGOAL_MARGIN: f64 = 0.25;
@@ -229,7 +220,7 @@ fn subgoal_path(
     goal: Point,
     resolution: f64,
 ) -> Result<Vec<Point>, ExperimentError> {
-    let m = with_pair(map, start, goal)?;
+    let m = map.with_start_goal(start, goal)?;
     let planner = GridAstar::new(resolution);
     let mut wide = m.spec().clone();
     wide.robot_radius += SUBGOAL_MARGIN;

@@ -341,11 +341,39 @@ impl Map {
             && self.blocking_obstacle(p, q).is_none()
     }
 
+    /// The same map with another start and goal (world points), validated again; it keeps
+    /// its source file.
+    ///
+    /// # Errors
+    /// [`Map::new`]'s for the new start or goal (field `start` or `goal`), naming the map's
+    /// file.
+    pub fn with_start_goal(&self, start: Point, goal: Point) -> Result<Map, Error> {
+        let mut spec = self.spec.clone();
+        spec.start = start.to_array();
+        spec.goal = goal.to_array();
+        let moved = Map::new(spec).map_err(|e| e.or_file(self.source()))?;
+        Ok(match self.source() {
+            Some(p) => moved.with_source(p),
+            None => moved,
+        })
+    }
+
     /// Free distance from `p` along the unit vector `dir` to the first grown obstacle or
     /// the shrunk world's border, capped at `max_range` (a range sensor's reading).
     pub fn ray_distance(&self, p: Point, dir: Point, max_range: f64) -> f64 {
+        self.ray_among(p, dir, max_range, self.grown.iter())
+    }
+
+    /// [`Map::ray_distance`] against the grown obstacles `among` only.
+    fn ray_among<'a>(
+        &self,
+        p: Point,
+        dir: Point,
+        max_range: f64,
+        among: impl Iterator<Item = &'a Rect>,
+    ) -> f64 {
         let mut best = ray_exit_rect(p, dir, &self.bounds).unwrap_or(0.0);
-        for g in &self.grown {
+        for g in among {
             if let Some(t) = ray_rect(p, dir, g) {
                 // A ray that only touches the boundary from outside does not enter.
                 best = best.min(t);
@@ -381,13 +409,8 @@ impl Map {
             }
         }
         for (o, d) in out.iter_mut().zip(dirs) {
-            let mut best = ray_exit_rect(p, *d, &self.bounds).unwrap_or(0.0);
-            for &i in &near[..n] {
-                if let Some(t) = ray_rect(p, *d, &self.grown[i as usize]) {
-                    best = best.min(t);
-                }
-            }
-            *o = best.clamp(0.0, max_range);
+            let among = near[..n].iter().map(|&i| &self.grown[i as usize]);
+            *o = self.ray_among(p, *d, max_range, among);
         }
     }
 }

@@ -245,15 +245,6 @@ impl MapDistribution {
         let first = *sizes.first()?;
         sizes.iter().all(|s| *s == first).then_some(first)
     }
-
-    /// The goal tolerance of every map.
-    pub fn goal_tolerance(&self) -> f64 {
-        self.eval
-            .first()
-            .map_or(crate::spec::DEFAULT_GOAL_TOLERANCE, |e| {
-                e.map.goal_tolerance()
-            })
-    }
 }
 
 fn generate(

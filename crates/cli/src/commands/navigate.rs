@@ -6,7 +6,7 @@ use std::process::ExitCode;
 use std::sync::Arc;
 
 use anyhow::Context;
-use rlpath_experiment::{with_pair, Navigator, Subgoals};
+use rlpath_experiment::{Navigator, Subgoals};
 use rlpath_map::Point;
 use rlpath_planners::load_validated_map;
 use serde_json::json;
@@ -93,7 +93,8 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let (map, _) = load_validated_map(&args.map)?;
     let start = args.start.unwrap_or(map.start());
     let goal = args.goal.unwrap_or(map.goal());
-    let map = with_pair(&map, start, goal)
+    let map = map
+        .with_start_goal(start, goal)
         .with_context(|| format!("--start/--goal on {}", args.map.display()))?;
     let optimal = rlpath_planners::validate_reachable(&map)?;
     let dir = policy_dir(args.policy.as_deref())?;

@@ -191,7 +191,9 @@ pub fn run_benchmark_with_examples(
         .iter()
         .filter_map(|&index| {
             let episode = suite.episodes.get(index)?.clone();
-            let exact = crate::navigate::with_pair(&episode.map, episode.start, episode.goal)
+            let exact = episode
+                .map
+                .with_start_goal(episode.start, episode.goal)
                 .ok()
                 .and_then(|m| exact_shortest_path(&m).ok())
                 .map(|p| p.waypoints)
@@ -259,7 +261,7 @@ fn region_optimum(map: &Map, goal: Point, optimal: f64) -> f64 {
     if goal == map.goal() {
         optimal_to_region(map, optimal)
     } else {
-        match crate::navigate::with_pair(map, map.start(), goal) {
+        match map.with_start_goal(map.start(), goal) {
             Ok(m) => optimal_to_region(&m, optimal),
             Err(_) => optimal,
         }
@@ -295,7 +297,7 @@ fn run_one_planner(
     kind: PlannerKind,
     seed: u64,
 ) -> Result<(EpisodeResult, Vec<Point>), ExperimentError> {
-    let map = crate::navigate::with_pair(&ep.map, ep.start, ep.goal)?;
+    let map = ep.map.with_start_goal(ep.start, ep.goal)?;
     let planner = kind.build(GridAstar::DEFAULT_RESOLUTION, seed);
     let t0 = Instant::now();
     let plan = planner.plan(&map);

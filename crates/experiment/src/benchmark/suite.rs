@@ -258,7 +258,8 @@ fn load_scenario_suite(
     for i in picked {
         let row = &rows[i];
         let (start, goal) = (grid.centre(row.start), grid.centre(row.goal));
-        let map = rlpath_map::movingai::with_start_goal(&base, start, goal)
+        let map = base
+            .with_start_goal(start, goal)
             .map_err(|e| e.or_file(Some(path)))?;
         let plan = exact_shortest_path(&map).map_err(|_| {
             ExperimentError::Usage(format!(

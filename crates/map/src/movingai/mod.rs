@@ -52,7 +52,7 @@
 //! may not cut corners connect the same cells as 4-connected moves. Other cells are given
 //! with [`GridMapOptions::start`] / [`GridMapOptions::goal`] (cells; given only one, the
 //! other is the cell of its component farthest from it), or any world points with
-//! [`with_start_goal`]. A grid with no two connected passable cells is an error
+//! [`Map::with_start_goal`](crate::Map::with_start_goal). A grid with no two connected passable cells is an error
 //! ([`ErrorKind::NoStartGoal`](crate::ErrorKind::NoStartGoal)).
 //!
 //! # The `.scen` format
@@ -80,7 +80,6 @@ pub use scen::{load_scenarios, load_scenarios_with_map, Scenario, ScenarioFile};
 
 use crate::error::Error;
 use crate::map::Map;
-use crate::math::Point;
 
 /// Reads a MovingAI `.map` file as a [`Map`] with the default conversion (see the module
 /// docs): clearance [`GRID_ROBOT_RADIUS`], goal tolerance 0.5, the start and goal of
@@ -104,21 +103,4 @@ pub fn load_movingai_map_with(
     let grid = load_grid_map(path)?;
     let map = grid.to_map(options).map_err(|e| e.or_file(Some(path)))?;
     Ok(map.with_source(path))
-}
-
-/// The same map with another start and goal (world points), validated again; it keeps
-/// its source file.
-///
-/// # Errors
-/// [`Map::new`]'s for the new start or goal (field `start` or `goal`), naming the map's
-/// file.
-pub fn with_start_goal(map: &Map, start: Point, goal: Point) -> Result<Map, Error> {
-    let mut spec = map.spec().clone();
-    spec.start = start.to_array();
-    spec.goal = goal.to_array();
-    let moved = Map::new(spec).map_err(|e| e.or_file(map.source()))?;
-    Ok(match map.source() {
-        Some(p) => moved.with_source(p),
-        None => moved,
-    })
 }

@@ -5,8 +5,8 @@
 use std::path::{Path, PathBuf};
 
 use rlpath_map::movingai::{
-    load_grid_map, load_scenarios, load_scenarios_with_map, parse_grid_map, with_start_goal, Cell,
-    CellRect, GridMap, GridMapOptions, ScenarioFile,
+    load_grid_map, load_scenarios, load_scenarios_with_map, parse_grid_map, Cell, CellRect,
+    GridMap, GridMapOptions, ScenarioFile,
 };
 use rlpath_map::{load_map, Error, ErrorKind, Map, Point};
 
@@ -551,13 +551,17 @@ fn start_and_goal_can_be_given_as_cells_or_points() {
         e.kind(),
         ErrorKind::CellBlocked { x: 2, y: 2, .. }
     ));
-    let moved = with_start_goal(&map, Point::new(5.5, 3.5), Point::new(0.5, 0.5)).unwrap();
+    let moved = map
+        .with_start_goal(Point::new(5.5, 3.5), Point::new(0.5, 0.5))
+        .unwrap();
     assert_eq!(
         (moved.start(), moved.goal()),
         (Point::new(5.5, 3.5), Point::new(0.5, 0.5))
     );
     assert_eq!(moved.obstacles(), map.obstacles());
-    let e = with_start_goal(&map, Point::new(1.5, 2.5), Point::new(0.5, 0.5)).unwrap_err();
+    let e = map
+        .with_start_goal(Point::new(1.5, 2.5), Point::new(0.5, 0.5))
+        .unwrap_err();
     assert!(matches!(e.kind(), ErrorKind::InsideObstacle { .. }), "{e}");
     assert_eq!(e.field(), Some("start"));
 }

@@ -16,7 +16,7 @@
 //!   of den312d), [`exact_shortest_path`] on the map with that start and goal has the
 //!   graph's length.
 
-use rlpath_map::movingai::{load_scenarios, with_start_goal, GridMap, GridMapOptions};
+use rlpath_map::movingai::{load_scenarios, GridMap, GridMapOptions};
 use rlpath_map::Map;
 use rlpath_planners::{exact_shortest_path, OctileSearch, VisibilityGraph};
 use std::path::{Path, PathBuf};
@@ -165,7 +165,7 @@ fn movingai_visibility_graph_is_the_exact_planner() {
             let graph = VisibilityGraph::new(&map);
             for s in file.scenarios.iter().step_by(every) {
                 let (a, b) = (grid.centre(s.start), grid.centre(s.goal));
-                let moved = with_start_goal(&map, a, b).expect("start and goal are free");
+                let moved = map.with_start_goal(a, b).expect("start and goal are free");
                 let exact = exact_shortest_path(&moved).expect("a path");
                 let ours = graph.shortest(a, b).expect("a path");
                 assert!(

@@ -5,7 +5,6 @@
 //! and [`VisibilityGraph::shortest`] finds the length of [`exact_shortest_path`].
 
 use proptest::prelude::*;
-use rlpath_map::movingai::with_start_goal;
 use rlpath_map::{Map, MapSpec, ObstacleSpec, Point, Rect};
 use rlpath_planners::{exact_shortest_path, ObstacleIndex, VisibilityGraph};
 
@@ -94,7 +93,7 @@ proptest! {
         }
         // A second query on the same graph (its cached edges reused).
         let (a, b) = (map.goal(), map.start());
-        if let (Ok(moved), Ok(o)) = (with_start_goal(&map, a, b), graph.shortest(a, b)) {
+        if let (Ok(moved), Ok(o)) = (map.with_start_goal(a, b), graph.shortest(a, b)) {
             let e = exact_shortest_path(&moved).map(|p| p.length).unwrap_or(f64::NAN);
             let o = o.length;
             prop_assert!((e - o).abs() <= 1e-9, "reversed: exact {} graph {}", e, o);
