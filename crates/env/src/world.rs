@@ -133,6 +133,16 @@ impl PathWorld {
     }
 
     /// The episode has ended (terminated or truncated).
+    /// Where `action` would take the robot from where it is (the action checked and
+    /// clipped as a step does), whether or not that move is free.
+    ///
+    /// # Errors
+    /// As [`Env::step`]: an action of the wrong length or not finite.
+    pub fn proposed(&self, action: &[f64]) -> Result<Point, Error> {
+        let a = clip_action(action, self.config.max_action, self.config.action_clip, 0)?;
+        Ok(self.pos + a)
+    }
+
     pub fn is_done(&self) -> bool {
         self.done
     }

@@ -31,7 +31,7 @@ pub mod table;
 pub use error::ExperimentError;
 pub use jobs::{job_dir, run_jobs, Job, JobResult};
 pub use manifest::{shell_join, shell_quote, Machine, Manifest, ManifestMap, MANIFEST};
-pub use navigate::{NavEpisode, Navigator, Subgoals};
+pub use navigate::{Control, NavEpisode, Navigator, Subgoals};
 pub use plan::{Event, ExperimentPlan, ExperimentSpec, Outcome, PlanMap, Preset};
 pub use planner_runs::{
     map_hash, plan_or_resume, planner_record_path, planner_seeds, run_planner, PlannerRecord,

@@ -393,7 +393,10 @@ impl Map {
             Point::new(p.x - reach, p.y - reach),
             Point::new(p.x + reach, p.y + reach),
         );
-        let mut near = [0u32; MAX_NEAR];
+        // The near obstacles with their distance from `p`, nearest first: a ray hits an
+        // obstacle no nearer than that distance, so once it exceeds the ray's best hit
+        // (or the cap) the rest cannot change the reading.
+        let mut near = [(0.0f64, 0u32); MAX_NEAR];
         let mut n = 0;
         for (i, g) in self.grown.iter().enumerate() {
             if g.max.x >= lo.x && g.min.x <= hi.x && g.max.y >= lo.y && g.min.y <= hi.y {
@@ -404,13 +407,26 @@ impl Map {
                     }
                     return;
                 }
-                near[n] = i as u32;
+                let dx = (g.min.x - p.x).max(0.0).max(p.x - g.max.x);
+                let dy = (g.min.y - p.y).max(0.0).max(p.y - g.max.y);
+                near[n] = (dx.hypot(dy), i as u32);
                 n += 1;
             }
         }
-        for (o, d) in out.iter_mut().zip(dirs) {
-            let among = near[..n].iter().map(|&i| &self.grown[i as usize]);
-            *o = self.ray_among(p, *d, max_range, among);
+        let near = &mut near[..n];
+        near.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
+        for (o, dir) in out.iter_mut().zip(dirs) {
+            let mut best = ray_exit_rect(p, *dir, &self.bounds).unwrap_or(0.0);
+            for &(d, i) in near.iter() {
+                // (A hair of slack for the rounding of `d` and of the hit's distance.)
+                if d > best.min(max_range) * (1.0 + 1e-12) + 1e-12 {
+                    break;
+                }
+                if let Some(t) = ray_rect(p, *dir, &self.grown[i as usize]) {
+                    best = best.min(t);
+                }
+            }
+            *o = best.clamp(0.0, max_range);
         }
     }
 }
@@ -448,11 +464,30 @@ mod tests {
             })
             .collect();
         let mut out = vec![0.0; 32];
-        for i in 0..400 {
-            let p = Point::new(
-                0.3 + 0.0731 * i as f64 % 29.4,
-                0.3 + 0.1379 * i as f64 % 29.4,
-            );
+        // Points spread over the world, and points on the grown obstacles' edges and
+        // corners (where a hit's distance is 0 or ties with the obstacle's distance).
+        let mut points: Vec<Point> = (0..400)
+            .map(|i| {
+                Point::new(
+                    0.3 + 0.0731 * i as f64 % 29.4,
+                    0.3 + 0.1379 * i as f64 % 29.4,
+                )
+            })
+            .collect();
+        for g in &map.grown {
+            let c = Point::new(0.5 * (g.min.x + g.max.x), 0.5 * (g.min.y + g.max.y));
+            for (x, y) in [
+                (g.min.x, g.min.y),
+                (g.max.x, g.max.y),
+                (g.min.x, c.y),
+                (c.x, g.max.y),
+                (g.max.x + 0.5, c.y),
+                (c.x, g.min.y - 1.0),
+            ] {
+                points.push(Point::new(x, y));
+            }
+        }
+        for p in points {
             for range in [0.5, 3.0, 5.0, 40.0] {
                 map.ray_distances(p, &dirs, range, &mut out);
                 for (d, o) in dirs.iter().zip(&out) {

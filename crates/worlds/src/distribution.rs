@@ -18,6 +18,7 @@ use rlpath_planners::validate_reachable;
 
 use crate::error::WorldsError;
 use crate::maps_config::{MapSource, MapsConfig};
+use crate::pair::draw_local_pair;
 use crate::{draw_pair, FamilySpec, Split};
 
 /// How many candidate pairs a draw on a map file tries.
@@ -143,6 +144,26 @@ impl MapDistribution {
     /// A family's generation failing (the parameter named), or no pair placeable on a
     /// map file.
     pub fn draw<R: Rng + ?Sized>(&mut self, rng: &mut R) -> Result<EpisodeSpec, WorldsError> {
+        let ep = self.draw_map(rng)?;
+        let f = self.config.local_fraction;
+        // No draw at all without local episodes: such runs keep their streams.
+        if f > 0.0 && rng.random::<f64>() < f {
+            if let Some((start, goal, optimal_length)) =
+                draw_local_pair(&ep.map, self.config.local_range, rng, PAIR_TRIES)
+            {
+                return Ok(EpisodeSpec {
+                    start,
+                    goal,
+                    optimal_length,
+                    ..ep
+                });
+            }
+        }
+        Ok(ep)
+    }
+
+    /// A map with its own (or a drawn) start/goal pair; see [`MapDistribution::draw`].
+    fn draw_map<R: Rng + ?Sized>(&mut self, rng: &mut R) -> Result<EpisodeSpec, WorldsError> {
         if let MapSource::Families(specs) = &self.config.source {
             let f = if specs.len() == 1 {
                 0

@@ -25,6 +25,11 @@
 //! or map files: `files = ["a.toml", "b.map"]`, or every map file of a directory,
 //! `dir = "maps/train"` (paths relative to the working directory), each episode on a map
 //! drawn from them with a random start/goal pair at least `min_distance` apart.
+//!
+//! With any source, `local_fraction = F` (0 by default) makes that fraction of the
+//! training episodes *local*: the drawn map with a start anywhere free and a goal in its
+//! line of sight at most `local_range` away (3 by default), the goals a policy gets as
+//! the local controller under `--subgoals astar`. Evaluations are never local.
 
 use std::path::PathBuf;
 
@@ -35,7 +40,7 @@ use rlpath_core::FieldError;
 use crate::FamilySpec;
 
 /// The keys of `[maps]` besides a family's own parameters.
-const OWN_KEYS: [&str; 8] = [
+const OWN_KEYS: [&str; 10] = [
     "family",
     "mix",
     "files",
@@ -44,6 +49,8 @@ const OWN_KEYS: [&str; 8] = [
     "seed",
     "eval_episodes",
     "min_distance",
+    "local_fraction",
+    "local_range",
 ];
 
 /// Where the maps of a run come from.
@@ -73,6 +80,11 @@ pub struct MapsConfig {
     /// Map files: the least start-goal distance of the pairs drawn on them (a family's
     /// own `min_distance` is one of its parameters).
     pub min_distance: f64,
+    /// The fraction of training episodes that are local (a goal in sight at most
+    /// `local_range` from the start); 0 for none.
+    pub local_fraction: f64,
+    /// How far a local episode's goal may be, in world units.
+    pub local_range: f64,
 }
 
 impl MapsConfig {
@@ -80,6 +92,8 @@ impl MapsConfig {
     pub const DEFAULT_EVAL_EPISODES: u32 = 20;
     /// The least start-goal distance on map files by default.
     pub const DEFAULT_MIN_DISTANCE: f64 = 2.0;
+    /// How far a local episode's goal may be by default (the subgoals' lookahead).
+    pub const DEFAULT_LOCAL_RANGE: f64 = 3.0;
 
     /// Training on maps of `family`'s defaults.
     pub fn family(spec: FamilySpec) -> Self {
@@ -89,6 +103,8 @@ impl MapsConfig {
             seed: 0,
             eval_episodes: Self::DEFAULT_EVAL_EPISODES,
             min_distance: Self::DEFAULT_MIN_DISTANCE,
+            local_fraction: 0.0,
+            local_range: Self::DEFAULT_LOCAL_RANGE,
         }
     }
 
@@ -130,6 +146,21 @@ impl MapsConfig {
                 format!(
                     "must be a non-negative number of world units, found {}",
                     self.min_distance
+                ),
+            ));
+        }
+        if !(0.0..=1.0).contains(&self.local_fraction) {
+            return Err(FieldError::new(
+                "local_fraction",
+                format!("must be between 0 and 1, found {}", self.local_fraction),
+            ));
+        }
+        if !(self.local_range.is_finite() && self.local_range > 0.0) {
+            return Err(FieldError::new(
+                "local_range",
+                format!(
+                    "must be a positive number of world units, found {}",
+                    self.local_range
                 ),
             ));
         }
@@ -183,6 +214,14 @@ impl Serialize for MapsConfig {
         if !matches!(self.source, MapSource::Families(_)) {
             t.insert("min_distance".into(), toml::Value::Float(self.min_distance));
         }
+        // Only when used, so that runs without local episodes keep their config hash.
+        if self.local_fraction > 0.0 {
+            t.insert(
+                "local_fraction".into(),
+                toml::Value::Float(self.local_fraction),
+            );
+            t.insert("local_range".into(), toml::Value::Float(self.local_range));
+        }
         t.serialize(s)
     }
 }
@@ -207,6 +246,18 @@ impl<'de> Deserialize<'de> for MapsConfig {
             "eval_episodes",
             u64::from(Self::DEFAULT_EVAL_EPISODES),
         )?;
+        let take_f64 = |t: &mut toml::Table, key: &str, default: f64| -> Result<f64, D::Error> {
+            match t.remove(key) {
+                None => Ok(default),
+                Some(toml::Value::Float(v)) => Ok(v),
+                Some(toml::Value::Integer(v)) => Ok(v as f64),
+                Some(v) => Err(D::Error::custom(format!(
+                    "maps.{key}: expected a number, found {v}"
+                ))),
+            }
+        };
+        let local_fraction = take_f64(&mut t, "local_fraction", 0.0)?;
+        let local_range = take_f64(&mut t, "local_range", Self::DEFAULT_LOCAL_RANGE)?;
         let eval_episodes = u32::try_from(eval)
             .map_err(|_| D::Error::custom(format!("maps.eval_episodes: {eval} is too many")))?;
         let given: Vec<&str> = ["family", "mix", "files", "dir"]
@@ -252,16 +303,7 @@ impl<'de> Deserialize<'de> for MapsConfig {
             }
             key => {
                 let value = t.remove(key);
-                let min_distance = match t.remove("min_distance") {
-                    None => Self::DEFAULT_MIN_DISTANCE,
-                    Some(toml::Value::Float(v)) => v,
-                    Some(toml::Value::Integer(v)) => v as f64,
-                    Some(v) => {
-                        return Err(D::Error::custom(format!(
-                            "maps.min_distance: expected a number, found {v}"
-                        )))
-                    }
-                };
+                let min_distance = take_f64(&mut t, "min_distance", Self::DEFAULT_MIN_DISTANCE)?;
 
                 if let Some(k) = t.keys().next() {
                     let hint = if OWN_KEYS.contains(&k.as_str()) {
@@ -304,6 +346,8 @@ impl<'de> Deserialize<'de> for MapsConfig {
             seed,
             eval_episodes,
             min_distance: source.1,
+            local_fraction,
+            local_range,
         })
     }
 }

@@ -135,6 +135,42 @@ pub fn draw_pair<R: Rng + ?Sized>(
         })
 }
 
+/// Draws a *local* pair on `map`: a free start, and a goal in its line of sight (the
+/// straight move from one to the other is free) at a distance drawn uniformly in
+/// `(tolerance, range]`, in a uniform direction; returns them with their distance, which
+/// is then the exact shortest path's length. These are the goals a local controller gets
+/// under a global plan (`--subgoals astar`: a carrot on the path, in sight, a few units
+/// ahead). `None` when `tries` draws find none (or `range` does not exceed the goal
+/// tolerance). Coordinates are rounded to 0.01.
+pub fn draw_local_pair<R: Rng + ?Sized>(
+    map: &Map,
+    range: f64,
+    rng: &mut R,
+    tries: usize,
+) -> Option<(Point, Point, f64)> {
+    let spec = map.spec();
+    let r = spec.robot_radius;
+    let tol = spec.goal_tolerance;
+    if !(range.is_finite() && range > tol) {
+        return None;
+    }
+    let bounds = Rect::new(r, r, spec.width - r, spec.height - r);
+    for _ in 0..tries {
+        let s = sample(rng, &bounds);
+        if !map.point_free(s) {
+            continue;
+        }
+        let d = uniform(rng, tol, range);
+        let a = uniform(rng, 0.0, std::f64::consts::TAU);
+        let g = Point::new(q(s.x + d * a.cos()), q(s.y + d * a.sin()));
+        let d = s.dist(g);
+        if d > tol && map.point_free(g) && map.segment_free(s, g) {
+            return Some((s, g, d));
+        }
+    }
+    None
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

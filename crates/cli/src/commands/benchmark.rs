@@ -10,12 +10,12 @@ use rlpath_experiment::benchmark::{
     choose_examples, run_benchmark_with_examples, summarise, table_markdown, write_benchmark,
     Method, SuiteOptions, SuiteSpec,
 };
-use rlpath_experiment::{Navigator, Subgoals};
+use rlpath_experiment::{Control, Navigator, Subgoals};
 use rlpath_planners::PlannerKind;
 use rlpath_report::figures::benchmark::write_benchmark_figures;
 use rlpath_worlds::Split;
 
-use super::navigate::policy_dir;
+use super::navigate::{policy_dir, positive_length};
 use super::output::print_json;
 use super::progress::Bar;
 use super::UsageError;
@@ -24,7 +24,7 @@ use super::UsageError;
 #[command(after_help = "Examples:\n  \
     rlpath benchmark --suite rooms --suite maze --count 200 --planners exact,apf\n  \
     rlpath benchmark --suite ../shared/benchmarks/movingai/room-32-32-4-random-1.scen --limit 100\n  \
-    rlpath benchmark --suite bench/maps --policy runs/RUN --subgoals astar --json")]
+    rlpath benchmark --suite bench/maps --policy runs/RUN --subgoals none,exact --shield also --json")]
 pub struct Args {
     /// What to run on (repeatable): a family name (sparse, clutter, rooms, maze, doors:
     /// its defaults), a family spec file (TOML), a MovingAI `.scen` file (its `.map`
@@ -36,10 +36,20 @@ pub struct Args {
     /// `--policy none`, planners only.
     #[arg(long, value_name = "DIR")]
     pub policy: Option<PathBuf>,
-    /// `astar`: also run the policy under grid A* subgoals; `only`: under subgoals only;
-    /// `none` (default): the policy alone.
-    #[arg(long, default_value = "none", value_parser = ["none", "astar", "only"])]
+    /// How the policy is told where to go, comma-separated, one method each: `none` (the
+    /// goal itself), `exact` (carrots on the exact shortest path), `astar` (carrots on a
+    /// grid A* path); e.g. `none,exact`.
+    #[arg(long, default_value = "none")]
     pub subgoals: String,
+    /// With subgoals: how far ahead on the path the policy's goal (the carrot) may be,
+    /// in world units.
+    #[arg(long, default_value_t = Subgoals::DEFAULT_LOOKAHEAD, value_parser = positive_length)]
+    pub lookahead: f64,
+    /// `also`: also run each policy method with the shield (a move that would be blocked
+    /// is replaced by a free one of the policy's own exploring actions, or shortened);
+    /// `only`: with the shield only; `none` (default): without.
+    #[arg(long, default_value = "none", value_parser = ["none", "also", "only"])]
+    pub shield: String,
     /// Classical planners on the same episodes, comma-separated: exact, astar, rrt-star,
     /// prm, apf (default: exact,astar,apf; `none` for none).
     #[arg(long, default_value = "exact,astar,apf")]
@@ -76,11 +86,23 @@ fn methods(args: &Args) -> anyhow::Result<(Vec<Method>, bool)> {
     let with_policy = args.policy.as_deref() != Some(std::path::Path::new("none"));
     let mut m = Vec::new();
     if with_policy {
-        if args.subgoals != "only" {
-            m.push(Method::Policy(Subgoals::None));
+        let mut subgoals = Vec::new();
+        for name in args.subgoals.split(',').map(str::trim) {
+            let s = Subgoals::parse(name, args.lookahead)
+                .map_err(|e| UsageError(format!("--subgoals: {e}")))?;
+            if !subgoals.contains(&s) {
+                subgoals.push(s);
+            }
         }
-        if args.subgoals != "none" {
-            m.push(Method::Policy(Subgoals::astar()));
+        let shields: &[bool] = match args.shield.as_str() {
+            "also" => &[false, true],
+            "only" => &[true],
+            _ => &[false],
+        };
+        for &shield in shields {
+            for &s in &subgoals {
+                m.push(Method::Policy(Control::new(s, shield)));
+            }
         }
     }
     if args.planners != "none" {

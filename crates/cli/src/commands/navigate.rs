@@ -6,7 +6,7 @@ use std::process::ExitCode;
 use std::sync::Arc;
 
 use anyhow::Context;
-use rlpath_experiment::{Navigator, Subgoals};
+use rlpath_experiment::{Control, Navigator, Subgoals};
 use rlpath_map::Point;
 use rlpath_planners::load_validated_map;
 use serde_json::json;
@@ -22,7 +22,7 @@ pub const BUNDLED_POLICY: &str = "policies/navigator";
 #[derive(Debug, clap::Args)]
 #[command(after_help = "Examples:\n  \
     rlpath navigate --map maps/map2.toml --plot nav.png\n  \
-    rlpath navigate --map ../shared/benchmarks/movingai/maze-32-32-4.map --subgoals astar\n  \
+    rlpath navigate --map ../shared/benchmarks/movingai/maze-32-32-4.map --subgoals exact --shield\n  \
     rlpath navigate --map my.toml --start 2,3 --goal 18,17 --json")]
 pub struct Args {
     /// The map file (TOML, or a MovingAI `.map`).
@@ -38,10 +38,20 @@ pub struct Args {
     /// policies/navigator).
     #[arg(long, value_name = "DIR")]
     pub policy: Option<PathBuf>,
-    /// `astar`: give the policy the next waypoint of a grid A* path as its goal (a global
-    /// plan with learned control); `none` (default): the goal itself.
-    #[arg(long, default_value = "none", value_parser = ["none", "astar"])]
+    /// `exact` or `astar`: give the policy the next waypoint (the carrot, at most
+    /// --lookahead ahead) of an exact shortest path or a grid A* path as its goal, a global
+    /// plan with learned control; `none` (default): the goal itself.
+    #[arg(long, default_value = "none", value_parser = ["none", "astar", "exact"])]
     pub subgoals: String,
+    /// With subgoals: how far ahead on the path the policy's goal (the carrot) may be,
+    /// in world units.
+    #[arg(long, default_value_t = Subgoals::DEFAULT_LOOKAHEAD, value_parser = positive_length)]
+    pub lookahead: f64,
+    /// Check each move before it is made: a move the policy chooses that would be blocked
+    /// is replaced by the first free one among the policy's own exploring actions (or
+    /// shortened to its free part), so the robot never runs into an obstacle.
+    #[arg(long)]
+    pub shield: bool,
     /// Draw the map with the path taken and the exact shortest path (.png or .svg).
     #[arg(long, value_name = "OUT")]
     pub plot: Option<PathBuf>,
@@ -63,6 +73,14 @@ pub fn parse_point(s: &str) -> Result<Point, String> {
             .ok_or_else(|| format!("`{v}` is not a finite number"))
     };
     Ok(Point::new(num(x)?, num(y)?))
+}
+
+/// A positive, finite length (`--lookahead`).
+pub fn positive_length(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
+        _ => Err(format!("expected a positive number of world units, found `{s}`")),
+    }
 }
 
 /// The policy directory: the one given, else the bundled navigator.
@@ -107,13 +125,10 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             dir.display()
         );
     }
-    let subgoals = if args.subgoals == "astar" {
-        Subgoals::astar()
-    } else {
-        Subgoals::None
-    };
+    let subgoals = Subgoals::parse(&args.subgoals, args.lookahead).map_err(UsageError)?;
     let map = Arc::new(map);
-    let ep = nav.run(&map, start, goal, optimal.length, subgoals)?;
+    let control = Control::new(subgoals, args.shield);
+    let ep = nav.run(&map, start, goal, optimal.length, control)?;
     if let Some(out) = &args.plot {
         draw_paths(
             &map,
@@ -127,6 +142,8 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             "map": map_json(&map),
             "policy": dir.display().to_string(),
             "subgoals": subgoals.name(),
+            "shield": args.shield,
+            "shielded_moves": ep.shielded,
             "success": ep.success,
             "reached": ep.reached,
             "collisions": ep.collisions,
@@ -142,11 +159,12 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         }));
     } else {
         println!(
-            "{} on {} ({}), subgoals {}",
+            "{} on {} ({}), subgoals {}{}",
             dir.display(),
             map.name(),
             args.map.display(),
-            subgoals.name()
+            subgoals.name(),
+            if args.shield { ", shield on" } else { "" }
         );
         println!(
             "  outcome         {}",
@@ -172,6 +190,9 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             }
         );
         println!("  steps           {} of {}", ep.steps, ep.step_limit);
+        if args.shield {
+            println!("  shielded moves  {}", ep.shielded);
+        }
         println!(
             "  decisions       {:.0} per second",
             ep.decisions_per_second()

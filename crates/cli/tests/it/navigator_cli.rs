@@ -167,7 +167,7 @@ fn navigate_and_benchmark_run_a_policy_beside_the_planners() {
             "--count",
             "3",
             "--subgoals",
-            "astar",
+            "none,astar",
         ])
         .args(["--planners", "exact,apf", "--policy"])
         .arg(&run)
@@ -269,4 +269,64 @@ fn benchmark_reads_scenario_files_and_names_a_bad_suite() {
         .assert()
         .code(2)
         .stderr(predicate::str::contains("dijkstra"));
+}
+
+#[test]
+fn the_shield_keeps_the_bundled_navigator_off_the_obstacles() {
+    // Exact subgoals on 20 clutter maps of the test split: without the shield some of the
+    // bundled navigator's moves are blocked (each a failed episode); with it none is, and
+    // at least as many episodes succeed.
+    let out = rlpath()
+        .args(["benchmark", "--json", "--suite", "clutter", "--count", "20"])
+        .args(["--subgoals", "exact", "--shield", "also", "--planners", "none"])
+        .output()
+        .expect("runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let table: Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    let row = |method: &str| {
+        table
+            .as_array()
+            .and_then(|rows| {
+                rows.iter()
+                    .find(|r| r["method"] == method && r["group"] == "clutter")
+            })
+            .cloned()
+            .unwrap_or_else(|| panic!("no {method} row in {table}"))
+    };
+    let (bare, shielded) = (row("navigator+exact"), row("navigator+exact+shield"));
+    let rate = |r: &Value, k: &str| r[k].as_f64().expect("a rate");
+    assert!(rate(&bare, "collision_rate") > 0.0, "{bare}");
+    assert_eq!(rate(&shielded, "collision_rate"), 0.0, "{shielded}");
+    assert!(rate(&shielded, "success_rate") >= rate(&bare, "success_rate"));
+    assert!(rate(&shielded, "success_rate") >= 0.9, "{shielded}");
+
+    // `navigate --shield` says how many moves it changed.
+    let map = root().join("maps/map2.toml");
+    let out = rlpath()
+        .args(["navigate", "--json", "--subgoals", "exact", "--shield", "--map"])
+        .arg(&map)
+        .output()
+        .expect("runs");
+    assert!(out.status.success());
+    let v: Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    assert_eq!(v["shield"], true);
+    assert_eq!(v["subgoals"], "exact");
+    assert_eq!(v["collisions"], 0, "{v}");
+    assert!(v["shielded_moves"].as_u64().is_some(), "{v}");
+    // A bad --subgoals or --lookahead is named.
+    rlpath()
+        .args(["benchmark", "--suite", "sparse", "--subgoals", "none,dijkstra"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("--subgoals"));
+    rlpath()
+        .args(["navigate", "--lookahead", "0", "--map"])
+        .arg(&map)
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("--lookahead"));
 }

@@ -32,7 +32,7 @@ use rlpath_train::metrics::{optimal_to_region, spl_term};
 use serde::{Deserialize, Serialize};
 
 use crate::error::ExperimentError;
-use crate::navigate::{Navigator, Subgoals};
+use crate::navigate::{Control, Navigator};
 
 pub use output::{table_markdown, write_benchmark};
 pub use suite::{BenchEpisode, Suite, SuiteOptions, SuiteSpec};
@@ -40,18 +40,18 @@ pub use suite::{BenchEpisode, Suite, SuiteOptions, SuiteSpec};
 /// A method of a benchmark.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Method {
-    /// The loaded policy, with or without A* subgoals.
-    Policy(Subgoals),
+    /// The loaded policy, with or without A* subgoals and the shield.
+    Policy(Control),
     /// A classical planner.
     Planner(PlannerKind),
 }
 
 impl Method {
-    /// The method's name in tables: `navigator`, `navigator+astar`, or the planner's.
+    /// The method's name in tables: `navigator`, `navigator+astar`, `navigator+shield`,
+    /// `navigator+astar+shield`, or the planner's.
     pub fn name(&self) -> String {
         match self {
-            Method::Policy(Subgoals::None) => "navigator".into(),
-            Method::Policy(s) => format!("navigator+{}", s.name()),
+            Method::Policy(c) => c.method_name(),
             Method::Planner(k) => k.name().into(),
         }
     }
@@ -210,11 +210,11 @@ pub fn run_benchmark_with_examples(
     for method in methods {
         for (index, ep) in suite.episodes.iter().enumerate() {
             let (r, waypoints) = match method {
-                Method::Policy(subgoals) => {
+                Method::Policy(control) => {
                     let nav = policy.as_deref_mut().ok_or_else(|| {
                         ExperimentError::Usage("a policy method needs --policy".into())
                     })?;
-                    run_policy(nav, ep, index, *subgoals, &method.name())?
+                    run_policy(nav, ep, index, *control, &method.name())?
                 }
                 Method::Planner(kind) => run_one_planner(ep, index, *kind, seed)?,
             };
@@ -272,10 +272,10 @@ fn run_policy(
     nav: &mut Navigator,
     ep: &BenchEpisode,
     index: usize,
-    subgoals: Subgoals,
+    control: Control,
     name: &str,
 ) -> Result<(EpisodeResult, Vec<Point>), ExperimentError> {
-    let e = nav.run(&ep.map, ep.start, ep.goal, ep.optimal_length, subgoals)?;
+    let e = nav.run(&ep.map, ep.start, ep.goal, ep.optimal_length, control)?;
     let mut r = base(ep, index, name);
     r.success = e.success;
     r.collided = e.collisions > 0;

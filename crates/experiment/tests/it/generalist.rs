@@ -4,7 +4,7 @@
 //! far more often than the same policy before training.
 
 use rlpath_experiment::benchmark::{run_benchmark, summarise, Method, SuiteOptions, SuiteSpec};
-use rlpath_experiment::{Navigator, Subgoals};
+use rlpath_experiment::{Control, Navigator};
 use rlpath_train::{Callback, RunConfig, RunDir, Trainer};
 use rlpath_worlds::Split;
 
@@ -56,7 +56,7 @@ fn test_success(nav: &mut Navigator) -> f64 {
         .expect("suite");
     let results = run_benchmark(
         &suite,
-        &[Method::Policy(Subgoals::None)],
+        &[Method::Policy(Control::PLAIN)],
         Some(nav),
         0,
         |_| {},

@@ -192,3 +192,53 @@ fn a_pool_repeats_its_maps_and_files_get_random_pairs() {
     let e = MapDistribution::new(&missing).unwrap_err().to_string();
     assert!(e.contains("no-such-dir"), "{e}");
 }
+
+#[test]
+fn local_episodes_put_the_goal_in_sight_and_in_range() {
+    let c = read(
+        "[maps]\nfamily = \"clutter\"\nlocal_fraction = 0.5\nlocal_range = 2.5\n\
+         eval_episodes = 3\n",
+    )
+    .unwrap();
+    assert_eq!((c.local_fraction, c.local_range), (0.5, 2.5));
+    assert_eq!(round_trip(&c), c);
+    let mut d = MapDistribution::new(&c).unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(7);
+    let mut local = 0;
+    for _ in 0..200 {
+        let ep = d.draw(&mut rng).unwrap();
+        let m = &ep.map;
+        assert!(m.point_free(ep.start) && m.point_free(ep.goal));
+        let dist = ep.start.dist(ep.goal);
+        assert!(dist > m.goal_tolerance());
+        if dist <= 2.5 && m.segment_free(ep.start, ep.goal) {
+            local += 1;
+            assert!((ep.optimal_length - dist).abs() < 1e-9, "straight: {ep:?}");
+        }
+    }
+    // Half of them local; the family's own pairs are at least 5 apart.
+    assert!((70..=130).contains(&local), "{local} local of 200");
+    // Evaluations are the validation split's own pairs, never local.
+    let plain = MapDistribution::new(&MapsConfig {
+        local_fraction: 0.0,
+        ..c.clone()
+    })
+    .unwrap();
+    for (a, b) in d.eval_set().iter().zip(plain.eval_set()) {
+        assert_eq!((a.start, a.goal), (b.start, b.goal));
+    }
+    // Without local episodes the key is not written (configs keep their hash).
+    let text = toml::to_string(&Doc {
+        maps: MapsConfig {
+            local_fraction: 0.0,
+            ..c.clone()
+        },
+    })
+    .unwrap();
+    assert!(!text.contains("local"), "{text}");
+    for bad in ["local_fraction = 1.5", "local_fraction = -0.1", "local_range = 0"] {
+        let c = read(&format!("[maps]\nfamily = \"sparse\"\n{bad}\n")).unwrap();
+        let e = MapDistribution::new(&c).unwrap_err().to_string();
+        assert!(e.contains(bad.split(' ').next().unwrap()), "{bad}: {e}");
+    }
+}
