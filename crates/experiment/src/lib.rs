@@ -12,8 +12,8 @@
 //!   `compare.json` ([`Manifest`]).
 //! - [`benchmark`]: policies and planners on the same episodes (suites of map files,
 //!   families, MovingAI scenarios), with success, collision and time-out rates and SPL.
-//! - [`navigate`]: a trained policy run on any map ([`Navigator`]), alone or under A*
-//!   subgoals ([`Subgoals`]).
+//! - [`navigate`]: a trained policy run on any map ([`Navigator`]), alone or under exact
+//!   or A* subgoals ([`Subgoals`]), with or without the shield ([`Control`]).
 //! - [`ExperimentError`].
 //!
 //! One run is `rlpath-train`'s; figures and `report.html` are `rlpath-report`'s.

@@ -553,7 +553,10 @@ mod tests {
             None,
         )
         .unwrap();
-        assert!(GridAstar::new(0.25).plan(&map).is_err(), "the grid misses it");
+        assert!(
+            GridAstar::new(0.25).plan(&map).is_err(),
+            "the grid misses it"
+        );
         let path = subgoal_path(&map, map.start(), map.goal(), Some(0.25)).unwrap();
         assert_eq!(path.first(), Some(&map.start()));
         assert_eq!(path.last(), Some(&map.goal()));

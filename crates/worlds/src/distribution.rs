@@ -3,7 +3,9 @@
 //! Each training episode is [`MapDistribution::draw`]n from the run's own random stream:
 //! a family (of a mix, with equal probability), a map of its train split (a new one each
 //! time, or one of the first `pool`), with the start/goal pair generated with it; or a
-//! map file, with a random free, reachable pair at least `min_distance` apart. Every
+//! map file, with a random free, reachable pair at least `min_distance` apart; with
+//! `local_fraction`, that fraction of them then gets a local pair instead (a goal in sight
+//! of the start, at most `local_range` away: [`crate::draw_local_pair`]). Every
 //! evaluation runs the same fixed episodes ([`MapDistribution::eval_set`]): maps of the
 //! validation split, or the files' own start and goal.
 
@@ -18,8 +20,7 @@ use rlpath_planners::validate_reachable;
 
 use crate::error::WorldsError;
 use crate::maps_config::{MapSource, MapsConfig};
-use crate::pair::draw_local_pair;
-use crate::{draw_pair, FamilySpec, Split};
+use crate::{draw_local_pair, draw_pair, FamilySpec, Split};
 
 /// How many candidate pairs a draw on a map file tries.
 const PAIR_TRIES: usize = 2_000;

@@ -129,7 +129,7 @@ pub use error::WorldsError;
 pub use generate::{Generated, LAYOUT_TRIES, PAIR_TRIES, PLANS_PER_LAYOUT};
 pub use layout::QUANTUM;
 pub use maps_config::{MapSource, MapsConfig};
-pub use pair::draw_pair;
+pub use pair::{draw_local_pair, draw_pair};
 pub use spec::{Family, FamilySpec, MazeAlgorithm, Orientation};
 pub use split::{map_rng, stream_id, Split, MAX_INDEX};
 pub use validate::{MAX_SIDE, MIN_SIDE};

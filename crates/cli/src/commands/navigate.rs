@@ -79,7 +79,9 @@ pub fn parse_point(s: &str) -> Result<Point, String> {
 pub fn positive_length(s: &str) -> Result<f64, String> {
     match s.parse::<f64>() {
         Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
-        _ => Err(format!("expected a positive number of world units, found `{s}`")),
+        _ => Err(format!(
+            "expected a positive number of world units, found `{s}`"
+        )),
     }
 }
 

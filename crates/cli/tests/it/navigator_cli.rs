@@ -278,7 +278,14 @@ fn the_shield_keeps_the_bundled_navigator_off_the_obstacles() {
     // at least as many episodes succeed.
     let out = rlpath()
         .args(["benchmark", "--json", "--suite", "clutter", "--count", "20"])
-        .args(["--subgoals", "exact", "--shield", "also", "--planners", "none"])
+        .args([
+            "--subgoals",
+            "exact",
+            "--shield",
+            "also",
+            "--planners",
+            "none",
+        ])
         .output()
         .expect("runs");
     assert!(
@@ -307,7 +314,14 @@ fn the_shield_keeps_the_bundled_navigator_off_the_obstacles() {
     // `navigate --shield` says how many moves it changed.
     let map = root().join("maps/map2.toml");
     let out = rlpath()
-        .args(["navigate", "--json", "--subgoals", "exact", "--shield", "--map"])
+        .args([
+            "navigate",
+            "--json",
+            "--subgoals",
+            "exact",
+            "--shield",
+            "--map",
+        ])
         .arg(&map)
         .output()
         .expect("runs");
@@ -319,7 +333,13 @@ fn the_shield_keeps_the_bundled_navigator_off_the_obstacles() {
     assert!(v["shielded_moves"].as_u64().is_some(), "{v}");
     // A bad --subgoals or --lookahead is named.
     rlpath()
-        .args(["benchmark", "--suite", "sparse", "--subgoals", "none,dijkstra"])
+        .args([
+            "benchmark",
+            "--suite",
+            "sparse",
+            "--subgoals",
+            "none,dijkstra",
+        ])
         .assert()
         .code(2)
         .stderr(predicate::str::contains("--subgoals"));

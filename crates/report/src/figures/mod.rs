@@ -199,50 +199,74 @@ pub enum Sample {
     Fill(RGBColor),
 }
 
-/// Draws legend entries side by side, centred in `area`.
+/// Draws legend entries side by side, centred in `area` (on more lines, in a smaller
+/// font, when they do not fit on one).
 pub fn legend_strip<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     entries: &[(Sample, String)],
 ) -> Result<(), String> {
     let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
-    let style =
-        TextStyle::from((FONT_FAMILY, 16).into_font()).pos(Pos::new(HPos::Left, VPos::Center));
     const SAMPLE: i32 = 30;
     const GAP: i32 = 26;
-    let widths: Vec<i32> = entries
-        .iter()
-        .map(|(_, text)| {
-            let tw = area
-                .estimate_text_size(text, &style)
-                .map_or(text.len() as u32 * 9, |s| s.0);
-            SAMPLE + 8 + tw as i32
-        })
-        .collect();
-    let total: i32 = widths.iter().sum::<i32>() + GAP * (entries.len() as i32 - 1).max(0);
     let (w, h) = area.dim_in_pixel();
-    let mut x = ((w as i32 - total) / 2).max(4);
-    let y = h as i32 / 2;
-    for ((sample, text), width) in entries.iter().zip(&widths) {
-        match *sample {
-            Sample::Line(c, width) => area.draw(&PathElement::new(
-                vec![(x, y), (x + SAMPLE, y)],
-                c.stroke_width(width),
-            )),
-            Sample::LineMarker(c) => area
-                .draw(&PathElement::new(
-                    vec![(x, y), (x + SAMPLE, y)],
-                    c.stroke_width(2),
-                ))
-                .and_then(|_| area.draw(&Circle::new((x + SAMPLE / 2, y), 4, c.filled()))),
-            Sample::Fill(c) => area.draw(&Rectangle::new(
-                [(x, y - 7), (x + SAMPLE, y + 7)],
-                c.filled(),
-            )),
+    let measure = |size: u32| -> (TextStyle, Vec<i32>) {
+        let style = TextStyle::from((FONT_FAMILY, size).into_font())
+            .pos(Pos::new(HPos::Left, VPos::Center));
+        let widths = entries
+            .iter()
+            .map(|(_, text)| {
+                let tw = area
+                    .estimate_text_size(text, &style)
+                    .map_or(text.len() as u32 * size / 2, |s| s.0);
+                SAMPLE + 8 + tw as i32
+            })
+            .collect();
+        (style, widths)
+    };
+    // One line when it fits; else lines of a smaller font, each as full as it goes.
+    let (mut style, mut widths) = measure(16);
+    let line_width = |ws: &[i32]| ws.iter().sum::<i32>() + GAP * (ws.len() as i32 - 1).max(0);
+    let mut lines: Vec<std::ops::Range<usize>> = Vec::new();
+    if line_width(&widths) <= w as i32 - 8 {
+        lines.push(0..entries.len());
+    } else {
+        (style, widths) = measure(13);
+        let mut start = 0;
+        for i in 0..entries.len() {
+            if i > start && line_width(&widths[start..=i]) > w as i32 - 8 {
+                lines.push(start..i);
+                start = i;
+            }
         }
-        .map_err(err)?;
-        area.draw_text(text, &style, (x + SAMPLE + 8, y))
+        lines.push(start..entries.len());
+    }
+    let n = lines.len() as i32;
+    for (row, range) in lines.into_iter().enumerate() {
+        let total = line_width(&widths[range.clone()]);
+        let mut x = ((w as i32 - total) / 2).max(4);
+        let y = (h as i32 * (2 * row as i32 + 1)) / (2 * n);
+        for ((sample, text), width) in entries[range.clone()].iter().zip(&widths[range]) {
+            match *sample {
+                Sample::Line(c, width) => area.draw(&PathElement::new(
+                    vec![(x, y), (x + SAMPLE, y)],
+                    c.stroke_width(width),
+                )),
+                Sample::LineMarker(c) => area
+                    .draw(&PathElement::new(
+                        vec![(x, y), (x + SAMPLE, y)],
+                        c.stroke_width(2),
+                    ))
+                    .and_then(|_| area.draw(&Circle::new((x + SAMPLE / 2, y), 4, c.filled()))),
+                Sample::Fill(c) => area.draw(&Rectangle::new(
+                    [(x, y - 6), (x + SAMPLE, y + 6)],
+                    c.filled(),
+                )),
+            }
             .map_err(err)?;
-        x += width + GAP;
+            area.draw_text(text, &style, (x + SAMPLE + 8, y))
+                .map_err(err)?;
+            x += width + GAP;
+        }
     }
     Ok(())
 }

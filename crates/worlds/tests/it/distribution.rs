@@ -236,7 +236,11 @@ fn local_episodes_put_the_goal_in_sight_and_in_range() {
     })
     .unwrap();
     assert!(!text.contains("local"), "{text}");
-    for bad in ["local_fraction = 1.5", "local_fraction = -0.1", "local_range = 0"] {
+    for bad in [
+        "local_fraction = 1.5",
+        "local_fraction = -0.1",
+        "local_range = 0",
+    ] {
         let c = read(&format!("[maps]\nfamily = \"sparse\"\n{bad}\n")).unwrap();
         let e = MapDistribution::new(&c).unwrap_err().to_string();
         assert!(e.contains(bad.split(' ').next().unwrap()), "{bad}: {e}");
