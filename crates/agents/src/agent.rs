@@ -59,6 +59,10 @@ pub trait Agent: Send {
     fn act_with_noise(&mut self, obs: &[f32], noise: &[f32], out: &mut [f32]);
     /// One gradient update on `batch`.
     fn update(&mut self, batch: &Batch, rng: &mut AgentRng) -> Result<UpdateStats, AgentError>;
+    /// Lets an update use up to `threads` threads (1 by default: the caller's only). The
+    /// critics' passes run side by side (`crate::critics`), so every result is the same
+    /// bit for bit whatever the count; only the time changes.
+    fn set_threads(&mut self, threads: usize);
     /// Gradient updates done so far.
     fn updates(&self) -> u64;
     /// Every parameter and optimiser state, named (the actor's first, as `actor.*`; see

@@ -1,11 +1,19 @@
 //! One or two Q networks `Q(s, a)` with optional target copies: the critics of SAC, TD3
 //! and DDPG.
+//!
+//! With [`Critics::set_threads`] above 1, the second critic's passes (forward,
+//! regression step, input gradient, target forward) run on a standing helper thread while
+//! the first critic's run on the caller's: every critic does exactly the arithmetic it
+//! does alone, and what is combined across critics (the minimum, the summed loss, the
+//! summed action gradient) is combined in the same order after both finish, so the
+//! results are the same bit for bit whatever the thread count.
 
 use rand::Rng;
 
 use rlpath_core::{Tensor, TensorMap};
 
 use crate::agent::{finite_params, AgentError};
+use crate::helper::Helper;
 use crate::losses::mse;
 use crate::net::{Net, Trained};
 use crate::nn::{Activation, NnError};
@@ -19,9 +27,43 @@ pub struct Critics {
     act_dim: usize,
     /// Per-critic Q values of the last [`Critics::forward`] (`[n][batch]`).
     pub q: Vec<Vec<f32>>,
-    grad: Vec<f32>,
+    /// Per-critic output gradients.
+    grad: Vec<Vec<f32>>,
+    /// Per-critic action gradients of [`Critics::min_q_and_action_grad`] (`[batch, act]`).
+    grad_act: Vec<Vec<f32>>,
+    /// Per-target Q values of [`Critics::target_min`].
+    target_q: Vec<Vec<f32>>,
     /// Which critic is the smallest, per sample.
     arg: Vec<usize>,
+    /// The thread the second critic's work goes to (none: all on the caller's).
+    helper: Option<Helper>,
+}
+
+/// Runs `f` on every item and returns the results in order: the second item on the
+/// helper (when there is one) while this thread does the others.
+fn each<T: Send, R: Send>(
+    items: Vec<T>,
+    helper: Option<&Helper>,
+    f: impl Fn(T) -> R + Sync,
+) -> Vec<R> {
+    let Some(helper) = helper.filter(|_| items.len() >= 2) else {
+        return items.into_iter().map(f).collect();
+    };
+    let mut items = items.into_iter();
+    let (Some(first), Some(second)) = (items.next(), items.next()) else {
+        unreachable!("two items at least")
+    };
+    let rest: Vec<T> = items.collect();
+    let f = &f;
+    let ((r0, mut tail), r1) = helper.join(
+        || (f(first), rest.into_iter().map(f).collect::<Vec<R>>()),
+        move || f(second),
+    );
+    let mut out = Vec::with_capacity(tail.len() + 2);
+    out.push(r0);
+    out.push(r1);
+    out.append(&mut tail);
+    out
 }
 
 impl Critics {
@@ -59,8 +101,21 @@ impl Critics {
             obs_dim,
             act_dim,
             q: vec![vec![0.0; max_batch]; n],
-            grad: vec![0.0; max_batch],
+            grad: vec![vec![0.0; max_batch]; n],
+            grad_act: vec![vec![0.0; max_batch * act_dim]; n],
+            target_q: vec![vec![0.0; max_batch]; n],
             arg: vec![0; max_batch],
+            helper: None,
+        }
+    }
+
+    /// Lets the per-critic work use up to `threads` threads (see the [module docs](self);
+    /// the results do not depend on it).
+    pub fn set_threads(&mut self, threads: usize) {
+        if threads <= 1 || self.online.len() < 2 {
+            self.helper = None;
+        } else if self.helper.is_none() {
+            self.helper = Helper::new();
         }
     }
 
@@ -74,20 +129,25 @@ impl Critics {
 
     /// Q values of every online critic at `(obs, act)`, into `self.q`.
     pub fn forward(&mut self, obs: &[f32], act: &[f32], batch: usize) {
-        for (c, q) in self.online.iter_mut().zip(&mut self.q) {
-            let out = c
-                .net
-                .forward_pair(obs, self.obs_dim, act, self.act_dim, batch);
+        let (od, ad) = (self.obs_dim, self.act_dim);
+        let pairs: Vec<_> = self.online.iter_mut().zip(&mut self.q).collect();
+        each(pairs, self.helper.as_ref(), |(c, q)| {
+            let out = c.net.forward_pair(obs, od, act, ad, batch);
             q[..batch].copy_from_slice(out);
-        }
+        });
     }
 
     /// `out[b] = min_i Q_target_i(obs_b, act_b)` (the only target for a single critic).
     pub fn target_min(&mut self, obs: &[f32], act: &[f32], batch: usize, out: &mut [f32]) {
+        let (od, ad) = (self.obs_dim, self.act_dim);
+        let pairs: Vec<_> = self.target.iter_mut().zip(&mut self.target_q).collect();
+        each(pairs, self.helper.as_ref(), |(t, q)| {
+            let v = t.forward_pair(obs, od, act, ad, batch);
+            q[..batch].copy_from_slice(v);
+        });
         out[..batch].fill(f32::INFINITY);
-        for t in &mut self.target {
-            let q = t.forward_pair(obs, self.obs_dim, act, self.act_dim, batch);
-            for (o, &v) in out.iter_mut().zip(q) {
+        for q in &self.target_q[..self.target.len()] {
+            for (o, &v) in out.iter_mut().zip(&q[..batch]) {
                 *o = o.min(v);
             }
         }
@@ -103,18 +163,20 @@ impl Critics {
         batch: usize,
         scale: f32,
     ) -> (f64, f64) {
+        let (od, ad) = (self.obs_dim, self.act_dim);
+        let pairs: Vec<_> = self.online.iter_mut().zip(&mut self.grad).collect();
+        let each_loss = each(pairs, self.helper.as_ref(), |(c, grad)| {
+            let q = c.net.forward_pair(obs, od, act, ad, batch);
+            let q_sum: f64 = q.iter().map(|&v| f64::from(v)).sum();
+            let loss = mse(q, &y[..batch], scale, &mut grad[..batch]);
+            c.step(&grad[..batch]);
+            (loss, q_sum)
+        });
         let mut loss = 0.0f64;
-        let mut q_sum = 0.0f64;
-        for (i, c) in self.online.iter_mut().enumerate() {
-            let q = c
-                .net
-                .forward_pair(obs, self.obs_dim, act, self.act_dim, batch);
-            if i == 0 {
-                q_sum = q.iter().map(|&v| f64::from(v)).sum();
-            }
-            loss += f64::from(mse(q, &y[..batch], scale, &mut self.grad[..batch]));
-            c.step(&self.grad[..batch]);
+        for (l, _) in &each_loss {
+            loss += f64::from(*l);
         }
+        let q_sum = each_loss.first().map_or(0.0, |&(_, q)| q);
         (loss, q_sum / batch as f64)
     }
 
@@ -122,6 +184,11 @@ impl Critics {
     /// `d (weight * sum_b min_q[b]) / d act` into `grad_act` (`[batch, act_dim]`): the
     /// gradient flows through whichever critic is the smaller for each sample. Weight
     /// gradients are not computed.
+    ///
+    /// Each critic's forward pass and its action gradient for every sample (`weight`
+    /// per row) are one piece of work, the critics side by side with a helper; then each
+    /// sample takes its row from the smaller critic. A row's input gradient depends on
+    /// that row alone, so this is the gradient of the masked sum, to the bit.
     pub fn min_q_and_action_grad(
         &mut self,
         obs: &[f32],
@@ -131,7 +198,24 @@ impl Critics {
         min_q: &mut [f32],
         grad_act: &mut [f32],
     ) {
-        self.forward(obs, act, batch);
+        let (od, ad) = (self.obs_dim, self.act_dim);
+        let w = od + ad;
+        let jobs: Vec<_> = self
+            .online
+            .iter_mut()
+            .zip(&mut self.q)
+            .zip(&mut self.grad)
+            .zip(&mut self.grad_act)
+            .collect();
+        each(jobs, self.helper.as_ref(), |(((c, q), grad), out)| {
+            let v = c.net.forward_pair(obs, od, act, ad, batch);
+            q[..batch].copy_from_slice(v);
+            grad[..batch].fill(weight);
+            let gin = c.net.input_grad(&grad[..batch], batch);
+            for b in 0..batch {
+                out[b * ad..(b + 1) * ad].copy_from_slice(&gin[b * w + od..b * w + w]);
+            }
+        });
         let n = self.online.len();
         for b in 0..batch {
             let mut best = 0;
@@ -142,24 +226,10 @@ impl Critics {
             }
             min_q[b] = self.q[best][b];
             self.arg[b] = best;
-        }
-        grad_act[..batch * self.act_dim].fill(0.0);
-        let w = self.obs_dim + self.act_dim;
-        for i in 0..n {
-            let mut any = false;
-            for b in 0..batch {
-                let chosen = self.arg[b] == i;
-                self.grad[b] = if chosen { weight } else { 0.0 };
-                any |= chosen;
-            }
-            if !any {
-                continue;
-            }
-            let gin = self.online[i].net.input_grad(&self.grad[..batch], batch);
-            for b in 0..batch {
-                for j in 0..self.act_dim {
-                    grad_act[b * self.act_dim + j] += gin[b * w + self.obs_dim + j];
-                }
+            // `0.0 +`: a zero of either sign comes out as the sum over the critics' masked
+            // gradients gives it (+0).
+            for j in 0..ad {
+                grad_act[b * ad + j] = 0.0 + self.grad_act[best][b * ad + j];
             }
         }
     }

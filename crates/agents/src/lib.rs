@@ -21,6 +21,7 @@
 
 pub mod agent;
 pub mod critics;
+mod helper;
 pub mod losses;
 pub mod net;
 pub mod nn;

@@ -530,6 +530,10 @@ impl Agent for Sac {
         Ok(stats)
     }
 
+    fn set_threads(&mut self, threads: usize) {
+        self.critics.set_threads(threads);
+    }
+
     fn updates(&self) -> u64 {
         self.updates
     }

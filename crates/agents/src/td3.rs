@@ -288,6 +288,10 @@ impl Agent for Td3 {
         })
     }
 
+    fn set_threads(&mut self, threads: usize) {
+        self.critics.set_threads(threads);
+    }
+
     fn updates(&self) -> u64 {
         self.updates
     }

@@ -57,7 +57,9 @@ pub enum JobResult {
     Failed(TrainError),
 }
 
-/// Runs `jobs` on `workers` threads; `on_done(index, &result)` is called as each finishes
+/// Runs `jobs` on `workers` threads, each run's updates on as many threads as the cores
+/// left per worker allow (at most 2, the two critics; the results do not depend on it:
+/// `Trainer::with_threads`); `on_done(index, &result)` is called as each finishes
 /// (from the worker's thread). Once `stop()` returns true no further job starts (those
 /// left are [`JobResult::NotStarted`], without a call to `on_done`) and running jobs stop
 /// at their next episode boundary ([`JobResult::Interrupted`]). Returns the results in job
@@ -71,8 +73,11 @@ pub fn run_jobs(
     let next = AtomicUsize::new(0);
     let results: Mutex<Vec<Option<JobResult>>> =
         Mutex::new((0..jobs.len()).map(|_| None).collect());
+    let workers = workers.max(1).min(jobs.len().max(1));
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let threads = (cores / workers).clamp(1, 2);
     std::thread::scope(|scope| {
-        for _ in 0..workers.max(1).min(jobs.len().max(1)) {
+        for _ in 0..workers {
             scope.spawn(|| loop {
                 let i = next.fetch_add(1, Ordering::Relaxed);
                 let Some(job) = jobs.get(i) else { break };
@@ -82,7 +87,7 @@ pub fn run_jobs(
                     }
                     continue;
                 }
-                let r = run_one(job, stop);
+                let r = run_one(job, stop, threads);
                 on_done(i, &r);
                 if let Ok(mut all) = results.lock() {
                     all[i] = Some(r);
@@ -103,7 +108,7 @@ pub fn run_jobs(
         .collect()
 }
 
-fn run_one(job: &Job, stop: &(dyn Fn() -> bool + Sync)) -> JobResult {
+fn run_one(job: &Job, stop: &(dyn Fn() -> bool + Sync), threads: usize) -> JobResult {
     if let Some(s) = finished(&job.dir) {
         return JobResult::Resumed(s);
     }
@@ -111,7 +116,8 @@ fn run_one(job: &Job, stop: &(dyn Fn() -> bool + Sync)) -> JobResult {
         // Locks the directory; an interrupted attempt of the same run is resumed from its
         // last checkpoint, anything else there is cleared first.
         let (mut rundir, state) = RunDir::open_or_resume(job.dir.clone(), &job.config, &job.map)?;
-        let trainer = Trainer::new(job.config.clone(), job.map.clone(), job.optimal_path_length)?;
+        let trainer = Trainer::new(job.config.clone(), job.map.clone(), job.optimal_path_length)?
+            .with_threads(threads);
         let mut stopper = StopWhen(stop);
         let outcome = {
             let mut cbs: [&mut dyn Callback; 2] = [&mut rundir, &mut stopper];

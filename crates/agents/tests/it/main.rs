@@ -2,3 +2,4 @@
 
 mod act_noise;
 mod nn_alloc;
+mod threads;

@@ -53,6 +53,11 @@ pub struct Args {
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
+    /// Threads for each gradient update: with 2, the two critics' passes run side by side
+    /// (SAC, TD3; DDPG has one critic). Results are the same bit for bit for any count;
+    /// default: 2 on a machine of two cores or more, else 1.
+    #[arg(long, value_parser = clap::value_parser!(u16).range(1..=256))]
+    pub threads: Option<u16>,
     /// Go on with the interrupted (Ctrl-C, SIGTERM, killed, crashed) run in RUN_DIR from
     /// its last checkpoint (`state.bin`: networks, optimiser states, replay buffer,
     /// random streams, episode counter), with its own config.toml and map.toml; the run
@@ -188,6 +193,11 @@ fn prepare_resume(args: &Args, dir: &std::path::Path) -> anyhow::Result<Option<P
     }))
 }
 
+/// Threads for an update by default: the two critics' work needs two; more would idle.
+pub fn default_threads() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get().min(2))
+}
+
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let prepared = match &args.resume {
         None => prepare_new(&args)?,
@@ -196,6 +206,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             None => return Ok(ExitCode::SUCCESS),
         },
     };
+    let threads = args.threads.map_or_else(default_threads, usize::from);
     let Prepared {
         mut rundir,
         trainer,
@@ -204,6 +215,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         optimal,
         algo,
     } = prepared;
+    let trainer = trainer.with_threads(threads);
     interrupt::install().map_err(anyhow::Error::msg)?;
     let mut progress = Progress::new(args.json || args.quiet);
     let mut stop = StopWhen(|| interrupt::requested().is_some());

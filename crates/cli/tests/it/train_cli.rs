@@ -9,6 +9,11 @@ use crate::common::{open_map, rlpath, root, TINY};
 
 /// Trains her-sac on the open map into `out` and returns summary.json (with run_dir).
 fn train(out: &Path, seed: u64) -> Value {
+    train_threads(out, seed, 1)
+}
+
+/// [`train`] with `--threads`.
+fn train_threads(out: &Path, seed: u64, threads: u32) -> Value {
     let output = rlpath()
         .args([
             "train",
@@ -25,6 +30,7 @@ fn train(out: &Path, seed: u64) -> Value {
         .arg("--out")
         .arg(out)
         .args(TINY)
+        .args(["--threads", &threads.to_string()])
         .output()
         .expect("runs");
     assert!(
@@ -131,6 +137,21 @@ fn same_seed_gives_identical_episodes_csv() {
     assert_eq!(ea, eb);
     assert_eq!(va, vb);
     assert_eq!(ea.lines().count(), 9);
+    // Two threads per update: the same run, to the checkpoint's bytes.
+    let c = tempfile::tempdir().expect("tempdir");
+    let two = train_threads(c.path(), 5, 2);
+    assert_eq!(read(&two), (ea, va));
+    let weights = |s: &Value| {
+        let dir = PathBuf::from(s["run_dir"].as_str().expect("run_dir"));
+        std::fs::read(dir.join("checkpoint.safetensors")).expect("checkpoint")
+    };
+    assert_eq!(weights(&two), weights(&train(a.path(), 5)));
+    rlpath()
+        .args(["train", "--threads", "0", "--algo", "sac", "--map"])
+        .arg(open_map())
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("--threads"));
 }
 
 #[test]

@@ -66,6 +66,8 @@ pub struct Trainer {
     /// evaluation episodes).
     optimal_path_length: f64,
     worlds: Option<MapDistribution>,
+    /// Threads an update may use ([`Trainer::with_threads`]).
+    threads: usize,
 }
 
 /// A run in progress: what the steps change from one episode to the next.
@@ -209,6 +211,7 @@ impl Trainer {
             map,
             optimal_path_length,
             worlds: None,
+            threads: 1,
         })
     }
 
@@ -249,7 +252,22 @@ impl Trainer {
             map,
             optimal_path_length: optimal,
             worlds: Some(worlds),
+            threads: 1,
         })
+    }
+
+    /// Lets each gradient update use up to `threads` threads (1 by default): the two
+    /// critics' passes side by side (`Agent::set_threads`). Every result is the same bit
+    /// for bit whatever the count (so it is no part of the configuration); the run takes
+    /// less time when the second thread has a core of its own.
+    pub fn with_threads(mut self, threads: usize) -> Self {
+        self.threads = threads.max(1);
+        self
+    }
+
+    /// Threads an update may use.
+    pub fn threads(&self) -> usize {
+        self.threads
     }
 
     /// The `[maps]` section, for a run over many maps.

@@ -49,7 +49,8 @@ impl<'t> Session<'t> {
         let (obs_dim, observation_dim, act_dim) =
             (env.obs_dim(), env.observation_dim(), env.action_dim());
         let mut rng = Streams::new(cfg.seed);
-        let agent = build_agent(cfg, obs_dim, &mut rng.init);
+        let mut agent = build_agent(cfg, obs_dim, &mut rng.init);
+        agent.set_threads(trainer.threads);
         let buffer = HerBuffer::new(
             cfg.replay_for_algo(),
             discount(cfg),

@@ -1,0 +1,213 @@
+//! [`Helper`]: a second thread that one network's work can be handed to for the length of
+//! a call, the caller doing other work meanwhile (the critics' passes side by side).
+//!
+//! Spawning a thread per call costs about 80 microseconds on the 2-core machine of
+//! BENCHMARKS.md, a fifth of a critic's pass, and waking a parked thread about 9 each
+//! way. So the helper stands, and after each job it spins for a while (`SPIN`) before
+//! parking: the next job of an update comes within a few hundred microseconds. The caller
+//! spins the same way while it waits for the helper's result.
+
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::sync::atomic::{AtomicU32, Ordering};
+use std::sync::{Arc, Mutex, PoisonError};
+use std::thread::{JoinHandle, Thread};
+use std::time::{Duration, Instant};
+
+type Job = Box<dyn FnOnce() + Send + 'static>;
+
+/// How long either side spins before it parks.
+const SPIN: Duration = Duration::from_micros(300);
+
+const IDLE: u32 = 0;
+const POSTED: u32 = 1;
+const DONE: u32 = 2;
+const PANICKED: u32 = 3;
+const SHUTDOWN: u32 = 4;
+
+struct Shared {
+    state: AtomicU32,
+    job: Mutex<Option<Job>>,
+    /// The thread waiting for the job's end.
+    caller: Mutex<Option<Thread>>,
+}
+
+/// Spins (then parks) until `state` is one of `until`; returns it.
+fn wait_for(state: &AtomicU32, until: &[u32]) -> u32 {
+    let start = Instant::now();
+    let mut spins = 0u32;
+    loop {
+        let s = state.load(Ordering::Acquire);
+        if until.contains(&s) {
+            return s;
+        }
+        spins = spins.wrapping_add(1);
+        if !spins.is_multiple_of(64) || start.elapsed() < SPIN {
+            std::hint::spin_loop();
+        } else {
+            // Woken by the other side's `unpark` (or after a millisecond, whichever first:
+            // a missed wake-up costs no more than that).
+            std::thread::park_timeout(Duration::from_millis(1));
+        }
+    }
+}
+
+/// A standing worker thread. See the [module docs](self).
+pub(crate) struct Helper {
+    shared: Arc<Shared>,
+    thread: Option<JoinHandle<()>>,
+}
+
+impl Helper {
+    /// Starts the thread; `None` if the system refuses one (the work then stays on the
+    /// caller's thread).
+    pub fn new() -> Option<Self> {
+        let shared = Arc::new(Shared {
+            state: AtomicU32::new(IDLE),
+            job: Mutex::new(None),
+            caller: Mutex::new(None),
+        });
+        let s = shared.clone();
+        let thread = std::thread::Builder::new()
+            .name("rlpath-helper".into())
+            .spawn(move || loop {
+                if wait_for(&s.state, &[POSTED, SHUTDOWN]) == SHUTDOWN {
+                    return;
+                }
+                let job = s.job.lock().unwrap_or_else(PoisonError::into_inner).take();
+                let ok = job.is_some_and(|job| catch_unwind(AssertUnwindSafe(job)).is_ok());
+                s.state
+                    .store(if ok { DONE } else { PANICKED }, Ordering::Release);
+                if let Some(t) = s
+                    .caller
+                    .lock()
+                    .unwrap_or_else(PoisonError::into_inner)
+                    .as_ref()
+                {
+                    t.unpark();
+                }
+            })
+            .ok()?;
+        Some(Self {
+            shared,
+            thread: Some(thread),
+        })
+    }
+
+    /// Runs `here` on this thread and `there` on the helper, side by side, and returns
+    /// both results once both are done. A panic in either is raised here, after both
+    /// have finished.
+    pub fn join<A, B, RA, RB>(&self, here: A, there: B) -> (RA, RB)
+    where
+        A: FnOnce() -> RA,
+        B: FnOnce() -> RB + Send,
+        RB: Send,
+    {
+        let mut slot: Option<RB> = None;
+        let out = &mut slot;
+        let job: Box<dyn FnOnce() + Send + '_> = Box::new(move || *out = Some(there()));
+        // SAFETY: the job borrows from this frame (`slot` and what `there` captures). Only
+        // the helper runs it, and it sets the state to DONE or PANICKED when the job has
+        // finished; `Wait` below waits for that before this function returns or unwinds,
+        // so every borrow outlives the job's run.
+        let job: Job = unsafe { std::mem::transmute::<Box<dyn FnOnce() + Send + '_>, Job>(job) };
+        let sh = &*self.shared;
+        *sh.caller.lock().unwrap_or_else(PoisonError::into_inner) = Some(std::thread::current());
+        *sh.job.lock().unwrap_or_else(PoisonError::into_inner) = Some(job);
+        sh.state.store(POSTED, Ordering::Release);
+        if let Some(t) = &self.thread {
+            t.thread().unpark();
+        }
+        /// Waits for the helper's end of the job when dropped (on the way out of a panic in
+        /// `here` too); `ok` says whether it finished without panicking.
+        struct Wait<'a> {
+            state: &'a AtomicU32,
+            ok: Option<bool>,
+        }
+        impl Wait<'_> {
+            fn finish(&mut self) -> bool {
+                *self.ok.get_or_insert_with(|| {
+                    let s = wait_for(self.state, &[DONE, PANICKED]);
+                    self.state.store(IDLE, Ordering::Release);
+                    s == DONE
+                })
+            }
+        }
+        impl Drop for Wait<'_> {
+            fn drop(&mut self) {
+                self.finish();
+            }
+        }
+        let mut wait = Wait {
+            state: &sh.state,
+            ok: None,
+        };
+        let a = here();
+        let ok = wait.finish();
+        drop(wait);
+        match (ok, slot) {
+            (true, Some(b)) => (a, b),
+            _ => panic!("a network pass on the helper thread panicked"),
+        }
+    }
+}
+
+impl Drop for Helper {
+    fn drop(&mut self) {
+        self.shared.state.store(SHUTDOWN, Ordering::Release);
+        if let Some(t) = self.thread.take() {
+            t.thread().unpark();
+            let _ = t.join();
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn both_sides_run_and_borrow_from_the_caller() {
+        let h = Helper::new().expect("a thread");
+        let mut left = vec![1, 2, 3];
+        let mut right = vec![10i64, 20];
+        for k in 1..=100 {
+            let (a, b) = h.join(
+                || {
+                    left.iter_mut().for_each(|v| *v += 1);
+                    left.len()
+                },
+                || {
+                    right.iter_mut().for_each(|v| *v += 3);
+                    right.iter().sum::<i64>()
+                },
+            );
+            assert_eq!((a, b), (3, 30 + 6 * k));
+            if k % 25 == 0 {
+                // Long enough for the helper to park: it is woken again.
+                std::thread::sleep(Duration::from_millis(3));
+            }
+        }
+        assert_eq!(left, [101, 102, 103]);
+        assert_eq!(right, [310, 320]);
+    }
+
+    #[test]
+    fn a_panic_on_either_side_is_raised_on_the_caller_and_the_helper_goes_on() {
+        let h = Helper::new().expect("a thread");
+        let r = catch_unwind(AssertUnwindSafe(|| {
+            h.join(|| 1, || -> i32 { panic!("boom") })
+        }));
+        assert!(r.is_err());
+        assert_eq!(h.join(|| 1, || 2), (1, 2));
+        let mut touched = false;
+        let r = catch_unwind(AssertUnwindSafe(|| {
+            h.join(|| -> i32 { panic!("here") }, || touched = true)
+        }));
+        assert!(r.is_err());
+        assert!(
+            touched,
+            "the helper's side ran to its end before the unwinding went on"
+        );
+        assert_eq!(h.join(|| 3, || 4), (3, 4));
+    }
+}
