@@ -24,7 +24,8 @@
 //! until the step limit. The shield also breaks standstills: when the last
 //! `STALL_STEPS` (8) positions all lie within `STALL_RADIUS` (1) of the one before them,
 //! the policy acts with its exploring (sampled) actions until it moves on, where a greedy
-//! policy would dither in front of a narrow door for ever.
+//! policy would dither in front of a narrow door for ever, and the subgoal path (if any)
+//! is planned again from where the robot stands, at most once per `STALL_STEPS` steps.
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -244,6 +245,7 @@ impl Navigator {
             .limit(optimal_length, env.max_action());
         env.set_step_limit(step_limit);
         let t_plan = Instant::now();
+        // The carrot, its lookahead and the grid's resolution (none: exact paths).
         let mut path = match control.subgoals {
             Subgoals::None => None,
             Subgoals::Astar {
@@ -252,13 +254,16 @@ impl Navigator {
             } => Some((
                 Carrot::new(subgoal_path(map, start, goal, Some(resolution))?),
                 lookahead,
+                Some(resolution),
             )),
             Subgoals::Exact { lookahead } => Some((
                 Carrot::new(subgoal_path(map, start, goal, None)?),
                 lookahead,
+                None,
             )),
         };
-        let planning_seconds = t_plan.elapsed().as_secs_f64();
+        let mut planning_seconds = t_plan.elapsed().as_secs_f64();
+        let mut replanned_at = 0usize;
         let (od, n) = (env.observation_dim(), env.obs_dim());
         let mut obs = vec![0.0f32; n];
         let mut a = vec![0.0f32; env.action_dim()];
@@ -269,23 +274,34 @@ impl Navigator {
         let mut shielded = 0u32;
         self.rng = Streams::new(self.config.seed).act;
         loop {
-            let t = Instant::now();
-            match path.as_mut() {
-                None => env.write_obs(&mut obs),
-                Some((carrot, lookahead)) => {
-                    let target = carrot.next(map, env.position(), *lookahead);
-                    env.write_observation(&mut obs[..od]);
-                    env.write_goal(env.position(), target, &mut obs[od..]);
-                }
-            }
             // A standstill: the last STALL_STEPS positions all within STALL_RADIUS of
-            // the one before them; the policy's exploring actions then, until it leaves.
+            // the one before them; the policy's exploring actions then, until it leaves,
+            // and a new subgoal path from where it stands (once per STALL_STEPS steps).
             let n = waypoints.len();
             let stalled = control.shield
                 && n > STALL_STEPS
                 && waypoints[n - STALL_STEPS..]
                     .iter()
                     .all(|p| p.dist(waypoints[n - 1 - STALL_STEPS]) < STALL_RADIUS);
+            if let Some((carrot, _, resolution)) = path.as_mut() {
+                if stalled && n >= replanned_at + STALL_STEPS {
+                    let t_plan = Instant::now();
+                    if let Ok(p) = subgoal_path(map, env.position(), goal, *resolution) {
+                        *carrot = Carrot::new(p);
+                    }
+                    planning_seconds += t_plan.elapsed().as_secs_f64();
+                    replanned_at = n;
+                }
+            }
+            let t = Instant::now();
+            match path.as_mut() {
+                None => env.write_obs(&mut obs),
+                Some((carrot, lookahead, _)) => {
+                    let target = carrot.next(map, env.position(), *lookahead);
+                    env.write_observation(&mut obs[..od]);
+                    env.write_goal(env.position(), target, &mut obs[od..]);
+                }
+            }
             self.agent.act(&obs, stalled, &mut self.rng, &mut a);
             for (o, &v) in action.iter_mut().zip(&a) {
                 *o = f64::from(v) * m;

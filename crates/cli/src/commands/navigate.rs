@@ -49,7 +49,9 @@ pub struct Args {
     pub lookahead: f64,
     /// Check each move before it is made: a move the policy chooses that would be blocked
     /// is replaced by the first free one among the policy's own exploring actions (or
-    /// shortened to its free part), so the robot never runs into an obstacle.
+    /// slid along the obstacle, or shortened to its free part), so the robot never runs
+    /// into an obstacle; a standstill is broken by exploring actions and a new subgoal
+    /// path from where the robot stands.
     #[arg(long)]
     pub shield: bool,
     /// Draw the map with the path taken and the exact shortest path (.png or .svg).
