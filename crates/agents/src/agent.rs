@@ -63,6 +63,9 @@ pub trait Agent: Send {
     /// critics' passes run side by side (`crate::critics`), so every result is the same
     /// bit for bit whatever the count; only the time changes.
     fn set_threads(&mut self, threads: usize);
+    /// `|Q - y|` of the first critic per row of the last update's batch, when it was
+    /// weighted (prioritised replay: `Batch::weight`); empty otherwise.
+    fn td_errors(&self) -> &[f32];
     /// Gradient updates done so far.
     fn updates(&self) -> u64;
     /// Every parameter and optimiser state, named (the actor's first, as `actor.*`; see

@@ -14,7 +14,7 @@ use rlpath_core::{Tensor, TensorMap};
 
 use crate::agent::{finite_params, AgentError};
 use crate::helper::Helper;
-use crate::losses::mse;
+use crate::losses::{mse, weighted_mse};
 use crate::net::{Net, Trained};
 use crate::nn::{Activation, NnError};
 use crate::tensors::{load_mlp, load_trained, save_net, save_trained};
@@ -37,6 +37,9 @@ pub struct Critics {
     arg: Vec<usize>,
     /// The thread the second critic's work goes to (none: all on the caller's).
     helper: Option<Helper>,
+    /// `|Q_1 - y|` per row of the last weighted [`Critics::regress`] (prioritised replay's
+    /// TD errors).
+    pub td: Vec<f32>,
 }
 
 /// Runs `f` on every item and returns the results in order: the second item on the
@@ -106,6 +109,7 @@ impl Critics {
             target_q: vec![vec![0.0; max_batch]; n],
             arg: vec![0; max_batch],
             helper: None,
+            td: Vec::new(),
         }
     }
 
@@ -154,21 +158,45 @@ impl Critics {
     }
 
     /// One regression step of every critic towards `y`: loss `scale * mean (Q - y)^2`
-    /// summed over the critics (SAC: 0.5, TD3: 1.0). Returns the loss and the mean Q.
+    /// summed over the critics (SAC: 0.5, TD3: 1.0), each row weighted by `weight` when
+    /// it is not empty (prioritised replay; then [`Critics::td`] gets `|Q_1 - y|` per
+    /// row, before the step). Returns the loss and the mean Q.
+    #[allow(clippy::too_many_arguments)] // the batch's parts, named at every call
     pub fn regress(
         &mut self,
         obs: &[f32],
         act: &[f32],
         y: &[f32],
+        weight: &[f32],
         batch: usize,
         scale: f32,
     ) -> (f64, f64) {
         let (od, ad) = (self.obs_dim, self.act_dim);
+        let weighted = !weight.is_empty();
+        if weighted {
+            self.td.resize(batch, 0.0);
+        }
+        let td = &mut self.td;
         let pairs: Vec<_> = self.online.iter_mut().zip(&mut self.grad).collect();
-        let each_loss = each(pairs, self.helper.as_ref(), |(c, grad)| {
+        let mut td_slot = weighted.then_some(td);
+        let jobs: Vec<_> = pairs
+            .into_iter()
+            .enumerate()
+            .map(|(i, p)| (p, if i == 0 { td_slot.take() } else { None }))
+            .collect();
+        let each_loss = each(jobs, self.helper.as_ref(), |((c, grad), td)| {
             let q = c.net.forward_pair(obs, od, act, ad, batch);
             let q_sum: f64 = q.iter().map(|&v| f64::from(v)).sum();
-            let loss = mse(q, &y[..batch], scale, &mut grad[..batch]);
+            let loss = if weighted {
+                if let Some(td) = td {
+                    for ((d, &q), &y) in td.iter_mut().zip(q).zip(&y[..batch]) {
+                        *d = (q - y).abs();
+                    }
+                }
+                weighted_mse(q, &y[..batch], &weight[..batch], scale, &mut grad[..batch])
+            } else {
+                mse(q, &y[..batch], scale, &mut grad[..batch])
+            };
             c.step(&grad[..batch]);
             (loss, q_sum)
         });

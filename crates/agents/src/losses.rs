@@ -27,6 +27,26 @@ pub fn mse<T: Scalar>(pred: &[T], target: &[T], scale: T, grad: &mut [T]) -> T {
     loss
 }
 
+/// `scale * mean w (pred - target)^2` with per-row weights `w` (prioritised replay's
+/// importance weights); writes `d loss / d pred` into `grad`.
+pub fn weighted_mse<T: Scalar>(
+    pred: &[T],
+    target: &[T],
+    weight: &[T],
+    scale: T,
+    grad: &mut [T],
+) -> T {
+    let n = T::from_f64(pred.len() as f64);
+    let two = T::from_f64(2.0);
+    let mut loss = T::ZERO;
+    for (((p, t), w), g) in pred.iter().zip(target).zip(weight).zip(grad.iter_mut()) {
+        let d = *p - *t;
+        loss += scale * *w * d * d / n;
+        *g = two * scale * *w * d / n;
+    }
+    loss
+}
+
 /// SAC's temperature loss at `log_alpha` and its derivative in `log_alpha`.
 pub fn temperature<T: Scalar>(log_alpha: T, logp: &[T], target_entropy: T) -> (T, T) {
     let n = T::from_f64(logp.len() as f64);

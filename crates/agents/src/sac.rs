@@ -371,7 +371,7 @@ impl Sac {
         self.step_alpha(n);
         let (critic_loss, q_mean) =
             self.critics
-                .regress(&batch.obs, &batch.action, &self.y, n, 0.5);
+                .regress(&batch.obs, &batch.action, &self.y, &batch.weight, n, 0.5);
         finite(critic_loss, "critic", "loss", self.updates + 1)?;
         finite(q_mean, "critic", "q_value", self.updates + 1)?;
         // Actor against the updated critics: d(-mean min Q)/da.
@@ -430,7 +430,7 @@ impl Sac {
         bellman_targets(batch, gamma, &mut self.y[..n]);
         let (critic_loss, q_mean) =
             self.critics
-                .regress(&batch.obs, &batch.action, &self.y, n, 0.5);
+                .regress(&batch.obs, &batch.action, &self.y, &batch.weight, n, 0.5);
         finite(critic_loss, "critic", "loss", self.updates + 1)?;
         finite(q_mean, "critic", "q_value", self.updates + 1)?;
         // Policy (eq. 20), with the gradient taken before the critic step above.
@@ -532,6 +532,10 @@ impl Agent for Sac {
 
     fn set_threads(&mut self, threads: usize) {
         self.critics.set_threads(threads);
+    }
+
+    fn td_errors(&self) -> &[f32] {
+        &self.critics.td
     }
 
     fn updates(&self) -> u64 {

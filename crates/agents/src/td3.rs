@@ -247,7 +247,7 @@ impl Agent for Td3 {
         bellman_targets(batch, gamma, &mut self.y[..n]);
         let (critic_loss, q_mean) =
             self.critics
-                .regress(&batch.obs, &batch.action, &self.y, n, 1.0);
+                .regress(&batch.obs, &batch.action, &self.y, &batch.weight, n, 1.0);
         finite(critic_loss, "critic", "loss", self.updates + 1)?;
         finite(q_mean, "critic", "q_value", self.updates + 1)?;
         self.updates += 1;
@@ -290,6 +290,10 @@ impl Agent for Td3 {
 
     fn set_threads(&mut self, threads: usize) {
         self.critics.set_threads(threads);
+    }
+
+    fn td_errors(&self) -> &[f32] {
+        &self.critics.td
     }
 
     fn updates(&self) -> u64 {

@@ -44,6 +44,12 @@ pub struct Batch {
     /// Environment steps between `obs` and `next_obs` (1 for one-step transitions; up to
     /// `n` for n-step returns): the target bootstraps with `gamma^horizon`.
     pub horizon: Vec<f32>,
+    /// Importance-sampling weights of prioritised replay, `[size]`, each in (0, 1]; empty
+    /// for uniform replay (every row weighs 1).
+    pub weight: Vec<f32>,
+    /// Where each row came from in a prioritised buffer (its transition's place, to give
+    /// its new priority back); empty for uniform replay.
+    pub index: Vec<usize>,
 }
 
 impl Batch {
@@ -72,6 +78,8 @@ impl Batch {
             next_obs: vec![0.0; n_obs],
             terminated: vec![0.0; size],
             horizon: vec![1.0; size],
+            weight: Vec::new(),
+            index: Vec::new(),
         })
     }
 
@@ -86,6 +94,10 @@ impl Batch {
         self.next_obs.resize(n_obs, 0.0);
         self.terminated.resize(size, 0.0);
         self.horizon.resize(size, 1.0);
+        if !self.weight.is_empty() {
+            self.weight.resize(size, 1.0);
+            self.index.resize(size, 0);
+        }
         Ok(())
     }
 

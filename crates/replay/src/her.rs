@@ -21,6 +21,7 @@ use rlpath_map::Point;
 use crate::episode::{Episode, StoredEpisode};
 use crate::error::{Error, ErrorKind};
 pub use crate::her_config::{Capacity, GoalStrategy, HerConfig};
+use crate::priority::{Priorities, PriorityState};
 use crate::store::EpisodeStore;
 use rlpath_core::Batch;
 
@@ -59,6 +60,8 @@ pub struct HerBuffer {
     goals: ObservationBuilder,
     /// The agent's discount, for n-step returns.
     gamma: f64,
+    /// Prioritised replay's priorities, when configured.
+    priorities: Option<Priorities>,
 }
 
 impl HerBuffer {
@@ -107,12 +110,18 @@ impl HerBuffer {
                 ),
             ));
         }
+        let priorities = config.priority.clone().map(|p| {
+            let mut pr = Priorities::new(p);
+            pr.push(store.num_transitions());
+            pr
+        });
         Ok(Self {
             config,
             store,
             reward,
             goals,
             gamma: discount,
+            priorities,
         })
     }
 
@@ -126,7 +135,59 @@ impl HerBuffer {
     /// Errors (and changes nothing) on inconsistent lengths, `T == 0`, non-finite values,
     /// or an episode longer than a transition capacity.
     pub fn push_episode(&mut self, ep: Episode) -> Result<(), Error> {
-        self.store.push(ep).map(|_| ())
+        let steps = ep.actions.len() / self.store.act_dim().max(1);
+        self.store.push(ep)?;
+        if let Some(p) = self.priorities.as_mut() {
+            p.push(steps);
+            p.keep_last(self.store.num_transitions());
+        }
+        Ok(())
+    }
+
+    /// Whether draws follow priorities ([`crate::priority`]).
+    pub fn is_prioritised(&self) -> bool {
+        self.priorities.is_some()
+    }
+
+    /// New priorities from the TD errors of the rows of the last sampled batch
+    /// (`batch.index`); nothing without prioritised replay.
+    pub fn update_priorities(&mut self, index: &[usize], td_errors: &[f32]) {
+        if let Some(p) = self.priorities.as_mut() {
+            p.update(index, td_errors);
+        }
+    }
+
+    /// The priorities to save with a run's state (none without prioritised replay).
+    pub fn priority_state(&self) -> Option<PriorityState> {
+        self.priorities.as_ref().map(Priorities::state)
+    }
+
+    /// Puts back saved priorities (a resumed run).
+    ///
+    /// # Errors
+    /// Priorities saved without prioritised replay configured, or the other way round,
+    /// or that do not fit the stored transitions.
+    pub fn restore_priorities(&mut self, state: Option<PriorityState>) -> Result<(), Error> {
+        match (self.config.priority.clone(), state) {
+            (None, None) => Ok(()),
+            (Some(config), Some(st)) => {
+                if st.values.len() != self.store.num_transitions() {
+                    return Err(Error::state(format!(
+                        "{} priorities for {} stored transitions",
+                        st.values.len(),
+                        self.store.num_transitions()
+                    )));
+                }
+                self.priorities = Some(Priorities::restore(config, st).map_err(Error::state)?);
+                Ok(())
+            }
+            (Some(_), None) => Err(Error::state(
+                "the run uses prioritised replay but its state has no priorities",
+            )),
+            (None, Some(_)) => Err(Error::state(
+                "the state has priorities but the run does not use prioritised replay",
+            )),
+        }
     }
 
     /// Episodes stored.
@@ -210,8 +271,23 @@ impl HerBuffer {
         let k = self.config.k;
         let n = self.config.n_step.max(1) as usize;
         let gamma = if n == 1 { 1.0 } else { self.gamma };
+        if self.priorities.is_some() {
+            batch.weight.resize(batch.size, 1.0);
+            batch.index.resize(batch.size, 0);
+        } else {
+            batch.weight.clear();
+            batch.index.clear();
+        }
         for i in 0..batch.size {
-            let Some((e, t)) = self.store.sample_transition(rng) else {
+            let picked = match &self.priorities {
+                None => self.store.sample_transition(rng),
+                Some(p) => p.draw(rng).and_then(|(index, w)| {
+                    batch.index[i] = index;
+                    batch.weight[i] = w as f32;
+                    self.store.locate(index)
+                }),
+            };
+            let Some((e, t)) = picked else {
                 return Err(Error::new(ErrorKind::EmptyBuffer));
             };
             let ep = self.store.get(e);
@@ -256,6 +332,13 @@ impl HerBuffer {
                 reward,
                 terminated,
             });
+        }
+        // Importance weights relative to the batch's largest.
+        let max = batch.weight.iter().copied().fold(0.0f32, f32::max);
+        if max > 0.0 {
+            for w in &mut batch.weight {
+                *w /= max;
+            }
         }
         Ok(())
     }

@@ -81,6 +81,9 @@ pub struct HerConfig {
     /// stopping where that goal is reached or the episode ends) and bootstraps from the
     /// observation `n` steps later (n-step HER, as in Yang et al. 2021, "MHER").
     pub n_step: u32,
+    /// Prioritised replay ([`crate::priority`]); none (uniform draws) by default.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub priority: Option<crate::PriorityConfig>,
 }
 
 impl Default for HerConfig {
@@ -90,6 +93,7 @@ impl Default for HerConfig {
             k: 4,
             capacity: Capacity::default(),
             n_step: 1,
+            priority: None,
         }
     }
 }
@@ -102,6 +106,9 @@ impl HerConfig {
                 "n_step",
                 format!("must be in 1..=100, found {}", self.n_step),
             ));
+        }
+        if let Some(p) = &self.priority {
+            p.validate()?;
         }
         self.capacity.validate()
     }
@@ -149,6 +156,7 @@ mod tests {
             k: 2,
             capacity: Capacity::Transitions(500),
             n_step: 1,
+            priority: None,
         };
         let json = serde_json::to_string(&c).unwrap();
         assert_eq!(

@@ -12,6 +12,8 @@
 //! - [`Batch`] (from `rlpath-core`): the minibatch both buffers fill in place (named
 //!   fields, row-major, `terminated` kept apart from time-outs); [`HerSample`] /
 //!   [`GoalSource`] describe where each relabelled row came from.
+//! - [`priority`]: prioritised replay over a [`HerBuffer`]'s transitions (an option,
+//!   [`PriorityConfig`]).
 //! - [`Error`] / [`ErrorKind`]: every bad input is an error, never a panic.
 //!
 //! Buffer states serialize with serde (points as `[f64; 2]`) for resuming runs.
@@ -20,6 +22,7 @@ pub mod episode;
 pub mod error;
 pub mod her;
 pub mod her_config;
+pub mod priority;
 pub mod store;
 pub mod transition;
 
@@ -27,6 +30,7 @@ pub use episode::{Episode, StoredEpisode};
 pub use error::{Error, ErrorKind};
 pub use her::{GoalSource, HerBuffer, HerSample};
 pub use her_config::{Capacity, GoalStrategy, HerConfig};
+pub use priority::{PriorityConfig, PriorityState};
 pub use store::EpisodeStore;
 pub use transition::{ReplayBuffer, Transition};
 

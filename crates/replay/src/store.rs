@@ -202,6 +202,17 @@ impl EpisodeStore {
         Some((e, (offset - self.starts[e]) as usize))
     }
 
+    /// The `index`-th stored transition, oldest first, as (stored episode index, step `t`).
+    pub(crate) fn locate(&self, index: usize) -> Option<(usize, usize)> {
+        let first = *self.starts.front()?;
+        let offset = first + index as u64;
+        if offset >= self.end {
+            return None;
+        }
+        let e = self.starts.partition_point(|&s| s <= offset) - 1;
+        Some((e, (offset - self.starts[e]) as usize))
+    }
+
     /// The stored episode at `index` (for indices from [`Self::sample_transition`]).
     #[inline]
     pub(crate) fn get(&self, index: usize) -> &StoredEpisode {

@@ -17,7 +17,7 @@ use std::borrow::Cow;
 use serde::{Deserialize, Serialize};
 
 use rlpath_core::Tensor;
-use rlpath_replay::EpisodeStore;
+use rlpath_replay::{EpisodeStore, PriorityState};
 
 use crate::identity::RunIdentity;
 use crate::records::History;
@@ -47,6 +47,10 @@ pub struct TrainState<'a> {
     pub history: Cow<'a, History>,
     /// The replay buffer's episodes and counters.
     pub replay: Cow<'a, EpisodeStore>,
+    /// Prioritised replay's priorities (absent without it, so that other runs' states
+    /// are unchanged).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub priorities: Option<PriorityState>,
 }
 
 impl TrainState<'_> {

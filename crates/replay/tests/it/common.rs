@@ -46,6 +46,7 @@ pub fn her(
             k,
             capacity,
             n_step: 1,
+            priority: None,
         },
         0.98,
         observation_dim,

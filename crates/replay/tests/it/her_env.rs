@@ -92,6 +92,7 @@ fn real_goal_rewards_and_terminations_match_the_env_bit_for_bit() {
             k: 0,
             capacity: Capacity::Episodes(100),
             n_step: 1,
+            priority: None,
         },
         0.98,
         env.observation_dim(),

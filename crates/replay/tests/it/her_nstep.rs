@@ -19,6 +19,7 @@ fn buffer(n_step: u32, k: u32) -> HerBuffer {
             k,
             capacity: Capacity::Episodes(100),
             n_step,
+            priority: None,
         },
         GAMMA,
         2,

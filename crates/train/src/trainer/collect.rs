@@ -105,7 +105,7 @@ impl Session<'_> {
                 let n = self.learner.owed_per_step(cfg.train.utd_ratio);
                 self.learner.learn(
                     self.agent.as_mut(),
-                    &self.buffer,
+                    &mut self.buffer,
                     &mut self.batch,
                     &mut self.rng,
                     n,

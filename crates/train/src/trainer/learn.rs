@@ -43,7 +43,7 @@ impl Learner {
     pub fn learn(
         &mut self,
         agent: &mut dyn Agent,
-        buffer: &HerBuffer,
+        buffer: &mut HerBuffer,
         batch: &mut Batch,
         rng: &mut Streams,
         n: usize,
@@ -55,6 +55,9 @@ impl Learner {
             let s = agent
                 .update(batch, &mut rng.update)
                 .map_err(|error| TrainError::Diverged { episode, error })?;
+            if buffer.is_prioritised() {
+                buffer.update_priorities(&batch.index, agent.td_errors());
+            }
             self.episode_loss += s.critic_loss;
             self.alpha = s.alpha.or(self.alpha);
         }

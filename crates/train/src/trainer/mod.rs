@@ -112,7 +112,7 @@ impl Session<'_> {
         if t.schedule == Schedule::PerEpisode && self.buffer.num_episodes() >= t.minimal_episodes {
             self.learner.learn(
                 self.agent.as_mut(),
-                &self.buffer,
+                &mut self.buffer,
                 &mut self.batch,
                 &mut self.rng,
                 t.n_train,
@@ -174,6 +174,7 @@ impl Session<'_> {
             agent: Cow::Borrowed(&tensors),
             history: Cow::Borrowed(&self.history),
             replay: Cow::Borrowed(self.buffer.store()),
+            priorities: self.buffer.priority_state(),
         };
         let snapshot = Snapshot {
             agent: self.agent.as_ref(),

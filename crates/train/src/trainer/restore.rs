@@ -152,6 +152,9 @@ impl<'t> Session<'t> {
                 "the state's replay buffer does not fit this run: {e}"
             ))
         })?;
+        self.buffer
+            .restore_priorities(st.priorities)
+            .map_err(|e| bad(format!("the state's replay priorities: {e}")))?;
         self.rng = st.rng.streams();
         self.history = st.history.into_owned();
         self.env_steps = st.env_steps;

@@ -165,13 +165,22 @@ fn assert_same_run(a: &Path, b: &Path) {
 #[test]
 fn stopped_and_resumed_runs_end_as_uninterrupted_ones_for_every_learner() {
     let root = tempfile::tempdir().expect("tempdir");
-    for (algo, extra) in [
+    for (i, (algo, extra)) in [
         (Algo::HerSac, &[][..]),
         (
             Algo::HerSacV1,
             &["train.noise_beta=1.0", "train.goal_start_fraction=0.3"][..],
         ),
         (Algo::Td3, &["train.noise_beta=2.0"][..]),
+        // Prioritised replay: the priorities and their tree are in the state.
+        (
+            Algo::HerSac,
+            &["replay.priority={ alpha = 0.6, beta = 0.4 }"][..],
+        ),
+        (
+            Algo::Td3,
+            &["replay.priority={ alpha = 1.0, beta = 1.0, epsilon = 0.01 }"][..],
+        ),
         (
             Algo::HerDdpg,
             &[
@@ -181,12 +190,16 @@ fn stopped_and_resumed_runs_end_as_uninterrupted_ones_for_every_learner() {
                 "train.random_goal_fraction=0.3",
             ][..],
         ),
-    ] {
+    ]
+    .into_iter()
+    .enumerate()
+    {
         let cfg = config(13, extra);
-        let whole = root.path().join(format!("{algo}-whole"));
+        let tag = format!("{i}-{algo}");
+        let whole = root.path().join(format!("{tag}-whole"));
         run_in(&whole, algo, &cfg, &mut []);
         // Stopped after episode 8 (between checkpoints 5 and 10), then resumed.
-        let parts = root.path().join(format!("{algo}-parts"));
+        let parts = root.path().join(format!("{tag}-parts"));
         run_in(&parts, algo, &cfg, &mut [&mut StopAt(8)]);
         assert_eq!(json(&parts.join("summary.json"))["complete"], false);
         assert_eq!(json(&parts.join("checkpoint.json"))["episode"], 8);

@@ -1,0 +1,274 @@
+//! The subgoals of [`Navigator::run`](super::Navigator::run): what the policy is told of
+//! the goal ([`Subgoals`]), the path the carrots lie on, and the carrot itself.
+
+use rlpath_map::{Map, Point};
+use rlpath_planners::{GridAstar, Planner};
+
+use crate::error::ExperimentError;
+
+/// How the policy is told where to go.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Subgoals {
+    /// The goal itself.
+    None,
+    /// Carrots on a grid A* path of `resolution` (world units), at most `lookahead` ahead.
+    Astar { resolution: f64, lookahead: f64 },
+    /// Carrots on the exact shortest path (the visibility graph), at most `lookahead`
+    /// ahead.
+    Exact { lookahead: f64 },
+}
+
+impl Subgoals {
+    /// The default resolution of the subgoal grid, in world units.
+    pub const DEFAULT_RESOLUTION: f64 = 0.25;
+    /// How far ahead the carrot is by default, in world units (one step of the paper's
+    /// robot: chosen on the families' validation split, BENCHMARKS.md).
+    pub const DEFAULT_LOOKAHEAD: f64 = 1.0;
+
+    /// A* subgoals with the defaults.
+    pub fn astar() -> Self {
+        Subgoals::Astar {
+            resolution: Self::DEFAULT_RESOLUTION,
+            lookahead: Self::DEFAULT_LOOKAHEAD,
+        }
+    }
+
+    /// Exact subgoals with the default lookahead.
+    pub fn exact() -> Self {
+        Subgoals::Exact {
+            lookahead: Self::DEFAULT_LOOKAHEAD,
+        }
+    }
+
+    /// `none`, `astar` or `exact` with the default resolution and this `lookahead`.
+    ///
+    /// # Errors
+    /// Another name.
+    pub fn parse(name: &str, lookahead: f64) -> Result<Self, String> {
+        match name {
+            "none" => Ok(Subgoals::None),
+            "astar" => Ok(Subgoals::Astar {
+                resolution: Self::DEFAULT_RESOLUTION,
+                lookahead,
+            }),
+            "exact" => Ok(Subgoals::Exact { lookahead }),
+            other => Err(format!(
+                "unknown subgoals `{other}`: expected none, astar or exact"
+            )),
+        }
+    }
+
+    /// `none`, `astar` or `exact`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Subgoals::None => "none",
+            Subgoals::Astar { .. } => "astar",
+            Subgoals::Exact { .. } => "exact",
+        }
+    }
+}
+
+/// Extra clearance the subgoal path keeps where it can, in world units: carrots on a path
+/// that grazes the grown obstacles would lead the policy into their edges, and a wide
+/// margin makes detours (0.15 chosen on the families' validation split, BENCHMARKS.md).
+pub const SUBGOAL_MARGIN: f64 = 0.15;
+
+/// The path the subgoals follow, start to goal: planned with [`SUBGOAL_MARGIN`] more
+/// clearance than the robot's (keeping the start and goal free of it), or with the
+/// robot's own clearance where the wider one finds no way; by the exact planner, or by a
+/// grid A* of `resolution` (which falls back on the exact planner where a passage is too
+/// narrow for the grid's cells).
+pub(super) fn subgoal_path(
+    map: &Map,
+    start: Point,
+    goal: Point,
+    resolution: Option<f64>,
+) -> Result<Vec<Point>, ExperimentError> {
+    let m = map.with_start_goal(start, goal)?;
+    let plan = |m: &Map| match resolution {
+        Some(r) => GridAstar::new(r).plan(m),
+        None => rlpath_planners::exact_shortest_path(m),
+    };
+    let mut wide = m.spec().clone();
+    wide.robot_radius += SUBGOAL_MARGIN;
+    if let Ok(w) = Map::new(wide) {
+        if let Ok(p) = plan(&w) {
+            return Ok(densify(&p.waypoints, 0.25));
+        }
+    }
+    if let Ok(p) = plan(&m) {
+        return Ok(densify(&p.waypoints, 0.25));
+    }
+    let p = rlpath_planners::exact_shortest_path(&m).map_err(|e| {
+        ExperimentError::Usage(format!("{}: no path for the subgoals: {e}", map.name()))
+    })?;
+    Ok(densify(&p.waypoints, 0.25))
+}
+
+/// The polyline with points at most `step` apart.
+fn densify(points: &[Point], step: f64) -> Vec<Point> {
+    let mut out = Vec::new();
+    for w in points.windows(2) {
+        let (p, q) = (w[0], w[1]);
+        let k = (p.dist(q) / step).ceil().max(1.0) as usize;
+        for i in 0..k {
+            let t = i as f64 / k as f64;
+            out.push(Point::new(p.x + t * (q.x - p.x), p.y + t * (q.y - p.y)));
+        }
+    }
+    if let Some(last) = points.last() {
+        out.push(*last);
+    }
+    out
+}
+
+/// Progress along a subgoal path, and the carrot ahead of it.
+pub(super) struct Carrot {
+    path: Vec<Point>,
+    /// The path point the robot has got to (never goes back).
+    progress: usize,
+}
+
+impl Carrot {
+    pub(super) fn new(path: Vec<Point>) -> Self {
+        Self { path, progress: 0 }
+    }
+
+    /// The subgoal for a robot at `pos`: the farthest path point from its progress on that
+    /// is within `lookahead` and in sight (the nearest path point ahead when none is).
+    pub(super) fn next(&mut self, map: &Map, pos: Point, lookahead: f64) -> Point {
+        let Some(&goal) = self.path.last() else {
+            return pos;
+        };
+        // Progress: the nearest path point among the next stretch of the path.
+        let window = (self.progress..self.path.len()).take(64);
+        let mut best = (f64::INFINITY, self.progress);
+        for i in window {
+            let d = self.path[i].dist(pos);
+            if d < best.0 {
+                best = (d, i);
+            }
+        }
+        self.progress = best.1;
+        let mut carrot = self.path[self.progress];
+        for &p in &self.path[self.progress..] {
+            if p.dist(pos) > lookahead {
+                break;
+            }
+            if map.segment_free(pos, p) {
+                carrot = p;
+            }
+        }
+        if goal.dist(pos) <= lookahead && map.segment_free(pos, goal) {
+            goal
+        } else {
+            carrot
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::navigate::Control;
+
+    #[test]
+    fn densified_paths_keep_their_ends_and_spacing() {
+        let p = densify(
+            &[
+                Point::new(0.0, 0.0),
+                Point::new(1.0, 0.0),
+                Point::new(1.0, 2.0),
+            ],
+            0.25,
+        );
+        assert_eq!(p.first(), Some(&Point::new(0.0, 0.0)));
+        assert_eq!(p.last(), Some(&Point::new(1.0, 2.0)));
+        assert!(p.windows(2).all(|w| w[0].dist(w[1]) <= 0.25 + 1e-12));
+        assert_eq!(p.len(), 4 + 8 + 1);
+    }
+
+    #[test]
+    fn subgoals_and_controls_are_named() {
+        assert_eq!(Subgoals::parse("none", 1.0), Ok(Subgoals::None));
+        assert_eq!(
+            Subgoals::parse("exact", 2.0),
+            Ok(Subgoals::Exact { lookahead: 2.0 })
+        );
+        assert!(Subgoals::parse("rrt", 1.0).unwrap_err().contains("rrt"));
+        assert_eq!(Control::PLAIN.method_name(), "navigator");
+        assert_eq!(
+            Control::new(Subgoals::exact(), true).method_name(),
+            "navigator+exact+shield"
+        );
+        assert_eq!(
+            Control::new(Subgoals::astar(), false).method_name(),
+            "navigator+astar"
+        );
+    }
+
+    #[test]
+    fn exact_subgoals_keep_the_margin_where_there_is_room() {
+        // One block between start and goal: the path round it stays SUBGOAL_MARGIN
+        // farther from it than the robot needs, and is free for the robot throughout.
+        let map = rlpath_map::parse_map(
+            "width = 10\nheight = 10\nstart = [1, 5]\ngoal = [9, 5]\n\
+             [[obstacles]]\nmin = [4, 3]\nmax = [6, 7]\n",
+            None,
+        )
+        .unwrap();
+        let path = subgoal_path(&map, map.start(), map.goal(), None).unwrap();
+        assert_eq!(path.last(), Some(&map.goal()));
+        assert!(path.windows(2).all(|w| map.segment_free(w[0], w[1])));
+        let top = path.iter().map(|p| p.y).fold(f64::MIN, f64::max);
+        let bottom = path.iter().map(|p| p.y).fold(f64::MAX, f64::min);
+        let clear = 7.0 + map.robot_radius() + SUBGOAL_MARGIN;
+        let low = 3.0 - map.robot_radius() - SUBGOAL_MARGIN;
+        assert!(
+            (top - clear).abs() < 1e-9 || (bottom - low).abs() < 1e-9,
+            "round the block at the margin: {top} {bottom}"
+        );
+    }
+
+    #[test]
+    fn a_passage_too_narrow_for_the_grid_still_gets_subgoals() {
+        // A wall across x in [4, 5] with a gap whose free band for the robot's centre,
+        // y in [5.26, 5.37], holds no grid point at resolution 0.25.
+        let map = rlpath_map::parse_map(
+            "width = 10\nheight = 10\nstart = [1, 5]\ngoal = [9, 5]\n\
+             [[obstacles]]\nmin = [4, 0]\nmax = [5, 5.01]\n\
+             [[obstacles]]\nmin = [4, 5.62]\nmax = [5, 10]\n",
+            None,
+        )
+        .unwrap();
+        assert!(
+            GridAstar::new(0.25).plan(&map).is_err(),
+            "the grid misses it"
+        );
+        let path = subgoal_path(&map, map.start(), map.goal(), Some(0.25)).unwrap();
+        assert_eq!(path.first(), Some(&map.start()));
+        assert_eq!(path.last(), Some(&map.goal()));
+        assert!(path.windows(2).all(|w| map.segment_free(w[0], w[1])));
+    }
+
+    #[test]
+    fn the_carrot_moves_ahead_and_never_back() {
+        let map = rlpath_map::parse_map(
+            "width = 10\nheight = 10\nstart = [1, 1]\ngoal = [9, 1]\n",
+            None,
+        )
+        .unwrap();
+        let path = densify(&[Point::new(1.0, 1.0), Point::new(9.0, 1.0)], 0.25);
+        let mut c = Carrot::new(path);
+        let a = c.next(&map, Point::new(1.0, 1.0), 3.0);
+        assert!((a.x - 4.0).abs() < 1e-9, "{a:?}");
+        let b = c.next(&map, Point::new(5.0, 1.2), 3.0);
+        assert!((b.x - 7.75).abs() < 1e-9, "{b:?}");
+        let back = c.next(&map, Point::new(1.0, 1.0), 3.0);
+        assert!(back.x >= 5.0, "progress is kept: {back:?}");
+        assert_eq!(
+            c.next(&map, Point::new(7.0, 1.0), 3.0),
+            Point::new(9.0, 1.0)
+        );
+    }
+}
