@@ -57,12 +57,14 @@
 //! hand-written kernels) must equal the list's count of products with all three sides
 //! wider than 8.
 
+mod common;
+
 use std::collections::BTreeMap;
 use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
 use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
-use rand::{Rng, SeedableRng};
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rlpath_agents::nn::alloc_audit;
 use rlpath_agents::{Agent, Sac, SacConfig, SacForm, Td3, Td3Config};
@@ -343,22 +345,7 @@ impl GemmBufs {
 // ---------------------------------------------------------------------------------------
 
 fn batch(size: usize, rng: &mut ChaCha8Rng) -> Batch {
-    let mut b = Batch::new(size, OBS, ACT);
-    for v in b
-        .obs
-        .iter_mut()
-        .chain(b.next_obs.iter_mut())
-        .chain(b.action.iter_mut())
-    {
-        *v = rng.random_range(-1.0..1.0);
-    }
-    for (i, r) in b.reward.iter_mut().enumerate() {
-        *r = if i % 10 == 0 { 10.0 } else { -1.0 };
-    }
-    for (i, t) in b.terminated.iter_mut().enumerate() {
-        *t = if i % 10 == 0 { 1.0 } else { 0.0 };
-    }
-    b
+    common::random_batch(size, OBS, ACT, rng)
 }
 
 /// CPU time this thread has run (Linux: `CLOCK_THREAD_CPUTIME_ID`); `None` elsewhere.

@@ -8,8 +8,10 @@
 //! 0.5 --measurement-time 2`). Run it on a quiet machine: the second thread needs the
 //! second core.
 
+mod common;
+
 use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion};
-use rand::{Rng, SeedableRng};
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rlpath_agents::{Agent, Sac, SacConfig, SacForm, Td3, Td3Config};
 use rlpath_core::Batch;
@@ -42,23 +44,7 @@ fn build(algo: &str, obs: usize, hidden: usize, rng: &mut ChaCha8Rng) -> Box<dyn
 }
 
 fn batch(obs: usize, rng: &mut ChaCha8Rng) -> Batch {
-    let mut b = Batch::new(BATCH, obs, ACT);
-    for v in b
-        .obs
-        .iter_mut()
-        .chain(b.next_obs.iter_mut())
-        .chain(b.action.iter_mut())
-    {
-        *v = rng.random_range(-1.0..1.0);
-    }
-    for (i, r) in b.reward.iter_mut().enumerate() {
-        *r = if i % 10 == 0 { 10.0 } else { -1.0 };
-    }
-    for (i, t) in b.terminated.iter_mut().enumerate() {
-        *t = if i % 10 == 0 { 1.0 } else { 0.0 };
-    }
-    b.horizon.fill(1.0);
-    b
+    common::random_batch(BATCH, obs, ACT, rng)
 }
 
 fn bench(c: &mut Criterion) {
