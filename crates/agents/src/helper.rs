@@ -44,9 +44,11 @@ fn wait_for(state: &AtomicU32, until: &[u32]) -> u32 {
         if !spins.is_multiple_of(64) || start.elapsed() < SPIN {
             std::hint::spin_loop();
         } else {
-            // Woken by the other side's `unpark` (or after a millisecond, whichever first:
-            // a missed wake-up costs no more than that).
-            std::thread::park_timeout(Duration::from_millis(1));
+            // Woken by the other side's `unpark`, which comes after its store of the
+            // state (a wake-up before the park is kept by the thread's token); the timeout
+            // only bounds what an unforeseen missed wake-up would cost, and keeps an idle
+            // helper's polling to 20 times a second.
+            std::thread::park_timeout(Duration::from_millis(50));
         }
     }
 }

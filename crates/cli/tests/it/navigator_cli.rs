@@ -273,11 +273,11 @@ fn benchmark_reads_scenario_files_and_names_a_bad_suite() {
 
 #[test]
 fn the_shield_keeps_the_bundled_navigator_off_the_obstacles() {
-    // Exact subgoals on 20 clutter maps of the test split: without the shield some of the
+    // Exact subgoals on 40 clutter maps of the test split: without the shield some of the
     // bundled navigator's moves are blocked (each a failed episode); with it none is, and
     // at least as many episodes succeed.
     let out = rlpath()
-        .args(["benchmark", "--json", "--suite", "clutter", "--count", "20"])
+        .args(["benchmark", "--json", "--suite", "clutter", "--count", "40"])
         .args([
             "--subgoals",
             "exact",

@@ -1,5 +1,6 @@
 //! [`Navigator`]: a trained policy run on any map, from any start to any goal, alone or as
-//! the local controller under a global A* plan (`--subgoals astar`).
+//! the local controller under a global plan (`--subgoals exact` or `astar`), with or
+//! without the shield (`--shield`).
 //!
 //! A policy is a run directory, or a policy directory laid out as one (`config.toml`,
 //! `map.toml`, `checkpoint.safetensors`): the bundled navigator under `policies/` is one.
@@ -163,7 +164,7 @@ impl Navigator {
     /// episode does not depend on the ones run before it.
     ///
     /// # Errors
-    /// A start or goal that is not free; no grid path for the subgoals.
+    /// A start or goal that is not free; no path for the subgoals.
     pub fn run(
         &mut self,
         map: &Arc<Map>,

@@ -3,6 +3,7 @@
 mod common;
 mod her_env;
 mod her_nstep;
+mod her_priority;
 mod her_props;
 mod her_sampling;
 mod replay_ring;
