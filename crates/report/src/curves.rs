@@ -1,6 +1,8 @@
 //! Learning curves of one run (like the paper's Figures 5 and 6): return per episode and
 //! steps per episode, each with its 20-episode moving average, and the greedy evaluations
-//! (success or failure) along the top panel.
+//! (success or failure) along the top panel; for a run over many maps, whose evaluations
+//! are rates over a fixed set of episodes, a third panel with their success rate and SPL
+//! instead.
 
 use std::path::Path;
 
@@ -24,9 +26,80 @@ pub struct Curves<'a> {
     pub evals: &'a [(usize, bool)],
     /// The first evaluation episode from which every later one succeeded.
     pub solved_at: Option<usize>,
+    /// `(episode, success rate, SPL)` of evaluations over many episodes (a run over many
+    /// maps); empty for a run on one map.
+    pub eval_rates: &'a [(usize, f64, f64)],
 }
 
 const SIZE: (u32, u32) = (1000, 760);
+/// The height of the panel of evaluation rates.
+const RATES_HEIGHT: u32 = 330;
+
+impl Curves<'_> {
+    /// The figure's size in pixels.
+    pub fn size(&self) -> (u32, u32) {
+        if self.eval_rates.is_empty() {
+            SIZE
+        } else {
+            (SIZE.0, SIZE.1 + RATES_HEIGHT)
+        }
+    }
+
+    /// Success rate and SPL of the evaluations, in percent.
+    fn rates_panel<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> Result<(), String> {
+        let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+        let n = self.returns.len().max(1);
+        let mut chart = ChartBuilder::on(area)
+            .margin(12)
+            .margin_right(28)
+            .x_label_area_size(44)
+            .y_label_area_size(64)
+            .build_cartesian_2d(1f64..n as f64, 0f64..100f64)
+            .map_err(err)?;
+        chart
+            .configure_mesh()
+            .x_desc("episode")
+            .y_desc("evaluation (%)")
+            .x_label_formatter(&|x| format!("{x:.0}"))
+            .y_label_formatter(&|y| format!("{y:.0}"))
+            .label_style((FONT_FAMILY, 15))
+            .axis_desc_style((FONT_FAMILY, 17))
+            .light_line_style(RGBColor(235, 235, 235))
+            .draw()
+            .map_err(err)?;
+        let green = RGBColor(44, 160, 44);
+        let purple = RGBColor(148, 103, 189);
+        for (label, color, pick) in [
+            ("success rate", green, 1usize),
+            ("SPL x 100", purple, 2usize),
+        ] {
+            let pts: Vec<(f64, f64)> = self
+                .eval_rates
+                .iter()
+                .map(|&(e, s, spl)| (e as f64, 100.0 * if pick == 1 { s } else { spl }))
+                .collect();
+            chart
+                .draw_series(LineSeries::new(pts.clone(), color.stroke_width(2)))
+                .map_err(err)?
+                .label(label)
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 24, y)], color.stroke_width(2))
+                });
+            chart
+                .draw_series(pts.iter().map(|&p| Circle::new(p, 3, color.filled())))
+                .map_err(err)?;
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperLeft)
+            .background_style(WHITE.mix(0.85))
+            .border_style(RGBColor(160, 160, 160))
+            .label_font((FONT_FAMILY, 14))
+            .draw()
+            .map_err(err)?;
+        Ok(())
+    }
+}
 
 fn range(v: &[f64]) -> (f64, f64) {
     let lo = v
@@ -112,7 +185,7 @@ impl Curves<'_> {
             .legend(move |(x, y)| {
                 PathElement::new(vec![(x, y), (x + 24, y)], color.stroke_width(2))
             });
-        if with_evals && !self.evals.is_empty() {
+        if with_evals && !self.evals.is_empty() && self.eval_rates.is_empty() {
             let top = marker_y + (hi - marker_y) * 0.5;
             let green = RGBColor(44, 160, 44);
             let red = RGBColor(214, 39, 40);
@@ -168,15 +241,20 @@ impl Drawable for Curves<'_> {
                 ((SIZE.0 / 2) as i32, 20),
             )
             .map_err(|e| e.to_string())?;
-        let (top, bottom) = body.split_vertically((SIZE.1 - 40) / 2);
+        let (top, rest) = body.split_vertically((SIZE.1 - 40) / 2);
         self.panel(&top, self.returns, "return", RGBColor(31, 119, 180), true)?;
-        self.panel(&bottom, self.steps, "steps", RGBColor(255, 127, 14), false)
+        if self.eval_rates.is_empty() {
+            return self.panel(&rest, self.steps, "steps", RGBColor(255, 127, 14), false);
+        }
+        let (middle, bottom) = rest.split_vertically((SIZE.1 - 40) / 2);
+        self.panel(&middle, self.steps, "steps", RGBColor(255, 127, 14), false)?;
+        self.rates_panel(&bottom)
     }
 }
 
 /// Draws the learning curves to `out` (.png or .svg).
 pub fn render_curves(curves: &Curves<'_>, out: &Path) -> Result<(), RenderError> {
-    render_figure(curves, SIZE, out)
+    render_figure(curves, curves.size(), out)
 }
 
 #[cfg(test)]
@@ -195,6 +273,7 @@ mod tests {
             steps: &steps,
             evals: &evals,
             solved_at: Some(70),
+            eval_rates: &[],
         };
         let png = dir.path().join("c.png");
         render_curves(&c, &png).unwrap();
@@ -213,6 +292,7 @@ mod tests {
             returns: &[],
             steps: &[],
             evals: &[],
+            eval_rates: &[(50, 0.2, 0.15), (100, 0.4, 0.33)],
             solved_at: None,
         };
         render_curves(&c, &dir.path().join("e.png")).unwrap();

@@ -216,6 +216,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         algo,
     } = prepared;
     let trainer = trainer.with_threads(threads);
+    let trainer_over_maps = trainer.maps().is_some();
     interrupt::install().map_err(anyhow::Error::msg)?;
     let mut progress = Progress::new(args.json || args.quiet);
     let mut stop = StopWhen(|| interrupt::requested().is_some());
@@ -274,6 +275,16 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         .iter()
         .map(|e| (e.episode, e.success))
         .collect();
+    // A run over many maps evaluates on many episodes: its rates are what to plot.
+    let eval_rates: Vec<(usize, f64, f64)> = if trainer_over_maps {
+        rundir
+            .evals()
+            .iter()
+            .map(|e| (e.episode, e.success_rate, e.spl))
+            .collect()
+    } else {
+        Vec::new()
+    };
     render_curves(
         &Curves {
             title: format!(
@@ -284,6 +295,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             steps: &steps,
             evals: &evals,
             solved_at: outcome.summary.solved_at,
+            eval_rates: &eval_rates,
         },
         &curves_png,
     )?;
