@@ -6,6 +6,7 @@
 
 use std::path::Path;
 
+use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -32,6 +33,38 @@ pub struct Curves<'a> {
 }
 
 const SIZE: (u32, u32) = (1000, 760);
+
+type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// The axes and grid of a panel over episodes.
+fn draw_mesh<DB: DrawingBackend>(chart: &mut Chart<'_, DB>, y_desc: &str) -> Result<(), String> {
+    chart
+        .configure_mesh()
+        .x_desc("episode")
+        .y_desc(y_desc)
+        .x_label_formatter(&|x| format!("{x:.0}"))
+        .y_label_formatter(&|y| format!("{y:.0}"))
+        .label_style((FONT_FAMILY, 15))
+        .axis_desc_style((FONT_FAMILY, 17))
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()
+        .map_err(|e| e.to_string())
+}
+
+/// A panel's legend box at `position`.
+fn draw_legend<'a, DB: DrawingBackend + 'a>(
+    chart: &mut Chart<'a, DB>,
+    position: SeriesLabelPosition,
+) -> Result<(), String> {
+    chart
+        .configure_series_labels()
+        .position(position)
+        .background_style(WHITE.mix(0.85))
+        .border_style(RGBColor(160, 160, 160))
+        .label_font((FONT_FAMILY, 14))
+        .draw()
+        .map_err(|e| e.to_string())
+}
 /// The height of the panel of evaluation rates.
 const RATES_HEIGHT: u32 = 330;
 
@@ -56,17 +89,7 @@ impl Curves<'_> {
             .y_label_area_size(64)
             .build_cartesian_2d(1f64..n as f64, 0f64..100f64)
             .map_err(err)?;
-        chart
-            .configure_mesh()
-            .x_desc("episode")
-            .y_desc("evaluation (%)")
-            .x_label_formatter(&|x| format!("{x:.0}"))
-            .y_label_formatter(&|y| format!("{y:.0}"))
-            .label_style((FONT_FAMILY, 15))
-            .axis_desc_style((FONT_FAMILY, 17))
-            .light_line_style(RGBColor(235, 235, 235))
-            .draw()
-            .map_err(err)?;
+        draw_mesh(&mut chart, "evaluation (%)")?;
         let green = RGBColor(44, 160, 44);
         let purple = RGBColor(148, 103, 189);
         for (label, color, pick) in [
@@ -89,14 +112,7 @@ impl Curves<'_> {
                 .draw_series(pts.iter().map(|&p| Circle::new(p, 3, color.filled())))
                 .map_err(err)?;
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
-            .background_style(WHITE.mix(0.85))
-            .border_style(RGBColor(160, 160, 160))
-            .label_font((FONT_FAMILY, 14))
-            .draw()
-            .map_err(err)?;
+        draw_legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
         Ok(())
     }
 }
@@ -146,17 +162,7 @@ impl Curves<'_> {
             .y_label_area_size(64)
             .build_cartesian_2d(1f64..n as f64, lo..hi)
             .map_err(err)?;
-        chart
-            .configure_mesh()
-            .x_desc("episode")
-            .y_desc(y_desc)
-            .x_label_formatter(&|x| format!("{x:.0}"))
-            .y_label_formatter(&|y| format!("{y:.0}"))
-            .label_style((FONT_FAMILY, 15))
-            .axis_desc_style((FONT_FAMILY, 17))
-            .light_line_style(RGBColor(235, 235, 235))
-            .draw()
-            .map_err(err)?;
+        draw_mesh(&mut chart, y_desc)?;
         let pale = RGBColor(
             (color.0 as u16 * 2 / 5 + 153) as u8,
             (color.1 as u16 * 2 / 5 + 153) as u8,
@@ -213,14 +219,7 @@ impl Curves<'_> {
                     PathElement::new(vec![(x, y), (x + 24, y)], RGBColor(44, 160, 44))
                 });
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::LowerRight)
-            .background_style(WHITE.mix(0.85))
-            .border_style(RGBColor(160, 160, 160))
-            .label_font((FONT_FAMILY, 14))
-            .draw()
-            .map_err(err)?;
+        draw_legend(&mut chart, SeriesLabelPosition::LowerRight)?;
         Ok(())
     }
 }
