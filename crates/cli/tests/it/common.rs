@@ -40,6 +40,19 @@ impl Command {
         self.0.output()
     }
 
+    /// Runs it to the end, checks that it succeeded (else panics with its stderr) and
+    /// returns its stdout parsed as JSON.
+    pub fn json(&mut self) -> serde_json::Value {
+        let out = self.0.output().expect("the command runs");
+        assert!(
+            out.status.success(),
+            "{:?}: {}",
+            self.0,
+            String::from_utf8_lossy(&out.stderr)
+        );
+        serde_json::from_slice(&out.stdout).expect("JSON on stdout")
+    }
+
     /// Runs it to the end, for assertions on how it ended.
     pub fn assert(&mut self) -> Assert {
         let out = self.0.output().expect("the command runs");

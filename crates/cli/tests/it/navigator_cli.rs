@@ -23,7 +23,7 @@ fn maps_config(dir: &Path) -> PathBuf {
 /// Trains over the maps of `maps_config` into `out`; returns summary.json with run_dir.
 fn train_over_maps(out: &Path) -> Value {
     let cfg = maps_config(out);
-    let output = rlpath()
+    rlpath()
         .args(["train", "--json", "--config"])
         .arg(&cfg)
         .arg("--out")
@@ -33,14 +33,7 @@ fn train_over_maps(out: &Path) -> Value {
                 .filter(|pair| !pair[1].starts_with("env.max_steps"))
                 .flatten(),
         )
-        .output()
-        .expect("runs");
-    assert!(
-        output.status.success(),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
-    serde_json::from_slice(&output.stdout).expect("summary JSON")
+        .json()
 }
 
 #[test]
@@ -110,21 +103,14 @@ fn navigate_and_benchmark_run_a_policy_beside_the_planners() {
     let s = train_over_maps(dir.path());
     let run = PathBuf::from(s["run_dir"].as_str().expect("run_dir"));
     let plot = dir.path().join("nav.png");
-    let out = rlpath()
+    let v: Value = rlpath()
         .args(["navigate", "--json", "--policy"])
         .arg(&run)
         .arg("--map")
         .arg(root().join("maps/map2.toml"))
         .args(["--start", "1,1", "--goal", "18,3", "--plot"])
         .arg(&plot)
-        .output()
-        .expect("runs");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: Value = serde_json::from_slice(&out.stdout).expect("JSON");
+        .json();
     for key in [
         "success",
         "path_length",
@@ -158,7 +144,7 @@ fn navigate_and_benchmark_run_a_policy_beside_the_planners() {
         .stderr(predicate::str::contains("start"));
 
     let bench = dir.path().join("bench");
-    let out = rlpath()
+    let table: Value = rlpath()
         .args([
             "benchmark",
             "--json",
@@ -173,14 +159,7 @@ fn navigate_and_benchmark_run_a_policy_beside_the_planners() {
         .arg(&run)
         .arg("--out")
         .arg(&bench)
-        .output()
-        .expect("runs");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let table: Value = serde_json::from_slice(&out.stdout).expect("JSON");
+        .json();
     let rows = table.as_array().expect("rows");
     let methods: Vec<&str> = rows.iter().filter_map(|r| r["method"].as_str()).collect();
     assert_eq!(methods, ["navigator", "navigator+astar", "exact", "apf"]);
@@ -226,7 +205,7 @@ fn navigate_and_benchmark_run_a_policy_beside_the_planners() {
 #[test]
 fn benchmark_reads_scenario_files_and_names_a_bad_suite() {
     let scen = root().join("../shared/benchmarks/movingai/room-32-32-4-random-1.scen");
-    let out = rlpath()
+    let rows: Value = rlpath()
         .args([
             "benchmark",
             "--json",
@@ -238,14 +217,7 @@ fn benchmark_reads_scenario_files_and_names_a_bad_suite() {
         .arg("--suite")
         .arg(&scen)
         .args(["--limit", "4", "--seed", "1"])
-        .output()
-        .expect("runs");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let rows: Value = serde_json::from_slice(&out.stdout).expect("JSON");
+        .json();
     let rows = rows.as_array().expect("rows");
     assert_eq!(rows.len(), 2);
     assert_eq!(rows[0]["group"], "room-32-32-4");
@@ -276,7 +248,7 @@ fn the_shield_keeps_the_bundled_navigator_off_the_obstacles() {
     // Exact subgoals on 40 clutter maps of the test split: without the shield some of the
     // bundled navigator's moves are blocked (each a failed episode); with it none is, and
     // at least as many episodes succeed.
-    let out = rlpath()
+    let table: Value = rlpath()
         .args(["benchmark", "--json", "--suite", "clutter", "--count", "40"])
         .args([
             "--subgoals",
@@ -286,14 +258,7 @@ fn the_shield_keeps_the_bundled_navigator_off_the_obstacles() {
             "--planners",
             "none",
         ])
-        .output()
-        .expect("runs");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let table: Value = serde_json::from_slice(&out.stdout).expect("JSON");
+        .json();
     let row = |method: &str| {
         table
             .as_array()
@@ -313,7 +278,7 @@ fn the_shield_keeps_the_bundled_navigator_off_the_obstacles() {
 
     // `navigate --shield` says how many moves it changed.
     let map = root().join("maps/map2.toml");
-    let out = rlpath()
+    let v: Value = rlpath()
         .args([
             "navigate",
             "--json",
@@ -323,10 +288,7 @@ fn the_shield_keeps_the_bundled_navigator_off_the_obstacles() {
             "--map",
         ])
         .arg(&map)
-        .output()
-        .expect("runs");
-    assert!(out.status.success());
-    let v: Value = serde_json::from_slice(&out.stdout).expect("JSON");
+        .json();
     assert_eq!(v["shield"], true);
     assert_eq!(v["subgoals"], "exact");
     assert_eq!(v["collisions"], 0, "{v}");

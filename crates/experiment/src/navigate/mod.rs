@@ -285,7 +285,7 @@ impl Navigator {
         obs: &[f32],
         action: &mut [f64],
     ) -> Result<bool, ExperimentError> {
-        let map = env.map().clone();
+        let map = env.map();
         let p = env.position();
         let free = |env: &PathWorld, action: &[f64]| -> Result<bool, ExperimentError> {
             let q = env
@@ -297,8 +297,9 @@ impl Navigator {
             return Ok(true);
         }
         let m = env.max_action();
-        let mut a = vec![0.0f32; action.len()];
-        let mut tried = vec![0.0f64; action.len()];
+        // PathWorld's actions are 2-D (`Env::action_dim`): no allocation per step.
+        let mut a = [0.0f32; 2];
+        let mut tried = [0.0f64; 2];
         for _ in 0..SHIELD_SAMPLES {
             self.agent.act(obs, true, &mut self.rng, &mut a);
             for (o, &v) in tried.iter_mut().zip(&a) {
@@ -326,7 +327,7 @@ impl Navigator {
         let (mut lo, mut hi) = (0.0f64, 1.0f64);
         for _ in 0..40 {
             let mid = 0.5 * (lo + hi);
-            let part: Vec<f64> = action.iter().map(|v| v * mid).collect();
+            let part = [action[0] * mid, action[1] * mid];
             if free(env, &part)? {
                 lo = mid;
             } else {
