@@ -21,6 +21,7 @@ pub mod movingai;
 pub mod ray_rect;
 pub mod rect;
 pub mod segment_rect;
+pub mod shortcut;
 
 pub use error::{Error, ErrorKind};
 pub use file::{load_map, parse_map};
@@ -29,3 +30,4 @@ pub use math::{polyline_length, Point};
 pub use movingai::{load_movingai_map, GridMap};
 pub use rect::Rect;
 pub use segment_rect::{segment_hits_open_rect, Segment, SegmentBatch};
+pub use shortcut::shortcut_path;

@@ -254,7 +254,7 @@ impl<'m> ObstacleIndex<'m> {
 
 /// Which tangent directions a corner node allows (see the [module docs](self)).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-struct Tangents {
+pub(crate) struct Tangents {
     /// A lower-left or upper-right corner: edges with `dx * dy <= 0`.
     falling: bool,
     /// A lower-right or upper-left corner: edges with `dx * dy >= 0`.
@@ -262,7 +262,7 @@ struct Tangents {
 }
 
 impl Tangents {
-    fn allows(self, d: Point) -> bool {
+    pub(crate) fn allows(self, d: Point) -> bool {
         let (sx, sy) = (d.x > 0.0, d.y > 0.0);
         if d.x == 0.0 || d.y == 0.0 {
             true
@@ -279,9 +279,9 @@ impl Tangents {
 #[derive(Debug)]
 pub struct VisibilityGraph<'m> {
     map: &'m Map,
-    index: ObstacleIndex<'m>,
-    nodes: Vec<Point>,
-    tangents: Vec<Tangents>,
+    pub(crate) index: ObstacleIndex<'m>,
+    pub(crate) nodes: Vec<Point>,
+    pub(crate) tangents: Vec<Tangents>,
     /// Per corner, once computed: the corners it sees along tangent edges, with lengths.
     edges: Vec<OnceCell<Vec<(u32, f64)>>>,
 }
@@ -345,7 +345,7 @@ impl<'m> VisibilityGraph<'m> {
     }
 
     /// The corners node `i` sees along tangent edges (computed once).
-    fn corner_edges(&self, i: usize) -> &[(u32, f64)] {
+    pub(crate) fn corner_edges(&self, i: usize) -> &[(u32, f64)] {
         self.edges[i].get_or_init(|| {
             let p = self.nodes[i];
             let t = self.tangents[i];

@@ -25,6 +25,10 @@ pub struct Episode {
     pub actions: Vec<f32>,
     /// `T`: whether step `t` was a blocked move.
     pub collided: Vec<bool>,
+    /// Empty, or `T + 1`: the shaping potentials `phi_0..phi_T` of the states (potential-
+    /// based reward shaping: step `t`'s reward gains `gamma * phi_{t+1} - phi_t`, whatever
+    /// goal it is relabelled with; see [`HerBuffer`](crate::HerBuffer)).
+    pub potentials: Vec<f64>,
 }
 
 impl Episode {
@@ -37,6 +41,7 @@ impl Episode {
             achieved: vec![achieved],
             actions: Vec::new(),
             collided: Vec::new(),
+            potentials: Vec::new(),
         }
     }
 
@@ -73,6 +78,9 @@ pub struct StoredEpisode {
     achieved: Vec<[f64; 2]>,
     actions: Vec<f32>,
     collided: Vec<bool>,
+    /// Absent from files written without shaping, so those stay as they were.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    potentials: Vec<f64>,
 }
 
 impl StoredEpisode {
@@ -91,6 +99,7 @@ impl StoredEpisode {
             achieved: ep.achieved.into_iter().map(Point::to_array).collect(),
             actions: ep.actions,
             collided: ep.collided,
+            potentials: ep.potentials,
         };
         stored.validate(observation_dim, act_dim)?;
         Ok(stored)
@@ -117,6 +126,10 @@ impl StoredEpisode {
         check_finite_f32("episode.actions", &self.actions)?;
         check_finite_f64("episode.desired_goal", &self.desired_goal)?;
         check_finite_f64("episode.achieved", self.achieved.as_flattened())?;
+        if !self.potentials.is_empty() {
+            check_len("episode.potentials", steps + 1, self.potentials.len())?;
+            check_finite_f64("episode.potentials", &self.potentials)?;
+        }
         Ok(())
     }
 
@@ -160,6 +173,25 @@ impl StoredEpisode {
     #[inline]
     pub fn action(&self, t: usize, act_dim: usize) -> &[f32] {
         &self.actions[t * act_dim..(t + 1) * act_dim]
+    }
+
+    /// The shaping term of step `t` (`0..T`): `gamma * phi_{t+1} - phi_t`, or 0 for an
+    /// episode without potentials.
+    ///
+    /// # Panics
+    /// If `t >= T`.
+    #[inline]
+    pub fn shaping(&self, t: usize, gamma: f64) -> f64 {
+        if self.potentials.is_empty() {
+            0.0
+        } else {
+            gamma * self.potentials[t + 1] - self.potentials[t]
+        }
+    }
+
+    /// Whether the episode carries shaping potentials.
+    pub fn has_potentials(&self) -> bool {
+        !self.potentials.is_empty()
     }
 
     /// Whether step `t` (`0..T`) was blocked.
@@ -250,6 +282,36 @@ mod tests {
             kind(ep),
             ErrorKind::Length {
                 what: "episode.observations",
+                ..
+            }
+        ));
+    }
+
+    #[test]
+    fn potentials_are_optional_but_whole_and_finite() {
+        let s = StoredEpisode::from_episode(two_steps(), 0, 2, 2).unwrap();
+        assert!(!s.has_potentials());
+        assert_eq!(s.shaping(0, 0.9), 0.0);
+        let mut ep = two_steps();
+        ep.potentials = vec![-3.0, -2.0, -2.5];
+        let s = StoredEpisode::from_episode(ep, 0, 2, 2).unwrap();
+        assert_eq!(s.shaping(0, 0.5), 0.5 * -2.0 + 3.0);
+        assert_eq!(s.shaping(1, 0.5), 0.5 * -2.5 + 2.0);
+        let mut ep = two_steps();
+        ep.potentials = vec![-3.0, -2.0];
+        assert!(matches!(
+            kind(ep),
+            ErrorKind::Length {
+                what: "episode.potentials",
+                ..
+            }
+        ));
+        let mut ep = two_steps();
+        ep.potentials = vec![-3.0, f64::NAN, -1.0];
+        assert!(matches!(
+            kind(ep),
+            ErrorKind::NonFinite {
+                what: "episode.potentials",
                 ..
             }
         ));

@@ -9,7 +9,10 @@
 //!    by the [`GoalStrategy`], else `g` is the episode's desired goal;
 //! 3. `obs = [o_t, scaled(g)]`, `next_obs = [o_{t+1}, scaled(g)]`, `action = a_t`,
 //!    `reward = reward(ag_{t+1}, g, collided_t)` and `terminated = reached(ag_{t+1}, g)`,
-//!    both from the environment's pure [`RewardFn`], never a copy of its logic.
+//!    both from the environment's pure [`RewardFn`], never a copy of its logic; an episode
+//!    stored with shaping potentials adds `gamma * phi_{t+1} - phi_t` to the reward, for
+//!    any goal (the potential is of the state alone, so the shaping is potential-based
+//!    for every relabelled goal too and keeps each goal's optimal policy).
 //!
 //! Achieved goals are stored as `f64`, so with the real goal the recomputed reward is the
 //! one the environment gave, bit for bit.
@@ -303,7 +306,9 @@ impl HerBuffer {
             let (mut reward, mut discount, mut m, mut terminated) = (0.0, 1.0, 0, false);
             while m < n && t + m < steps {
                 let achieved = ep.achieved(t + m + 1);
-                reward += discount * self.reward.reward(achieved, goal, ep.collided(t + m));
+                let shaping = ep.shaping(t + m, self.gamma);
+                reward +=
+                    discount * (self.reward.reward(achieved, goal, ep.collided(t + m)) + shaping);
                 m += 1;
                 if self.reward.reached(achieved, goal) {
                     terminated = true;

@@ -121,6 +121,11 @@ pub struct Summary {
     /// The final evaluation's SPL (on one map, of its one greedy episode).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub final_spl: Option<f64>,
+    /// One map, `final_success`: the final path's length after shortcut smoothing
+    /// ([`rlpath_map::shortcut_path`]: straight cuts wherever the exact collision test
+    /// allows), a post-processing of the greedy path, not what the policy did.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub final_shortcut_length: Option<f64>,
     pub config_hash: String,
     pub rlpath_version: String,
     /// Why the run stopped early, if it did.

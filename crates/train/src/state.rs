@@ -18,6 +18,7 @@ use serde::{Deserialize, Serialize};
 
 use rlpath_core::Tensor;
 use rlpath_replay::{EpisodeStore, PriorityState};
+use rlpath_worlds::CurriculumState;
 
 use crate::identity::RunIdentity;
 use crate::records::History;
@@ -51,6 +52,9 @@ pub struct TrainState<'a> {
     /// are unchanged).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub priorities: Option<PriorityState>,
+    /// The reverse curriculum's radius and window (absent without one).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub curriculum: Option<CurriculumState>,
 }
 
 impl TrainState<'_> {

@@ -112,6 +112,7 @@
 //! ```
 
 mod checks;
+pub mod curriculum;
 pub mod distribution;
 pub mod error;
 pub mod families;
@@ -120,16 +121,20 @@ pub mod generate;
 pub mod layout;
 pub mod maps_config;
 pub mod pair;
+pub mod shaping;
 pub mod spec;
 pub mod split;
 mod validate;
 
+pub use curriculum::{Curriculum, CurriculumConfig, CurriculumState};
 pub use distribution::{map_files_in, EpisodeSpec, MapDistribution};
 pub use error::WorldsError;
 pub use generate::{Generated, LAYOUT_TRIES, PAIR_TRIES, PLANS_PER_LAYOUT};
 pub use layout::QUANTUM;
 pub use maps_config::{MapSource, MapsConfig};
 pub use pair::{draw_local_pair, draw_pair};
+pub use rlpath_planners::GoalDistance;
+pub use shaping::{Potential, Shaping};
 pub use spec::{Family, FamilySpec, MazeAlgorithm, Orientation};
 pub use split::{map_rng, stream_id, Split, MAX_INDEX};
 pub use validate::{MAX_SIDE, MIN_SIDE};

@@ -376,4 +376,11 @@ pub fn print_summary(s: &Summary, dir: &std::path::Path) {
         s.path_length_over_optimal
             .map_or(String::new(), |r| format!(", ratio {r:.4}"))
     );
+    if let Some(cut) = s.final_shortcut_length {
+        println!(
+            "  shortcut path      {cut:.3} (ratio {:.4}; the final path with straight cuts \
+             where the map allows, a post-processing)",
+            cut / s.optimal_path_length
+        );
+    }
 }

@@ -254,6 +254,7 @@ proptest! {
             achieved: vec![Point::new(1.0, 1.0); n_achieved],
             actions: vec![0.5; n_actions],
             collided: vec![false; n_collided],
+            potentials: Vec::new(),
         };
         // poison: 0 = none, 1..=4 = a non-finite value in one field, 5 = NaN goal.
         let poisoned = match poison {

@@ -6,4 +6,5 @@ mod her_nstep;
 mod her_priority;
 mod her_props;
 mod her_sampling;
+mod her_shaping;
 mod replay_ring;

@@ -21,7 +21,7 @@ use rlpath_agents::{SacConfig, Td3Config};
 use rlpath_core::fnv1a64_hex;
 use rlpath_env::{EnvConfig, ObservationConfig, StartGoalDistribution};
 use rlpath_replay::HerConfig;
-use rlpath_worlds::MapsConfig;
+use rlpath_worlds::{CurriculumConfig, MapsConfig, Shaping};
 
 use crate::algo::Algo;
 
@@ -92,6 +92,15 @@ pub struct TrainConfig {
     /// exploring episodes travel further. SAC's policy samples and TD3/DDPG's Gaussian
     /// noise both take it; evaluations are greedy and unaffected.
     pub noise_beta: f64,
+    /// Potential-based reward shaping of the replayed rewards with the exact geodesic
+    /// distance to the goal ([`Shaping`]; absent, as in the paper: none). It keeps every
+    /// goal's optimal policy; the episodes' returns in `episodes.csv` stay the task's.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub shaping: Option<Shaping>,
+    /// A reverse curriculum of training starts by shortest-path distance to the goal
+    /// ([`CurriculumConfig`]; absent, as in the paper: none). Runs on one map only.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub curriculum: Option<CurriculumConfig>,
 }
 
 impl Default for TrainConfig {
@@ -113,6 +122,8 @@ impl Default for TrainConfig {
             goal_start_fraction: 0.1,
             goal_start_radius: 3.0,
             noise_beta: 0.0,
+            shaping: None,
+            curriculum: None,
         }
     }
 }

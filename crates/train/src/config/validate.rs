@@ -43,6 +43,16 @@ impl TrainConfig {
                 ),
             ));
         }
+        if let Some(shaping) = &self.shaping {
+            shaping
+                .validate()
+                .map_err(|e| FieldError::new(format!("shaping.{}", e.field), e.reason))?;
+        }
+        if let Some(curriculum) = &self.curriculum {
+            curriculum
+                .validate()
+                .map_err(|e| FieldError::new(format!("curriculum.{}", e.field), e.reason))?;
+        }
         Ok(())
     }
 }
@@ -67,6 +77,13 @@ impl RunConfig {
         }
         if let Some(maps) = &self.maps {
             maps.validate().map_err(|e| ConfigError::field("maps", e))?;
+            if self.train.curriculum.is_some() {
+                return Err(ConfigError::invalid(
+                    "train.curriculum",
+                    "is for a run on one map (its starts move out from that map's goal); \
+                     a run over [maps] draws its own starts",
+                ));
+            }
         }
         Ok(())
     }

@@ -54,6 +54,7 @@ impl Session<'_> {
     /// Collects training episode `episode` into the replay buffer and returns its record.
     pub(super) fn collect_episode(&mut self, episode: usize) -> Result<EpisodeRecord, TrainError> {
         let cfg = self.config;
+        let mut curriculum_episode = false;
         if let Some(worlds) = self.worlds.as_mut() {
             let ep = worlds.draw(&mut self.rng.explore)?;
             let limit = cfg
@@ -63,7 +64,16 @@ impl Session<'_> {
             self.env.set_map(ep.map, ep.start, ep.goal)?;
             self.env.set_step_limit(limit);
         } else {
-            let (start, goal) = self.starts.sample(self.map, &mut self.rng.explore);
+            let rng = &mut self.rng.explore;
+            let from_curriculum = match (&self.curriculum, &self.field) {
+                (Some(c), Some(field)) if c.pick(rng) => c.draw(self.map, field, rng),
+                _ => None,
+            };
+            curriculum_episode = from_curriculum.is_some();
+            let (start, goal) = match from_curriculum {
+                Some(start) => (start, self.map.goal()),
+                None => self.starts.sample(self.map, rng),
+            };
             self.env.reset_to(start, goal)?;
         }
         let act = &mut self.acting;
@@ -124,6 +134,20 @@ impl Session<'_> {
             collisions: self.env.collisions(),
             path_length: self.env.path_length(),
         };
+        if let Some(shaping) = &cfg.train.shaping {
+            ep.potentials = match &self.field {
+                // One map, towards its goal: the field built once for the run.
+                Some(field) if field.goal() == ep.desired_goal => {
+                    shaping.potentials_in(field, &ep.achieved, max_action)
+                }
+                _ => shaping.potentials(self.env.map(), ep.desired_goal, &ep.achieved, max_action),
+            };
+        }
+        if curriculum_episode {
+            if let (Some(c), Some(field)) = (self.curriculum.as_mut(), &self.field) {
+                c.record(reached, field.bound());
+            }
+        }
         self.buffer.push_episode(ep)?;
         Ok(record)
     }

@@ -33,7 +33,7 @@ use rlpath_core::Batch;
 use rlpath_env::{PathWorld, StartGoalDistribution};
 use rlpath_map::Map;
 use rlpath_replay::HerBuffer;
-use rlpath_worlds::{MapDistribution, MapsConfig};
+use rlpath_worlds::{Curriculum, GoalDistance, MapDistribution, MapsConfig};
 
 use crate::callback::{Callback, RunStart, Snapshot};
 use crate::config::{RunConfig, Schedule};
@@ -80,6 +80,9 @@ struct Session<'t> {
     /// A run over many maps: where its episodes come from (drawn with `rng.explore`).
     worlds: Option<MapDistribution>,
     starts: StartGoalDistribution,
+    /// One map with shaping or a curriculum: the exact distance to its goal everywhere.
+    field: Option<GoalDistance<'t>>,
+    curriculum: Option<Curriculum>,
     env: PathWorld,
     eval_env: PathWorld,
     obs_dim: usize,
@@ -175,6 +178,7 @@ impl Session<'_> {
             history: Cow::Borrowed(&self.history),
             replay: Cow::Borrowed(self.buffer.store()),
             priorities: self.buffer.priority_state(),
+            curriculum: self.curriculum.as_ref().map(|c| c.state().clone()),
         };
         let snapshot = Snapshot {
             agent: self.agent.as_ref(),

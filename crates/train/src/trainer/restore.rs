@@ -7,6 +7,7 @@ use rlpath_agents::tensors::network_shapes;
 use rlpath_core::{Batch, TensorMap};
 use rlpath_env::{Env, GoalEnv, PathWorld};
 use rlpath_replay::HerBuffer;
+use rlpath_worlds::{Curriculum, GoalDistance};
 
 use super::collect::Acting;
 use super::learn::Learner;
@@ -66,6 +67,10 @@ impl<'t> Session<'t> {
             optimal: trainer.optimal_path_length,
             worlds: trainer.worlds.clone(),
             starts: cfg.train.starts(),
+            field: (trainer.worlds.is_none()
+                && (cfg.train.shaping.is_some() || cfg.train.curriculum.is_some()))
+            .then(|| GoalDistance::new(&trainer.map, trainer.map.goal())),
+            curriculum: cfg.train.curriculum.clone().map(Curriculum::new),
             buffer,
             batch: Batch::new(cfg.train.batch_size, obs_dim, act_dim),
             acting: Acting::new(
@@ -155,6 +160,23 @@ impl<'t> Session<'t> {
         self.buffer
             .restore_priorities(st.priorities)
             .map_err(|e| bad(format!("the state's replay priorities: {e}")))?;
+        self.curriculum = match (self.curriculum.take(), st.curriculum) {
+            (None, None) => None,
+            (Some(c), Some(s)) => {
+                Some(Curriculum::restore(c.config().clone(), s).map_err(|e| {
+                    bad(format!(
+                        "the state's curriculum: `{}` is {}",
+                        e.field, e.reason
+                    ))
+                })?)
+            }
+            (Some(_), None) => {
+                return Err(bad("the state has no curriculum, this run has one".into()))
+            }
+            (None, Some(_)) => {
+                return Err(bad("the state has a curriculum, this run has none".into()))
+            }
+        };
         self.rng = st.rng.streams();
         self.history = st.history.into_owned();
         self.env_steps = st.env_steps;

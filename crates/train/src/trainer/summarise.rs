@@ -1,5 +1,7 @@
 //! The summarise step: the greedy policy's final episode and the run's [`Summary`].
 
+use rlpath_map::{polyline_length, shortcut_path};
+
 use super::{Session, Trainer};
 use crate::error::TrainError;
 use crate::eval::Rollout;
@@ -57,6 +59,8 @@ impl Session<'_> {
             },
             final_success_rate: many.then_some(last.record.success_rate),
             final_spl: Some(last.record.spl),
+            final_shortcut_length: (!many && last.record.success)
+                .then(|| polyline_length(&shortcut_path(self.map, &final_rollout.waypoints))),
             config_hash: self.config_hash.clone(),
             rlpath_version: env!("CARGO_PKG_VERSION").to_string(),
             error: None,

@@ -181,6 +181,15 @@ fn stopped_and_resumed_runs_end_as_uninterrupted_ones_for_every_learner() {
             Algo::Td3,
             &["replay.priority={ alpha = 1.0, beta = 1.0, epsilon = 0.01 }"][..],
         ),
+        // Shaping and a curriculum that moves: the potentials in the stored episodes,
+        // the curriculum's radius and window in the state.
+        (
+            Algo::HerSac,
+            &[
+                "train.shaping={ potential = \"geodesic\" }",
+                "train.curriculum={ fraction = 0.6, window = 2, success = 0.5, start_radius = 1.0 }",
+            ][..],
+        ),
         (
             Algo::HerDdpg,
             &[
@@ -224,6 +233,12 @@ fn a_run_over_many_maps_resumes_as_if_never_stopped() {
                     "maps={{family = \"sparse\", width = 12.0, height = 10.0, \
                      eval_episodes = 2, pool = {pool}}}"
                 ),
+                // Shaping over many maps: each episode's own goal's field.
+                if pool == 3 {
+                    "train.shaping={ potential = \"geodesic\", weight = 0.5 }"
+                } else {
+                    "train.noise_beta=0.0"
+                },
             ],
         );
         let t = Trainer::over_maps(cfg.clone()).expect("trainer over maps");
