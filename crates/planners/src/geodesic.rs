@@ -90,6 +90,15 @@ impl<'m> GoalDistance<'m> {
         diagonal + corners
     }
 
+    /// The shortest path from `p` to the goal (its first point `p`, its last the goal);
+    /// `None` when there is none.
+    pub fn path_from(&self, p: Point) -> Option<Vec<Point>> {
+        self.graph
+            .shortest(p, self.goal)
+            .ok()
+            .map(|plan| plan.waypoints)
+    }
+
     /// The goal the distances are to.
     pub fn goal(&self) -> Point {
         self.goal
@@ -126,10 +135,9 @@ impl<'m> GoalDistance<'m> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::testing::{bundled, map10};
+    use crate::testing::{bundled, map10, try_map10};
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
-    use rlpath_map::{MapSpec, ObstacleSpec};
 
     fn random_free(map: &Map, rng: &mut ChaCha8Rng) -> Point {
         loop {
@@ -174,23 +182,9 @@ mod tests {
                     ]
                 })
                 .collect();
-            let spec = MapSpec {
-                name: "random".into(),
-                width: 10.0,
-                height: 10.0,
-                robot_radius: 0.25,
-                start: [0.3, 0.3],
-                goal: [9.7, 9.7],
-                goal_tolerance: 0.5,
-                obstacles: obstacles
-                    .iter()
-                    .map(|o| ObstacleSpec {
-                        min: [o[0], o[1]],
-                        max: [o[2], o[3]],
-                    })
-                    .collect(),
+            let Ok(map) = try_map10(&obstacles, [0.3, 0.3], [9.7, 9.7]) else {
+                continue;
             };
-            let Ok(map) = Map::new(spec) else { continue };
             let goal = random_free(&map, &mut rng);
             let field = GoalDistance::new(&map, goal);
             let graph = VisibilityGraph::new(&map);

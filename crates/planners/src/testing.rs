@@ -13,6 +13,15 @@ pub(crate) const WALL: [f64; 4] = [4.0, 0.0, 5.0, 10.0];
 
 /// A 10 x 10 world, clearance 0.25, with obstacles given as `[x_min, y_min, x_max, y_max]`.
 pub(crate) fn map10(obstacles: &[[f64; 4]], start: [f64; 2], goal: [f64; 2]) -> Map {
+    try_map10(obstacles, start, goal).expect("test maps are valid")
+}
+
+/// [`map10`], or the error when the start or goal is not free.
+pub(crate) fn try_map10(
+    obstacles: &[[f64; 4]],
+    start: [f64; 2],
+    goal: [f64; 2],
+) -> Result<Map, rlpath_map::Error> {
     Map::new(MapSpec {
         name: "test".into(),
         width: 10.0,
@@ -29,7 +38,6 @@ pub(crate) fn map10(obstacles: &[[f64; 4]], start: [f64; 2], goal: [f64; 2]) -> 
             })
             .collect(),
     })
-    .expect("test maps are valid")
 }
 
 /// Two obstacles whose grown forms (clearance 0.25) touch only at the corner (4.75, 4.75)

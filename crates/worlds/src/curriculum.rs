@@ -9,6 +9,13 @@
 //! the starts move out along the paths (round walls, through doors, out of pockets) only
 //! as fast as the policy follows. The state (radius and the current window's counts) is
 //! saved with the run, so a resumed run goes on exactly.
+//!
+//! Where in the radius: `along = "ball"` draws uniformly over the free positions within it;
+//! `along = "path"` draws a point of the exact shortest path from the map's start whose
+//! remaining length to the goal is uniform between the goal's tolerance and the radius,
+//! moved by up to `jitter`
+//! (a free point): narrow doors and corridors, a sliver of the ball, are then drawn as
+//! often as their share of the path.
 
 use rand::Rng;
 use serde::{Deserialize, Serialize};
@@ -36,6 +43,20 @@ pub struct CurriculumConfig {
     pub success: f64,
     /// Curriculum episodes per window.
     pub window: u32,
+    /// Where the starts lie within the radius (see the [module docs](self)).
+    pub along: Along,
+    /// `along = "path"`: how far (world units) a start may lie off the path.
+    pub jitter: f64,
+}
+
+/// Where a curriculum start lies within the radius.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Along {
+    /// Uniformly over the free positions within the radius.
+    Ball,
+    /// On the exact shortest path from the map's start, within `jitter` of it.
+    Path,
 }
 
 impl Default for CurriculumConfig {
@@ -46,6 +67,8 @@ impl Default for CurriculumConfig {
             growth: 1.5,
             success: 0.6,
             window: 10,
+            along: Along::Ball,
+            jitter: 0.25,
         }
     }
 }
@@ -81,6 +104,15 @@ impl CurriculumConfig {
                 format!("must be in (0, 1], found {}", self.success),
             ));
         }
+        if !(self.jitter.is_finite() && self.jitter >= 0.0) {
+            return Err(FieldError::new(
+                "jitter",
+                format!(
+                    "must be a number of world units >= 0, found {}",
+                    self.jitter
+                ),
+            ));
+        }
         if !(1..=10_000).contains(&self.window) {
             return Err(FieldError::new(
                 "window",
@@ -107,6 +139,9 @@ pub struct CurriculumState {
 pub struct Curriculum {
     config: CurriculumConfig,
     state: CurriculumState,
+    /// `along = "path"`: the exact shortest path, from the goal back to the start, with
+    /// each point's remaining length to the goal (empty until [`Curriculum::with_path`]).
+    path: Vec<(Point, f64)>,
 }
 
 impl Curriculum {
@@ -117,15 +152,35 @@ impl Curriculum {
             tried: 0,
             reached: 0,
         };
-        Self { config, state }
+        Self {
+            config,
+            state,
+            path: Vec::new(),
+        }
     }
 
-    /// A curriculum restored from a saved state.
+    /// The same curriculum drawing `along = "path"` starts on `path` (start to goal: the
+    /// exact shortest path of the map; [`GoalDistance::path_from`]).
+    pub fn with_path(mut self, path: &[Point]) -> Self {
+        let mut remaining = 0.0;
+        let mut back = Vec::with_capacity(path.len());
+        for (i, &p) in path.iter().enumerate().rev() {
+            if let Some(&next) = path.get(i + 1) {
+                remaining += p.dist(next);
+            }
+            back.push((p, remaining));
+        }
+        self.path = back;
+        self
+    }
+
+    /// This curriculum (its settings and path) at a saved state.
     ///
     /// # Errors
     /// A state that could not have been saved (a radius not positive and finite, more
     /// successes than tries, a window past its size) names its field.
-    pub fn restore(config: CurriculumConfig, state: CurriculumState) -> Result<Self, FieldError> {
+    pub fn restored(self, state: CurriculumState) -> Result<Self, FieldError> {
+        let config = &self.config;
         if !(state.radius.is_finite() && state.radius > 0.0) {
             return Err(FieldError::new("radius", format!("{}", state.radius)));
         }
@@ -138,7 +193,7 @@ impl Curriculum {
                 ),
             ));
         }
-        Ok(Self { config, state })
+        Ok(Self { state, ..self })
     }
 
     pub fn config(&self) -> &CurriculumConfig {
@@ -163,6 +218,9 @@ impl Curriculum {
         field: &GoalDistance<'_>,
         rng: &mut R,
     ) -> Option<Point> {
+        if self.config.along == Along::Path {
+            return self.draw_on_path(map, rng);
+        }
         let goal = field.goal();
         let r = self.state.radius;
         // The shortest path is at least the straight line: draw in the disc round the goal.
@@ -174,6 +232,37 @@ impl Curriculum {
             let d = p.dist(goal);
             (d <= r && d > tol && map.point_free(p) && field.distance(p) <= r).then_some(p)
         })
+    }
+
+    /// A point of the path `s` short of the goal, `s` uniform in `[tolerance, min(radius,
+    /// length)]`, moved by up to `jitter` to a free position (else the point itself).
+    fn draw_on_path<R: Rng + ?Sized>(&self, map: &Map, rng: &mut R) -> Option<Point> {
+        let total = self.path.last()?.1;
+        // Past the goal's tolerance circle: an episode started inside it would end at once.
+        let hi = self.state.radius.min(total);
+        let s = rng.random_range(map.goal_tolerance().min(hi)..=hi);
+        let k = self.path.iter().position(|&(_, r)| r >= s)?;
+        let (q, rq) = self.path[k];
+        let on = if k == 0 {
+            q
+        } else {
+            // Between path[k - 1] (nearer the goal, remaining rp <= s) and path[k].
+            let (p, rp) = self.path[k - 1];
+            let t = if rq > rp { (s - rp) / (rq - rp) } else { 0.0 };
+            p + (q - p) * t
+        };
+        let j = self.config.jitter;
+        let tol = map.goal_tolerance();
+        let goal = self.path[0].0;
+        let jittered = (0..64).find_map(|_| {
+            let (a, r) = (
+                rng.random_range(0.0..std::f64::consts::TAU),
+                j * rng.random::<f64>().sqrt(),
+            );
+            let p = on + Point::new(r * a.cos(), r * a.sin());
+            (map.point_free(p) && p.dist(goal) > tol).then_some(p)
+        });
+        jittered.or_else(|| (map.point_free(on) && on.dist(goal) > tol).then_some(on))
     }
 
     /// Counts a finished curriculum episode; after a full window the radius grows if
@@ -195,26 +284,9 @@ impl Curriculum {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::testing::wall_map;
     use rand::SeedableRng;
     use rand_chacha::ChaCha8Rng;
-    use rlpath_map::{MapSpec, ObstacleSpec};
-
-    fn wall_map() -> Map {
-        Map::new(MapSpec {
-            name: "wall".into(),
-            width: 10.0,
-            height: 10.0,
-            robot_radius: 0.25,
-            start: [2.0, 2.0],
-            goal: [7.0, 2.0],
-            goal_tolerance: 0.5,
-            obstacles: vec![ObstacleSpec {
-                min: [4.0, 0.0],
-                max: [5.0, 8.0],
-            }],
-        })
-        .unwrap()
-    }
 
     fn config() -> CurriculumConfig {
         CurriculumConfig {
@@ -223,6 +295,7 @@ mod tests {
             growth: 2.0,
             start_radius: 1.0,
             fraction: 0.5,
+            ..CurriculumConfig::default()
         }
     }
 
@@ -272,6 +345,41 @@ mod tests {
     }
 
     #[test]
+    fn path_starts_follow_the_shortest_path_out_from_the_goal() {
+        let map = wall_map();
+        let field = GoalDistance::new(&map, map.goal());
+        let path = field.path_from(map.start()).unwrap();
+        let c = CurriculumConfig {
+            along: Along::Path,
+            jitter: 0.0,
+            start_radius: 3.0,
+            ..config()
+        };
+        let mut rng = ChaCha8Rng::seed_from_u64(9);
+        let cur = Curriculum::new(c.clone()).with_path(&path);
+        for _ in 0..100 {
+            let p = cur.draw(&map, &field, &mut rng).unwrap();
+            // On the last leg, from the corner (5.25, 8.25) down to the goal (7, 2).
+            let d = field.distance(p);
+            assert!(d <= 3.0 + 1e-9 && d > 0.5, "{p:?} at {d}");
+            assert!(p.x >= 5.25 - 1e-9, "{p:?}");
+        }
+        // A radius past the path's length: anywhere along it, the wall's far side too.
+        let far = Curriculum::new(CurriculumConfig {
+            start_radius: 100.0,
+            jitter: 0.3,
+            ..c
+        })
+        .with_path(&path);
+        let west = (0..300)
+            .filter_map(|_| far.draw(&map, &field, &mut rng))
+            .inspect(|&p| assert!(map.point_free(p)))
+            .filter(|p| p.x < 3.75)
+            .count();
+        assert!(west > 30, "{west} of 300 west of the wall");
+    }
+
+    #[test]
     fn bad_settings_and_states_name_their_field() {
         let bad = [
             CurriculumConfig {
@@ -294,6 +402,10 @@ mod tests {
                 window: 0,
                 ..config()
             },
+            CurriculumConfig {
+                jitter: -1.0,
+                ..config()
+            },
         ];
         let fields: Vec<_> = bad
             .iter()
@@ -301,7 +413,14 @@ mod tests {
             .collect();
         assert_eq!(
             fields,
-            ["fraction", "start_radius", "growth", "success", "window"]
+            [
+                "fraction",
+                "start_radius",
+                "growth",
+                "success",
+                "window",
+                "jitter"
+            ]
         );
         let state = CurriculumState {
             radius: 2.0,
@@ -309,7 +428,7 @@ mod tests {
             reached: 2,
         };
         assert_eq!(
-            Curriculum::restore(config(), state).unwrap_err().field,
+            Curriculum::new(config()).restored(state).unwrap_err().field,
             "tried"
         );
         let state = CurriculumState {
@@ -318,7 +437,7 @@ mod tests {
             reached: 0,
         };
         assert_eq!(
-            Curriculum::restore(config(), state).unwrap_err().field,
+            Curriculum::new(config()).restored(state).unwrap_err().field,
             "radius"
         );
     }

@@ -124,9 +124,11 @@ pub mod pair;
 pub mod shaping;
 pub mod spec;
 pub mod split;
+#[cfg(test)]
+mod testing;
 mod validate;
 
-pub use curriculum::{Curriculum, CurriculumConfig, CurriculumState};
+pub use curriculum::{Along, Curriculum, CurriculumConfig, CurriculumState};
 pub use distribution::{map_files_in, EpisodeSpec, MapDistribution};
 pub use error::WorldsError;
 pub use generate::{Generated, LAYOUT_TRIES, PAIR_TRIES, PLANS_PER_LAYOUT};

@@ -92,26 +92,7 @@ impl Shaping {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use rlpath_map::{MapSpec, ObstacleSpec};
-
-    fn wall_map() -> Map {
-        // A wall from the bottom to y = 8 at x in [4, 5]: from (2, 2) to (7, 2) the
-        // shortest path goes over its top.
-        Map::new(MapSpec {
-            name: "wall".into(),
-            width: 10.0,
-            height: 10.0,
-            robot_radius: 0.25,
-            start: [2.0, 2.0],
-            goal: [7.0, 2.0],
-            goal_tolerance: 0.5,
-            obstacles: vec![ObstacleSpec {
-                min: [4.0, 0.0],
-                max: [5.0, 8.0],
-            }],
-        })
-        .unwrap()
-    }
+    use crate::testing::wall_map;
 
     #[test]
     fn the_potential_is_minus_the_scaled_geodesic_distance() {

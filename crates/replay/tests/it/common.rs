@@ -3,6 +3,7 @@
 
 use std::sync::OnceLock;
 
+use proptest::prelude::*;
 use rlpath_env::{ObservationBuilder, ObservationConfig, RewardFn};
 use rlpath_map::{parse_map, Map, Point};
 use rlpath_replay::{Capacity, Episode, GoalStrategy, HerBuffer, HerConfig};
@@ -118,4 +119,32 @@ pub fn line_episode(id: u64, steps: usize, observation_dim: usize) -> Episode {
         &vec![false; steps],
         observation_dim,
     )
+}
+
+/// The discount of [`nstep_buffer`].
+pub const GAMMA: f64 = 0.9;
+
+/// A HER buffer (future strategy, `k`, 100 episodes) with `n_step`-step returns at [`GAMMA`].
+pub fn nstep_buffer(n_step: u32, k: u32) -> HerBuffer {
+    HerBuffer::new(
+        HerConfig {
+            strategy: GoalStrategy::Future,
+            k,
+            capacity: Capacity::Episodes(100),
+            n_step,
+            priority: None,
+        },
+        GAMMA,
+        2,
+        ACT_DIM,
+        REWARD,
+        goals(),
+    )
+    .expect("valid buffer")
+}
+
+/// A point of an 8 x 8 lattice of spacing 0.4 from (1, 1), so that goals are often reached.
+pub fn point() -> impl Strategy<Value = Point> {
+    (0u8..8, 0u8..8)
+        .prop_map(|(x, y)| Point::new(1.0 + f64::from(x) * 0.4, 1.0 + f64::from(y) * 0.4))
 }

@@ -2,38 +2,15 @@
 //! pure rewards for its goal, cut where that goal is first reached or the episode ends,
 //! and bootstraps from the observation `horizon` steps later.
 
-use crate::common::{code, decode, episode, goals, ACT_DIM, REWARD};
+use crate::common::{
+    code, decode, episode, goals, nstep_buffer as buffer, point, ACT_DIM, GAMMA, REWARD,
+};
 use proptest::collection::vec;
 use proptest::prelude::*;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rlpath_map::Point;
-use rlpath_replay::{Batch, Capacity, GoalStrategy, HerBuffer, HerConfig, HerSample};
-
-const GAMMA: f64 = 0.9;
-
-fn buffer(n_step: u32, k: u32) -> HerBuffer {
-    HerBuffer::new(
-        HerConfig {
-            strategy: GoalStrategy::Future,
-            k,
-            capacity: Capacity::Episodes(100),
-            n_step,
-            priority: None,
-        },
-        GAMMA,
-        2,
-        ACT_DIM,
-        REWARD,
-        goals(),
-    )
-    .expect("valid buffer")
-}
-
-fn point() -> impl Strategy<Value = Point> {
-    (0u8..8, 0u8..8)
-        .prop_map(|(x, y)| Point::new(1.0 + f64::from(x) * 0.4, 1.0 + f64::from(y) * 0.4))
-}
+use rlpath_replay::{Batch, HerBuffer, HerConfig, HerSample};
 
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(100))]

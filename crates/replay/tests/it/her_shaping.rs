@@ -2,38 +2,12 @@
 //! for its goal plus `gamma * phi_{t+1} - phi_t` per step, whatever goal it was relabelled
 //! with, and over an n-step row the shaping telescopes to `gamma^m * phi_{t+m} - phi_t`.
 
-use crate::common::{episode, goals, ACT_DIM, REWARD};
+use crate::common::{episode, nstep_buffer as buffer, point, ACT_DIM, GAMMA};
 use proptest::collection::vec;
 use proptest::prelude::*;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use rlpath_map::Point;
-use rlpath_replay::{Batch, Capacity, GoalSource, GoalStrategy, HerBuffer, HerConfig, HerSample};
-
-const GAMMA: f64 = 0.9;
-
-fn buffer(n_step: u32, k: u32) -> HerBuffer {
-    HerBuffer::new(
-        HerConfig {
-            strategy: GoalStrategy::Future,
-            k,
-            capacity: Capacity::Episodes(100),
-            n_step,
-            priority: None,
-        },
-        GAMMA,
-        2,
-        ACT_DIM,
-        REWARD,
-        goals(),
-    )
-    .expect("valid buffer")
-}
-
-fn point() -> impl Strategy<Value = Point> {
-    (0u8..8, 0u8..8)
-        .prop_map(|(x, y)| Point::new(1.0 + f64::from(x) * 0.4, 1.0 + f64::from(y) * 0.4))
-}
+use rlpath_replay::{Batch, GoalSource, HerSample};
 
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(60))]

@@ -312,3 +312,55 @@ fn validation_names_the_key() {
     let e = c.validate().unwrap_err();
     assert!(e.to_string().contains("actor_lr"), "{e}");
 }
+
+#[test]
+fn shaping_and_curriculum_are_checked_and_named_in_full() {
+    let set = |s: &[&str]| {
+        RunConfig::resolve(
+            Some(Algo::HerSac),
+            None,
+            &s.iter().map(|s| s.to_string()).collect::<Vec<_>>(),
+        )
+    };
+    let c = set(&[
+        "train.shaping={ potential = \"geodesic\" }",
+        "train.curriculum={ along = \"path\", jitter = 0.1 }",
+    ])
+    .unwrap();
+    assert_eq!(c.train.shaping.as_ref().map(|s| s.weight), Some(1.0));
+    let cur = c.train.curriculum.as_ref().unwrap();
+    assert_eq!((cur.fraction, cur.jitter), (0.2, 0.1));
+    // Written out and read back the same; absent, nothing is written (older runs' files
+    // and hashes unchanged).
+    assert_eq!(RunConfig::from_toml(&c.to_toml(), None).unwrap(), c);
+    let plain = RunConfig::new(Algo::HerSac).to_toml();
+    assert!(
+        !plain.contains("shaping") && !plain.contains("curriculum"),
+        "{plain}"
+    );
+    for (bad, key) in [
+        (
+            "train.shaping={ potential = \"geodesic\", weight = -1 }",
+            "train.shaping.weight",
+        ),
+        // A value of the wrong kind is named by its table, the message says which.
+        ("train.shaping={ potential = \"euclid\" }", "train.shaping"),
+        (
+            "train.curriculum={ growth = 0.5 }",
+            "train.curriculum.growth",
+        ),
+        ("train.curriculum={ window = 0 }", "train.curriculum.window"),
+        ("train.curriculum={ along = \"cone\" }", "train.curriculum"),
+    ] {
+        let e = set(&[bad]).unwrap_err();
+        assert_eq!(e.key.as_deref(), Some(key), "{bad}: {e}");
+        let word = bad
+            .split('"')
+            .nth(1)
+            .unwrap_or(key.rsplit('.').next().unwrap());
+        assert!(e.to_string().contains(word), "{bad}: {e}");
+    }
+    let e = set(&["train.curriculum={}", "maps={ family = \"sparse\" }"]).unwrap_err();
+    assert_eq!(e.key.as_deref(), Some("train.curriculum"), "{e}");
+    assert!(e.to_string().contains("one map"), "{e}");
+}

@@ -60,6 +60,9 @@ impl<'t> Session<'t> {
             env.reward_fn(),
             env.observation_builder().clone(),
         )?;
+        let field = (trainer.worlds.is_none()
+            && (cfg.train.shaping.is_some() || cfg.train.curriculum.is_some()))
+        .then(|| GoalDistance::new(&trainer.map, trainer.map.goal()));
         let mut session = Session {
             config: cfg,
             config_hash: cfg.hash(),
@@ -67,10 +70,13 @@ impl<'t> Session<'t> {
             optimal: trainer.optimal_path_length,
             worlds: trainer.worlds.clone(),
             starts: cfg.train.starts(),
-            field: (trainer.worlds.is_none()
-                && (cfg.train.shaping.is_some() || cfg.train.curriculum.is_some()))
-            .then(|| GoalDistance::new(&trainer.map, trainer.map.goal())),
-            curriculum: cfg.train.curriculum.clone().map(Curriculum::new),
+            curriculum: cfg.train.curriculum.clone().map(|c| {
+                let path = field
+                    .as_ref()
+                    .and_then(|f| f.path_from(trainer.map.start()));
+                Curriculum::new(c).with_path(path.as_deref().unwrap_or_default())
+            }),
+            field,
             buffer,
             batch: Batch::new(cfg.train.batch_size, obs_dim, act_dim),
             acting: Acting::new(
@@ -162,14 +168,12 @@ impl<'t> Session<'t> {
             .map_err(|e| bad(format!("the state's replay priorities: {e}")))?;
         self.curriculum = match (self.curriculum.take(), st.curriculum) {
             (None, None) => None,
-            (Some(c), Some(s)) => {
-                Some(Curriculum::restore(c.config().clone(), s).map_err(|e| {
-                    bad(format!(
-                        "the state's curriculum: `{}` is {}",
-                        e.field, e.reason
-                    ))
-                })?)
-            }
+            (Some(c), Some(s)) => Some(c.restored(s).map_err(|e| {
+                bad(format!(
+                    "the state's curriculum: `{}` is {}",
+                    e.field, e.reason
+                ))
+            })?),
             (Some(_), None) => {
                 return Err(bad("the state has no curriculum, this run has one".into()))
             }

@@ -5,7 +5,7 @@ use std::sync::Arc;
 
 use rlpath_map::{Map, MapSpec, ObstacleSpec};
 use rlpath_planners::validate_reachable;
-use rlpath_train::{Algo, Callback, Recorder, RunConfig, RunDir, SavedRun, Trainer};
+use rlpath_train::{Algo, Callback, EpisodeRecord, Recorder, RunConfig, RunDir, SavedRun, Trainer};
 
 fn open_map(size: f64, goal: [f64; 2], obstacles: Vec<ObstacleSpec>) -> Arc<Map> {
     Arc::new(
@@ -54,6 +54,23 @@ fn train(algo: Algo, config: RunConfig, map: Arc<Map>) -> Recorder {
         trainer.run(&mut cbs).expect("training runs");
     }
     rec
+}
+
+/// The episodes of 100 training episodes of `map` with no update at all (updates would
+/// begin at episode 1000), every one from the map's start unless `sets` say otherwise.
+fn episodes_before_learning(map: &Arc<Map>, seed: u64, sets: &[&str]) -> Vec<EpisodeRecord> {
+    let mut all = vec![
+        "train.minimal_episodes=1000".to_string(),
+        "train.random_start_fraction=0".to_string(),
+        "train.goal_start_fraction=0".to_string(),
+    ];
+    all.extend(sets.iter().map(|s| s.to_string()));
+    let config = tiny(100, seed).with_sets(&all).expect("sets");
+    train(Algo::HerSac, config, map.clone()).episodes
+}
+
+fn reached(episodes: &[EpisodeRecord]) -> usize {
+    episodes.iter().filter(|e| e.reached).count()
 }
 
 #[test]
@@ -364,19 +381,12 @@ fn goal_starts_reach_the_goal_before_any_learning_and_are_validated() {
     // With no update yet, the untrained policy from the map's start almost never reaches
     // a far goal; started near it, it often does.
     let map = open_map(10.0, [8.0, 8.0], vec![]);
-    let collect = |sets: &[&str]| {
-        let mut all = vec![
-            "train.minimal_episodes=1000".to_string(),
-            "train.random_start_fraction=0".to_string(),
-            "train.goal_start_fraction=0".to_string(),
-        ];
-        all.extend(sets.iter().map(|s| s.to_string()));
-        let config = tiny(100, 5).with_sets(&all).expect("sets");
-        let eps = train(Algo::HerSac, config, map.clone()).episodes;
-        eps.iter().filter(|e| e.reached).count()
-    };
-    let from_start = collect(&[]);
-    let near = collect(&["train.goal_start_fraction=1", "train.goal_start_radius=1.5"]);
+    let from_start = reached(&episodes_before_learning(&map, 5, &[]));
+    let near = reached(&episodes_before_learning(
+        &map,
+        5,
+        &["train.goal_start_fraction=1", "train.goal_start_radius=1.5"],
+    ));
     assert!(
         near >= 30 && near >= 5 * from_start.max(1),
         "near-goal starts reached the goal in {near} of 100 episodes, the map's start in {from_start}"
@@ -405,5 +415,39 @@ fn goal_starts_reach_the_goal_before_any_learning_and_are_validated() {
             .and_then(|c| c.validate().map(|_| c))
             .expect_err("invalid");
         assert!(e.to_string().contains(field), "{sets:?}: {e}");
+    }
+}
+
+#[test]
+fn curriculum_starts_reach_the_goal_round_a_wall_before_any_learning() {
+    // A wall between the map's start and its goal: from the start, an untrained policy
+    // does not get round it in 30 steps; curriculum episodes start on the last stretch of
+    // the shortest path and often reach the goal. Shaping changes no episode (only the
+    // replayed rewards).
+    let map = open_map(
+        10.0,
+        [8.0, 1.5],
+        vec![ObstacleSpec {
+            min: [4.0, 0.0],
+            max: [5.0, 7.0],
+        }],
+    );
+    let from_start = reached(&episodes_before_learning(&map, 3, &[]));
+    for along in ["path", "ball"] {
+        let curriculum = format!(
+            "train.curriculum={{ fraction = 1.0, start_radius = 1.5, window = 1000, along = \"{along}\" }}"
+        );
+        let eps = episodes_before_learning(&map, 3, &[&curriculum]);
+        let near = reached(&eps);
+        assert!(
+            near >= 30 && near >= 5 * from_start.max(1),
+            "{along}: curriculum starts reached the goal in {near} of 100 episodes, the map's start in {from_start}"
+        );
+        let shaped = episodes_before_learning(
+            &map,
+            3,
+            &[&curriculum, "train.shaping={ potential = \"geodesic\" }"],
+        );
+        assert_eq!(shaped, eps, "{along}: shaping changed the episodes");
     }
 }
