@@ -451,3 +451,46 @@ fn curriculum_starts_reach_the_goal_round_a_wall_before_any_learning() {
         assert_eq!(shaped, eps, "{along}: shaping changed the episodes");
     }
 }
+
+/// rlpath's defaults learn a detour round two walls that alternate from the borders (the
+/// straight line crosses both; the shortest path is twice as long), within 150 episodes
+/// (they solve it at episode 110 on seeds 0 and 1; BENCHMARKS.md, "Per-map learning on
+/// hard maps").
+#[test]
+fn the_defaults_learn_a_detour_round_alternating_walls() {
+    let map = Arc::new(
+        Map::new(MapSpec {
+            name: "small-detour".into(),
+            width: 12.0,
+            height: 10.0,
+            robot_radius: 0.25,
+            start: [1.5, 1.5],
+            goal: [10.5, 1.5],
+            goal_tolerance: 0.5,
+            obstacles: vec![
+                ObstacleSpec {
+                    min: [3.5, 0.0],
+                    max: [4.0, 8.0],
+                },
+                ObstacleSpec {
+                    min: [7.5, 2.0],
+                    max: [8.0, 10.0],
+                },
+            ],
+        })
+        .expect("valid test map"),
+    );
+    let config = RunConfig::new(Algo::HerSac)
+        .with_sets(&["episodes=150".to_string()])
+        .expect("sets");
+    let s = train(Algo::HerSac, config, map).summary.expect("summary");
+    assert!(s.final_success, "not solved in 150 episodes: {s:?}");
+    assert!(
+        s.final_path_length < 1.25 * s.optimal_path_length,
+        "path {} against the optimum {}",
+        s.final_path_length,
+        s.optimal_path_length
+    );
+    let cut = s.final_shortcut_length.expect("a shortcut path on success");
+    assert!(cut <= s.final_path_length + 1e-9 && cut >= s.optimal_path_length - 1e-6);
+}
