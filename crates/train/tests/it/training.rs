@@ -483,7 +483,16 @@ fn the_defaults_learn_a_detour_round_alternating_walls() {
     let config = RunConfig::new(Algo::HerSac)
         .with_sets(&["episodes=150".to_string()])
         .expect("sets");
-    let s = train(Algo::HerSac, config, map).summary.expect("summary");
+    // Two threads per update (the same results bit for bit as one): the suite's longest test.
+    let optimal = validate_reachable(&map).expect("reachable").length;
+    let trainer = Trainer::new(config, map, optimal)
+        .expect("trainer")
+        .with_threads(2);
+    let mut rec = Recorder::default();
+    trainer
+        .run(&mut [&mut rec as &mut dyn Callback])
+        .expect("training runs");
+    let s = rec.summary.expect("summary");
     assert!(s.final_success, "not solved in 150 episodes: {s:?}");
     assert!(
         s.final_path_length < 1.25 * s.optimal_path_length,
