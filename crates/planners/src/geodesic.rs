@@ -26,8 +26,12 @@ use crate::visibility::VisibilityGraph;
 pub struct GoalDistance<'m> {
     graph: VisibilityGraph<'m>,
     goal: Point,
-    /// Per corner node: its exact distance to the goal (`INFINITY`: not connected).
+    /// Per corner node: its exact distance to the goal (`INFINITY`: not connected; all of
+    /// them when the goal is not free).
     to_goal: Vec<f64>,
+    goal_free: bool,
+    /// [`GoalDistance::bound`].
+    bound: f64,
 }
 
 impl<'m> GoalDistance<'m> {
@@ -37,7 +41,8 @@ impl<'m> GoalDistance<'m> {
         let graph = VisibilityGraph::new(map);
         let n = graph.nodes.len();
         let mut to_goal = vec![f64::INFINITY; n];
-        if map.point_free(goal) {
+        let goal_free = goal.is_finite() && graph.index.point_free(goal);
+        if goal_free {
             let mut heap = BinaryHeap::new();
             for (j, &c) in graph.nodes.iter().enumerate() {
                 if graph.tangents[j].allows(c - goal) && graph.index.segment_free(goal, c) {
@@ -69,25 +74,25 @@ impl<'m> GoalDistance<'m> {
                 }
             }
         }
+        let corners = to_goal
+            .iter()
+            .copied()
+            .filter(|d| d.is_finite())
+            .fold(0.0, f64::max);
+        let bound = map.width().hypot(map.height()) + corners;
         Self {
             graph,
             goal,
             to_goal,
+            goal_free,
+            bound,
         }
     }
 
     /// A bound on every finite distance of the field: the map's diagonal plus the largest
     /// finite corner distance.
     pub fn bound(&self) -> f64 {
-        let map = self.graph.map();
-        let diagonal = map.width().hypot(map.height());
-        let corners = self
-            .to_goal
-            .iter()
-            .copied()
-            .filter(|d| d.is_finite())
-            .fold(0.0, f64::max);
-        diagonal + corners
+        self.bound
     }
 
     /// The shortest path from `p` to the goal (its first point `p`, its last the goal);
@@ -107,8 +112,7 @@ impl<'m> GoalDistance<'m> {
     /// The length of the shortest collision-free path from `p` to the goal; `INFINITY`
     /// when there is none (or `p` is not a free point of the map).
     pub fn distance(&self, p: Point) -> f64 {
-        let free = |q: Point| q.x.is_finite() && q.y.is_finite() && self.graph.map().point_free(q);
-        if !(free(p) && free(self.goal)) {
+        if !(self.goal_free && p.is_finite() && self.graph.index.point_free(p)) {
             return f64::INFINITY;
         }
         if self.graph.index.segment_free(p, self.goal) {
