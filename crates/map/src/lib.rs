@@ -18,6 +18,7 @@ pub mod file;
 pub mod map;
 pub mod math;
 pub mod movingai;
+pub mod passage;
 pub mod ray_rect;
 pub mod rect;
 pub mod segment_rect;

@@ -14,6 +14,7 @@
 //!   `checkpoint.safetensors`, `state.bin`, the record files), each headed by the same
 //!   [`RunIdentity`] and checked by [`RunIdentity::check`]; [`DirLock`]: one writer per
 //!   directory.
+//! - [`Diagnosis`]: why a run on one map ended without reaching its goal, and what to try.
 //! - [`metrics`]: `solved_at`, `convergence_start`, `eventual_convergence`.
 //! - [`greedy_rollout`]: the evaluation episode; [`saved_run_rollout`]: a saved run's
 //!   greedy episode.
@@ -23,6 +24,7 @@
 pub mod algo;
 pub mod callback;
 pub mod config;
+pub mod diagnosis;
 pub mod error;
 pub mod eval;
 pub mod files;
@@ -38,6 +40,7 @@ pub mod trainer;
 pub use algo::Algo;
 pub use callback::{Callback, Recorder, RunStart, Snapshot, StopWhen};
 pub use config::{ConfigError, RunConfig, Schedule, TrainConfig, Warmup};
+pub use diagnosis::Diagnosis;
 pub use error::TrainError;
 pub use eval::{greedy_rollout, saved_run_rollout, Rollout};
 pub use files::{finished, timestamp, Resume, RunDir, SavedRun, StateError, STATE_FILE};

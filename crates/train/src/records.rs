@@ -5,6 +5,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::diagnosis::Diagnosis;
+
 /// Statistics of the updates since the last episode, for progress displays and logs.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -126,6 +128,9 @@ pub struct Summary {
     /// allows), a post-processing of the greedy path, not what the policy did.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub final_shortcut_length: Option<f64>,
+    /// One map, the final greedy episode failed: why, and what to try.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub diagnosis: Option<Diagnosis>,
     pub config_hash: String,
     pub rlpath_version: String,
     /// Why the run stopped early, if it did.

@@ -376,6 +376,14 @@ pub fn print_summary(s: &Summary, dir: &std::path::Path) {
         s.path_length_over_optimal
             .map_or(String::new(), |r| format!(", ratio {r:.4}"))
     );
+    if let Some(d) = &s.diagnosis {
+        for (i, line) in d.findings().iter().enumerate() {
+            println!("  {:<18} {line}", if i == 0 { "why it fails" } else { "" });
+        }
+        for (i, hint) in d.hints.iter().enumerate() {
+            println!("  {:<18} {hint}", if i == 0 { "try" } else { "" });
+        }
+    }
     if let Some(cut) = s.final_shortcut_length {
         println!(
             "  shortcut path      {cut:.3} (ratio {:.4}; the final path with straight cuts \

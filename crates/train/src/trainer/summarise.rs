@@ -3,6 +3,7 @@
 use rlpath_map::{polyline_length, shortcut_path};
 
 use super::{Session, Trainer};
+use crate::diagnosis::{Diagnosis, GreedyEpisode};
 use crate::error::TrainError;
 use crate::eval::Rollout;
 use crate::metrics::{convergence, solved_at, FINAL_EPISODES};
@@ -61,6 +62,22 @@ impl Session<'_> {
             final_spl: Some(last.record.spl),
             final_shortcut_length: (!many && last.record.success)
                 .then(|| polyline_length(&shortcut_path(self.map, &final_rollout.waypoints))),
+            diagnosis: (!many && !last.record.success).then(|| {
+                let greedy = GreedyEpisode {
+                    waypoints: &final_rollout.waypoints,
+                    reached: final_rollout.reached,
+                    steps: final_rollout.steps,
+                    collisions: final_rollout.collisions,
+                };
+                let training: Vec<bool> = history.episodes.iter().map(|e| e.reached).collect();
+                Diagnosis::new(
+                    self.config,
+                    self.map,
+                    &greedy,
+                    &training,
+                    self.eval_env.step_limit(),
+                )
+            }),
             config_hash: self.config_hash.clone(),
             rlpath_version: env!("CARGO_PKG_VERSION").to_string(),
             error: None,

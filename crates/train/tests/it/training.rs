@@ -128,6 +128,10 @@ fn learns_to_reach_the_goal_on_an_open_map(algo: Algo) {
         let s = train(algo, config, map.clone()).summary.expect("summary");
         if s.final_success {
             successes += 1;
+            assert_eq!(
+                s.diagnosis, None,
+                "{algo} seed {seed}: a solved run has none"
+            );
             assert!(
                 s.final_path_length < 1.3 * s.optimal_path_length,
                 "{algo} seed {seed}: path {} vs optimum {}",
@@ -502,4 +506,49 @@ fn the_defaults_learn_a_detour_round_alternating_walls() {
     );
     let cut = s.final_shortcut_length.expect("a shortcut path on success");
     assert!(cut <= s.final_path_length + 1e-9 && cut >= s.optimal_path_length - 1e-6);
+}
+
+/// A run that ends unsolved says why and what to try: here a wall with a door of 0.5 free
+/// (for the robot's centre) at its top, a shortest path longer than half the step limit,
+/// and a budget too small to find it.
+#[test]
+fn an_unsolved_run_says_why_and_what_to_try() {
+    let map = open_map(
+        10.0,
+        [9.0, 1.0],
+        vec![ObstacleSpec {
+            min: [4.0, 0.0],
+            max: [5.0, 9.0],
+        }],
+    );
+    let s = train(Algo::HerSac, tiny(6, 0), map.clone())
+        .summary
+        .expect("summary");
+    assert!(!s.final_success);
+    let s_copy = s.clone();
+    let d = s.diagnosis.expect("a diagnosis of the failed run");
+    assert_eq!(d.training_episodes, 6);
+    assert_eq!(d.step_limit, 30);
+    let optimal = validate_reachable(&map).expect("reachable").length;
+    assert!((d.optimal_steps - optimal).abs() < 1e-9, "max_action 1");
+    let p = d.narrowest_passage.expect("the path bends at the door");
+    assert!((p.width - 0.5).abs() < 1e-9 && p.at[1] == 9.25, "{p:?}");
+    let r = d.remaining.expect("the end is connected to the goal");
+    assert!(r > 0.0 && r <= optimal + 1e-9, "{r} of {optimal}");
+    let hints = d.hints.join("\n");
+    assert!(hints.contains("env.max_steps = \"auto\""), "{hints}");
+    assert!(hints.contains("passage 0.50 wide"), "{hints}");
+    assert!(hints.contains("train.shaping"), "{hints}");
+    assert_eq!(
+        hints.contains("train.curriculum"),
+        d.training_reached == 0,
+        "{hints}"
+    );
+    assert!(hints.ends_with("more episodes (episodes = 12)"), "{hints}");
+    assert!(d.findings()[0].contains("from the goal along the shortest path"));
+    // Summaries written before the field existed still read.
+    let mut v = serde_json::to_value(&s_copy).expect("json");
+    v.as_object_mut().expect("an object").remove("diagnosis");
+    let back: rlpath_train::Summary = serde_json::from_value(v).expect("reads without it");
+    assert_eq!(back.diagnosis, None);
 }
