@@ -171,6 +171,7 @@ mod tests {
             goal: [5.0, 5.0],
             goal_tolerance: 0.5,
             obstacles,
+            movers: Vec::new(),
         })
         .expect("valid map")
     }

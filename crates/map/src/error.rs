@@ -91,6 +91,25 @@ pub enum ErrorKind {
          {distance:.3}): there is nothing to learn"
     )]
     StartAtGoal { distance: f64, tolerance: f64 },
+    /// A mover with fewer than two waypoints.
+    #[error("a mover's path needs at least two waypoints, found {found}")]
+    MoverWaypoints { found: usize },
+    /// A mover so fast that it runs round its course more than
+    /// [`crate::mover::MAX_TURNS_PER_STEP`] times a step.
+    #[error(
+        "a speed of {speed} units per step runs round the mover's course of {period} units \
+         more than 1000 times a step"
+    )]
+    MoverTooFast { speed: f64, period: f64 },
+    /// A mover whose rectangle, grown by the robot's clearance, covers the start at step 0.
+    #[error("the mover covers the start at step 0 (its rectangle grown by the robot's clearance)")]
+    MoverCoversStart,
+    /// A mover that covers the goal at every instant.
+    #[error(
+        "the mover covers the goal at every step (its rectangle grown by the robot's clearance, \
+         over its whole course): the goal can never be reached"
+    )]
+    MoverCoversGoal,
     /// No collision-free path joins start and goal.
     #[error("no collision-free path joins the start and the goal: the goal is unreachable")]
     Unreachable,

@@ -12,6 +12,13 @@
 //! [[obstacles]]
 //! min = [0.0, 9.0]
 //! max = [4.0, 11.0]
+//!
+//! [[movers]]                          # optional: moving obstacles (crate::mover)
+//! size = [1.0, 1.0]                   # width and height of the rectangle
+//! path = [[5.0, 10.0], [15.0, 10.0]]  # waypoints of its centre, at least two
+//! speed = 0.5                         # units per step along the path
+//! mode = "bounce"                     # optional: "bounce" (back and forth, the default) or "loop"
+//! phase = 0.0                         # optional: distance along the path at step 0
 //! ```
 
 use rlpath_core::line_of;
@@ -24,6 +31,7 @@ use crate::error::{Error, ErrorKind};
 use crate::map::{
     Field, Map, MapSpec, ObstacleSpec, DEFAULT_GOAL_TOLERANCE, DEFAULT_ROBOT_RADIUS, DEFAULT_SIZE,
 };
+use crate::mover::{MoverMode, MoverSpec};
 
 /// Points are read as lists and checked for their length here, with the field named: serde
 /// would read `[1, 2, 3]` as the point `[1, 2]` (toml drops the rest silently).
@@ -32,6 +40,16 @@ use crate::map::{
 struct RawObstacle {
     min: Spanned<Vec<f64>>,
     max: Spanned<Vec<f64>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawMover {
+    size: Spanned<Vec<f64>>,
+    path: Spanned<Vec<Spanned<Vec<f64>>>>,
+    speed: Spanned<f64>,
+    mode: Option<Spanned<String>>,
+    phase: Option<Spanned<f64>>,
 }
 
 #[derive(Deserialize)]
@@ -46,6 +64,8 @@ struct RawMap {
     goal_tolerance: Option<Spanned<f64>>,
     #[serde(default)]
     obstacles: Vec<Spanned<RawObstacle>>,
+    #[serde(default)]
+    movers: Vec<Spanned<RawMover>>,
 }
 
 impl RawMap {
@@ -61,7 +81,28 @@ impl RawMap {
             Field::ObstacleMin(i) => self.obstacles.get(i).map(|o| o.get_ref().min.span()),
             Field::ObstacleMax(i) => self.obstacles.get(i).map(|o| o.get_ref().max.span()),
             Field::Obstacle(i) => self.obstacles.get(i).map(Spanned::span),
+            Field::Mover(i) => self.movers.get(i).map(Spanned::span),
+            Field::MoverSize(i) => self.mover(i).map(|m| m.size.span()),
+            Field::MoverPath(i) => self.mover(i).map(|m| m.path.span()),
+            Field::MoverWaypoint(i, j) => self
+                .mover(i)
+                .and_then(|m| m.path.get_ref().get(j))
+                .map(Spanned::span),
+            Field::MoverSpeed(i) => self.mover(i).map(|m| m.speed.span()),
+            Field::MoverPhase(i) => self
+                .mover(i)
+                .and_then(|m| m.phase.as_ref())
+                .map(Spanned::span)
+                .or_else(|| self.movers.get(i).map(Spanned::span)),
+            Field::MoverMode(i) => self
+                .mover(i)
+                .and_then(|m| m.mode.as_ref())
+                .map(Spanned::span),
         }
+    }
+
+    fn mover(&self, i: usize) -> Option<&RawMover> {
+        self.movers.get(i).map(Spanned::get_ref)
     }
 
     fn to_spec(&self, default_name: &str) -> Result<MapSpec, (Field, ErrorKind)> {
@@ -78,6 +119,36 @@ impl RawMap {
                 max: point(Field::ObstacleMax(i), &o.max)?,
             });
         }
+        let mut movers = Vec::with_capacity(self.movers.len());
+        for (i, m) in self.movers.iter().enumerate() {
+            let m = m.get_ref();
+            let path = m
+                .path
+                .get_ref()
+                .iter()
+                .enumerate()
+                .map(|(j, w)| point(Field::MoverWaypoint(i, j), w))
+                .collect::<Result<_, _>>()?;
+            let mode = match m.mode.as_ref().map(|v| v.get_ref().as_str()) {
+                None | Some("bounce") => MoverMode::Bounce,
+                Some("loop") => MoverMode::Loop,
+                Some(other) => {
+                    return Err((
+                        Field::MoverMode(i),
+                        ErrorKind::Parse(format!(
+                            "expected \"bounce\" or \"loop\", found \"{other}\""
+                        )),
+                    ))
+                }
+            };
+            movers.push(MoverSpec {
+                size: point(Field::MoverSize(i), &m.size)?,
+                path,
+                speed: *m.speed.get_ref(),
+                mode,
+                phase: m.phase.as_ref().map_or(0.0, |v| *v.get_ref()),
+            });
+        }
         Ok(MapSpec {
             name: self
                 .name
@@ -90,6 +161,7 @@ impl RawMap {
             start: point(Field::Start, &self.start)?,
             goal: point(Field::Goal, &self.goal)?,
             obstacles,
+            movers,
         })
     }
 }
@@ -209,6 +281,137 @@ mod tests {
                 "{e}"
             );
         }
+    }
+
+    const MOVING: &str = "start = [1, 1]\ngoal = [9.0, 9.0]\nwidth = 10\nheight = 10\n\
+                          [[movers]]\nsize = [1, 1]\npath = [[2, 5], [8, 5]]\nspeed = 0.5\n\
+                          mode = \"loop\"\nphase = 1.5\n";
+
+    #[test]
+    fn movers_read_with_their_defaults_and_round_trip() {
+        let m = parse_map(MOVING, None).unwrap();
+        let spec = &m.spec().movers[0];
+        assert_eq!(spec.mode, MoverMode::Loop);
+        assert_eq!(spec.phase, 1.5);
+        assert_eq!(m.movers().len(), 1);
+        let again = parse_map(&m.spec().to_toml(), None).unwrap();
+        assert_eq!(m.spec(), again.spec());
+        let plain = MOVING.replace("mode = \"loop\"\nphase = 1.5\n", "");
+        let m = parse_map(&plain, None).unwrap();
+        assert_eq!(m.spec().movers[0].mode, MoverMode::Bounce);
+        assert_eq!(m.spec().movers[0].phase, 0.0);
+        // A map without movers writes none.
+        assert!(!parse_map(GOOD, None)
+            .unwrap()
+            .spec()
+            .to_toml()
+            .contains("movers"));
+    }
+
+    #[test]
+    fn bad_movers_are_errors_naming_file_line_and_field() {
+        let cases = [
+            (
+                "path = [[2, 5], [8, 5]]",
+                "path = [[2, 5]]",
+                "movers[0].path",
+                7,
+                "at least two waypoints",
+            ),
+            (
+                "path = [[2, 5], [8, 5]]",
+                "path = [[2, 5], [8, 5, 0]]",
+                "movers[0].path[1]",
+                7,
+                "exactly 2 numbers",
+            ),
+            (
+                "size = [1, 1]",
+                "size = [1, 0]",
+                "movers[0].size",
+                6,
+                "a positive width and height",
+            ),
+            (
+                "size = [1, 1]",
+                "size = [1]",
+                "movers[0].size",
+                6,
+                "exactly 2 numbers",
+            ),
+            (
+                "speed = 0.5",
+                "speed = -0.5",
+                "movers[0].speed",
+                8,
+                "a speed of 0 or more",
+            ),
+            (
+                "speed = 0.5",
+                "speed = nan",
+                "movers[0].speed",
+                8,
+                "a finite number",
+            ),
+            (
+                "speed = 0.5",
+                "speed = inf",
+                "movers[0].speed",
+                8,
+                "a finite number",
+            ),
+            (
+                "phase = 1.5",
+                "phase = -1",
+                "movers[0].phase",
+                10,
+                "a distance of 0 or more",
+            ),
+            (
+                "mode = \"loop\"",
+                "mode = \"zigzag\"",
+                "movers[0].mode",
+                9,
+                "\"bounce\" or \"loop\"",
+            ),
+            (
+                "path = [[2, 5], [8, 5]]",
+                "path = [[-0.5, 1], [8, 1]]",
+                "movers[0]",
+                5,
+                "covers the start at step 0",
+            ),
+            (
+                "path = [[2, 5], [8, 5]]",
+                "path = [[9, 9], [9.2, 9]]",
+                "movers[0]",
+                5,
+                "covers the goal at every step",
+            ),
+            (
+                "speed = 0.5",
+                "speed = 50000",
+                "movers[0].speed",
+                8,
+                "more than 1000 times a step",
+            ),
+        ];
+        for (good, bad, field, line, what) in cases {
+            assert!(MOVING.contains(good), "{good}");
+            let src = MOVING.replace(good, bad);
+            let e = parse_map(&src, Some(Path::new("movers.toml"))).unwrap_err();
+            let msg = e.to_string();
+            assert_eq!(e.field(), Some(field), "{bad}: {msg}");
+            assert_eq!(e.line(), Some(line), "{bad}: {msg}");
+            assert!(msg.starts_with("movers.toml, line"), "{bad}: {msg}");
+            assert!(msg.contains(what), "{bad}: {msg}");
+        }
+        // A field no mover has.
+        let src = MOVING.replace("speed = 0.5", "speed = 0.5\ncolour = \"red\"");
+        let e = parse_map(&src, Some(Path::new("movers.toml"))).unwrap_err();
+        assert!(e.to_string().contains("colour"), "{e}");
+        // A speed of zero stands still and is fine where it covers neither start nor goal.
+        assert!(parse_map(&MOVING.replace("speed = 0.5", "speed = 0"), None).is_ok());
     }
 
     #[test]

@@ -6,6 +6,8 @@
 //!   [`Map::ray_distance`].
 //! - [`MapSpec`]: what a map file says; [`load_map`] / [`parse_map`] read TOML map files
 //!   and report every problem as an [`Error`] naming the file, field and line.
+//! - [`mover`]: moving obstacles ([`MoverSpec`] in a file's `[[movers]]`, [`Mover`]) and the
+//!   exact test of a step against them in continuous time ([`Mover::hits`]).
 //! - [`movingai`]: MovingAI grid benchmarks, `.map` grids as maps ([`load_map`] reads a
 //!   `.map` path as one) and `.scen` scenario files.
 //! - [`Rect`], [`Point`]: the small geometric vocabulary; [`segment_hits_open_rect`] is
@@ -17,6 +19,7 @@ pub mod error;
 pub mod file;
 pub mod map;
 pub mod math;
+pub mod mover;
 pub mod movingai;
 pub mod passage;
 pub mod ray_rect;
@@ -28,6 +31,7 @@ pub use error::{Error, ErrorKind};
 pub use file::{load_map, parse_map};
 pub use map::{Field, Map, MapSpec, ObstacleSpec};
 pub use math::{polyline_length, Point};
+pub use mover::{Mover, MoverMode, MoverSpec};
 pub use movingai::{load_movingai_map, GridMap};
 pub use rect::Rect;
 pub use segment_rect::{segment_hits_open_rect, Segment, SegmentBatch};

@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 
 use crate::error::{Error, ErrorKind};
 use crate::math::Point;
+use crate::mover::{Mover, MoverSpec};
 use crate::ray_rect::{ray_exit_rect, ray_rect};
 use crate::rect::Rect;
 use crate::segment_rect::Segment;
@@ -47,6 +48,9 @@ pub struct MapSpec {
     pub goal_tolerance: f64,
     /// Static axis-aligned rectangular obstacles.
     pub obstacles: Vec<ObstacleSpec>,
+    /// Moving rectangular obstacles (`[[movers]]`; absent from a file written without any).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub movers: Vec<MoverSpec>,
 }
 
 /// Which field of a [`MapSpec`] an error is about.
@@ -61,6 +65,13 @@ pub enum Field {
     ObstacleMin(usize),
     ObstacleMax(usize),
     Obstacle(usize),
+    MoverSize(usize),
+    MoverPath(usize),
+    MoverWaypoint(usize, usize),
+    MoverSpeed(usize),
+    MoverPhase(usize),
+    MoverMode(usize),
+    Mover(usize),
 }
 
 impl Field {
@@ -76,6 +87,13 @@ impl Field {
             Field::ObstacleMin(i) => format!("obstacles[{i}].min"),
             Field::ObstacleMax(i) => format!("obstacles[{i}].max"),
             Field::Obstacle(i) => format!("obstacles[{i}]"),
+            Field::MoverSize(i) => format!("movers[{i}].size"),
+            Field::MoverPath(i) => format!("movers[{i}].path"),
+            Field::MoverWaypoint(i, j) => format!("movers[{i}].path[{j}]"),
+            Field::MoverSpeed(i) => format!("movers[{i}].speed"),
+            Field::MoverPhase(i) => format!("movers[{i}].phase"),
+            Field::MoverMode(i) => format!("movers[{i}].mode"),
+            Field::Mover(i) => format!("movers[{i}]"),
         }
     }
 }
@@ -164,6 +182,9 @@ impl MapSpec {
                 ));
             }
         }
+        for (i, m) in self.movers.iter().enumerate() {
+            m.check(i, r, self.start.into(), self.goal.into())?;
+        }
         let d = Point::from(self.start).dist(Point::from(self.goal));
         if d <= self.goal_tolerance {
             return Err((
@@ -222,6 +243,7 @@ pub struct Map {
     obstacles: Vec<Rect>,
     grown: Vec<Rect>,
     bounds: Rect,
+    movers: Vec<Mover>,
     source: Option<PathBuf>,
 }
 
@@ -239,6 +261,7 @@ impl Map {
             bounds: Rect::new(r, r, spec.width - r, spec.height - r),
             obstacles,
             grown,
+            movers: spec.movers.iter().map(Mover::new).collect(),
             spec,
             source: None,
         })
@@ -291,6 +314,11 @@ impl Map {
     /// The obstacles as given.
     pub fn obstacles(&self) -> &[Rect] {
         &self.obstacles
+    }
+
+    /// The moving obstacles ([`crate::mover`]).
+    pub fn movers(&self) -> &[Mover] {
+        &self.movers
     }
 
     /// The obstacles grown by the robot's clearance.
@@ -514,6 +542,7 @@ mod tests {
                 min: [4.0, 0.0],
                 max: [5.0, 6.0],
             }],
+            movers: Vec::new(),
         }
     }
 

@@ -109,6 +109,7 @@ mod tests {
                     max: [5.0, 10.0],
                 },
             ],
+            movers: Vec::new(),
         })
         .expect("valid map")
     }
@@ -145,6 +146,7 @@ mod tests {
                 min: [1.0, 0.5],
                 max: [2.0, 1.5],
             }],
+            movers: Vec::new(),
         })
         .expect("valid map");
         let w = map.passage_width(Point::new(2.25, 1.75)).expect("a corner");

@@ -49,6 +49,7 @@ mod tests {
                 min: [4.0, 0.0],
                 max: [5.0, 6.0],
             }],
+            movers: Vec::new(),
         })
         .unwrap()
     }

@@ -213,6 +213,7 @@ mod tests {
                     max: [1.9598633182546912, 3.1972654835966683],
                 },
             ],
+            movers: Vec::new(),
         })
         .unwrap();
         let plan = exact_shortest_path(&map).unwrap();

@@ -37,6 +37,7 @@ pub(crate) fn try_map10(
                 max: [o[2], o[3]],
             })
             .collect(),
+        movers: Vec::new(),
     })
 }
 

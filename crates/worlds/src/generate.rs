@@ -87,6 +87,7 @@ impl FamilySpec {
                 goal: [0.0, 0.0],
                 goal_tolerance: spec.goal_tolerance,
                 obstacles: layout.obstacles.iter().map(obstacle_spec).collect(),
+                movers: Vec::new(),
             };
             let found = match layout.pair {
                 Some((s, g)) => {

@@ -193,6 +193,7 @@ mod tests {
                 min: [4.0, 0.0],
                 max: [5.0, top],
             }],
+            movers: Vec::new(),
         })
         .unwrap()
     }

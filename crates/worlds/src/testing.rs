@@ -18,6 +18,7 @@ pub(crate) fn wall_map() -> Map {
             min: [4.0, 0.0],
             max: [5.0, 8.0],
         }],
+        movers: Vec::new(),
     })
     .expect("a valid test map")
 }

@@ -33,6 +33,7 @@ fn walled(thickness: f64) -> Arc<Map> {
                 min: [5.0, 0.0],
                 max: [5.0 + thickness, 10.0],
             }],
+            movers: Vec::new(),
         })
         .expect("valid wall map"),
     )

@@ -331,6 +331,7 @@ impl GridMap {
             goal: self.centre(goal).to_array(),
             goal_tolerance: options.goal_tolerance,
             obstacles,
+            movers: Vec::new(),
         })
     }
 

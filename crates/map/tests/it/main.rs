@@ -4,4 +4,5 @@
 mod harness;
 
 mod fuzz_movingai;
+mod movers;
 mod movingai;

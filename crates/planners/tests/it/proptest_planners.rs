@@ -51,6 +51,7 @@ prop_compose! {
             goal: [goal.0, goal.1],
             goal_tolerance: 0.5,
             obstacles,
+            movers: Vec::new(),
         }
     }
 }

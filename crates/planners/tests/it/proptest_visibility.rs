@@ -37,6 +37,7 @@ prop_compose! {
                     max: [(x + f64::from(w) * 0.5).min(s), (y + f64::from(h) * 0.5).min(s)],
                 })
                 .collect(),
+            movers: Vec::new(),
         }
     }
 }

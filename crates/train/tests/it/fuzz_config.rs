@@ -212,6 +212,7 @@ fn open_map() -> Arc<Map> {
                 min: [2.0, 2.0],
                 max: [3.0, 3.0],
             }],
+            movers: Vec::new(),
         })
         .expect("valid map"),
     )

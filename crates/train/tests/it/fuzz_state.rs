@@ -38,6 +38,7 @@ fn open_map() -> Arc<Map> {
             goal: [6.0, 6.0],
             goal_tolerance: 0.5,
             obstacles: vec![],
+            movers: Vec::new(),
         })
         .expect("valid test map"),
     )

@@ -26,6 +26,7 @@ fn open_map() -> Arc<Map> {
             goal: [8.0, 8.0],
             goal_tolerance: 0.5,
             obstacles: vec![],
+            movers: Vec::new(),
         })
         .expect("valid test map"),
     )

@@ -18,6 +18,7 @@ fn open_map(size: f64, goal: [f64; 2], obstacles: Vec<ObstacleSpec>) -> Arc<Map>
             goal,
             goal_tolerance: 0.5,
             obstacles,
+            movers: Vec::new(),
         })
         .expect("valid test map"),
     )
@@ -481,6 +482,7 @@ fn the_defaults_learn_a_detour_round_alternating_walls() {
                     max: [8.0, 10.0],
                 },
             ],
+            movers: Vec::new(),
         })
         .expect("valid test map"),
     );
