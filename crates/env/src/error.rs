@@ -40,6 +40,12 @@ pub enum ErrorKind {
          inside a grown obstacle)"
     )]
     InvalidPosition { what: &'static str, x: f64, y: f64 },
+    /// A map with movers given to the vectorised world, which simulates static maps only.
+    #[error(
+        "map `{map}` has {count} movers: the vectorised world simulates static maps only \
+         (use PathWorld, which moves them)"
+    )]
+    MoversUnsupported { map: String, count: usize },
 }
 
 impl Error {

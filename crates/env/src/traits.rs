@@ -9,13 +9,17 @@ use crate::reward::RewardFn;
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Step {
     pub reward: f64,
-    /// The goal was reached: the episode ends and is *not* bootstrapped.
+    /// The goal was reached, or a mover struck the robot (`struck`): the episode ends and
+    /// is *not* bootstrapped.
     pub terminated: bool,
     /// `max_steps` were taken without reaching the goal: the episode ends but the value
     /// of the last state is bootstrapped. Never true together with `terminated`.
     pub truncated: bool,
     /// The move was blocked (left the shrunk world or entered a grown obstacle).
     pub collided: bool,
+    /// A mover met the robot during the step (`crate::world`'s rule for movers): the
+    /// episode ends as a failure, with `r_collision`.
+    pub struck: bool,
     /// The position after the step (the achieved goal).
     pub achieved: Point,
     /// Distance moved in this step (0 for a blocked move).
@@ -26,6 +30,11 @@ impl Step {
     /// The episode is over, either way.
     pub fn done(&self) -> bool {
         self.terminated || self.truncated
+    }
+
+    /// The episode ended at the goal (terminated, and not by a mover).
+    pub fn reached(&self) -> bool {
+        self.terminated && !self.struck
     }
 }
 

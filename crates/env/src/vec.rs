@@ -82,6 +82,12 @@ impl VecPathWorld {
         if n == 0 {
             return Err(Error::config("num_envs", "must be at least 1"));
         }
+        if !map.movers().is_empty() {
+            return Err(Error::new(ErrorKind::MoversUnsupported {
+                map: map.name().to_string(),
+                count: map.movers().len(),
+            }));
+        }
         let (s, g) = (map.start(), map.goal());
         Ok(Self {
             reward: reward_fn(&config, &map),

@@ -227,7 +227,14 @@ impl Env for PathWorld {
         let a = clip_action(action, self.config.max_action, self.config.action_clip, 0)?;
         let q = self.pos + a;
         let collided = !self.map.segment_free(self.pos, q);
-        let moved = if collided {
+        let to = if collided { self.pos } else { q };
+        // Movers: the robot's motion during the step (staying put when blocked) against
+        // theirs, in continuous time. A strike ends the episode where the step began.
+        let struck = !self.map.movers().is_empty()
+            && self
+                .map
+                .struck_by_mover(self.pos, to, f64::from(self.steps));
+        let moved = if collided || struck {
             self.collisions += 1;
             0.0
         } else {
@@ -238,8 +245,14 @@ impl Env for PathWorld {
         self.steps += 1;
         let m = self.config.max_action;
         self.last_action = [(a.x / m) as f32, (a.y / m) as f32];
-        let reward = self.reward.reward(self.pos, self.goal, collided);
-        let terminated = self.reward.reached(self.pos, self.goal);
+        let (reward, terminated) = if struck {
+            (self.reward.r_collision, true)
+        } else {
+            (
+                self.reward.reward(self.pos, self.goal, collided),
+                self.reward.reached(self.pos, self.goal),
+            )
+        };
         let truncated = !terminated && self.steps >= self.limit;
         self.done = terminated || truncated;
         Ok(Step {
@@ -247,6 +260,7 @@ impl Env for PathWorld {
             terminated,
             truncated,
             collided,
+            struck,
             achieved: self.pos,
             moved,
         })
@@ -254,8 +268,13 @@ impl Env for PathWorld {
 
     fn write_obs(&self, out: &mut [f32]) {
         let n = self.obs.dim();
-        self.obs
-            .write_observation(&self.map, self.pos, self.last_action, &mut out[..n]);
+        self.obs.write_observation(
+            &self.map,
+            self.pos,
+            self.last_action,
+            f64::from(self.steps),
+            &mut out[..n],
+        );
         self.obs
             .write_goal(self.pos, self.goal, &mut out[n..n + self.obs.goal_dim()]);
     }
@@ -283,8 +302,13 @@ impl GoalEnv for PathWorld {
     }
 
     fn write_observation(&self, out: &mut [f32]) {
-        self.obs
-            .write_observation(&self.map, self.pos, self.last_action, out);
+        self.obs.write_observation(
+            &self.map,
+            self.pos,
+            self.last_action,
+            f64::from(self.steps),
+            out,
+        );
     }
 
     fn write_goal(&self, at: Point, goal: Point, out: &mut [f32]) {

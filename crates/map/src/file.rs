@@ -31,7 +31,7 @@ use crate::error::{Error, ErrorKind};
 use crate::map::{
     Field, Map, MapSpec, ObstacleSpec, DEFAULT_GOAL_TOLERANCE, DEFAULT_ROBOT_RADIUS, DEFAULT_SIZE,
 };
-use crate::mover::{MoverMode, MoverSpec};
+use crate::mover::{MoverField, MoverMode, MoverSpec};
 
 /// Points are read as lists and checked for their length here, with the field named: serde
 /// would read `[1, 2, 3]` as the point `[1, 2]` (toml drops the rest silently).
@@ -81,28 +81,23 @@ impl RawMap {
             Field::ObstacleMin(i) => self.obstacles.get(i).map(|o| o.get_ref().min.span()),
             Field::ObstacleMax(i) => self.obstacles.get(i).map(|o| o.get_ref().max.span()),
             Field::Obstacle(i) => self.obstacles.get(i).map(Spanned::span),
-            Field::Mover(i) => self.movers.get(i).map(Spanned::span),
-            Field::MoverSize(i) => self.mover(i).map(|m| m.size.span()),
-            Field::MoverPath(i) => self.mover(i).map(|m| m.path.span()),
-            Field::MoverWaypoint(i, j) => self
-                .mover(i)
-                .and_then(|m| m.path.get_ref().get(j))
-                .map(Spanned::span),
-            Field::MoverSpeed(i) => self.mover(i).map(|m| m.speed.span()),
-            Field::MoverPhase(i) => self
-                .mover(i)
-                .and_then(|m| m.phase.as_ref())
-                .map(Spanned::span)
-                .or_else(|| self.movers.get(i).map(Spanned::span)),
-            Field::MoverMode(i) => self
-                .mover(i)
-                .and_then(|m| m.mode.as_ref())
-                .map(Spanned::span),
+            Field::Mover(i, f) => self.mover_span(i, f),
         }
     }
 
-    fn mover(&self, i: usize) -> Option<&RawMover> {
-        self.movers.get(i).map(Spanned::get_ref)
+    fn mover_span(&self, i: usize, field: MoverField) -> Option<Range<usize>> {
+        let table = self.movers.get(i)?;
+        let m = table.get_ref();
+        match field {
+            MoverField::Size => Some(m.size.span()),
+            MoverField::Path => Some(m.path.span()),
+            MoverField::Waypoint(j) => m.path.get_ref().get(j).map(Spanned::span),
+            MoverField::Speed => Some(m.speed.span()),
+            MoverField::Mode => m.mode.as_ref().map(Spanned::span),
+            MoverField::Phase => m.phase.as_ref().map(Spanned::span),
+            MoverField::Whole => None,
+        }
+        .or_else(|| Some(table.span()))
     }
 
     fn to_spec(&self, default_name: &str) -> Result<MapSpec, (Field, ErrorKind)> {
@@ -127,14 +122,14 @@ impl RawMap {
                 .get_ref()
                 .iter()
                 .enumerate()
-                .map(|(j, w)| point(Field::MoverWaypoint(i, j), w))
+                .map(|(j, w)| point(Field::Mover(i, MoverField::Waypoint(j)), w))
                 .collect::<Result<_, _>>()?;
             let mode = match m.mode.as_ref().map(|v| v.get_ref().as_str()) {
                 None | Some("bounce") => MoverMode::Bounce,
                 Some("loop") => MoverMode::Loop,
                 Some(other) => {
                     return Err((
-                        Field::MoverMode(i),
+                        Field::Mover(i, MoverField::Mode),
                         ErrorKind::Parse(format!(
                             "expected \"bounce\" or \"loop\", found \"{other}\""
                         )),
@@ -142,7 +137,7 @@ impl RawMap {
                 }
             };
             movers.push(MoverSpec {
-                size: point(Field::MoverSize(i), &m.size)?,
+                size: point(Field::Mover(i, MoverField::Size), &m.size)?,
                 path,
                 speed: *m.speed.get_ref(),
                 mode,

@@ -7,7 +7,8 @@
 //! - [`MapSpec`]: what a map file says; [`load_map`] / [`parse_map`] read TOML map files
 //!   and report every problem as an [`Error`] naming the file, field and line.
 //! - [`mover`]: moving obstacles ([`MoverSpec`] in a file's `[[movers]]`, [`Mover`]) and the
-//!   exact test of a step against them in continuous time ([`Mover::hits`]).
+//!   exact test of a step against them in continuous time ([`Mover::hits`]); [`timed`]: a
+//!   map's queries at a time, with its movers (strikes, range readings).
 //! - [`movingai`]: MovingAI grid benchmarks, `.map` grids as maps ([`load_map`] reads a
 //!   `.map` path as one) and `.scen` scenario files.
 //! - [`Rect`], [`Point`]: the small geometric vocabulary; [`segment_hits_open_rect`] is
@@ -26,12 +27,13 @@ pub mod ray_rect;
 pub mod rect;
 pub mod segment_rect;
 pub mod shortcut;
+pub mod timed;
 
 pub use error::{Error, ErrorKind};
 pub use file::{load_map, parse_map};
 pub use map::{Field, Map, MapSpec, ObstacleSpec};
 pub use math::{polyline_length, Point};
-pub use mover::{Mover, MoverMode, MoverSpec};
+pub use mover::{Mover, MoverField, MoverMode, MoverSpec};
 pub use movingai::{load_movingai_map, GridMap};
 pub use rect::Rect;
 pub use segment_rect::{segment_hits_open_rect, Segment, SegmentBatch};

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 use crate::error::{Error, ErrorKind};
 use crate::math::Point;
-use crate::mover::{Mover, MoverSpec};
+use crate::mover::{Mover, MoverField, MoverSpec};
 use crate::ray_rect::{ray_exit_rect, ray_rect};
 use crate::rect::Rect;
 use crate::segment_rect::Segment;
@@ -65,13 +65,8 @@ pub enum Field {
     ObstacleMin(usize),
     ObstacleMax(usize),
     Obstacle(usize),
-    MoverSize(usize),
-    MoverPath(usize),
-    MoverWaypoint(usize, usize),
-    MoverSpeed(usize),
-    MoverPhase(usize),
-    MoverMode(usize),
-    Mover(usize),
+    /// A field of the `[[movers]]` table with this index.
+    Mover(usize, MoverField),
 }
 
 impl Field {
@@ -87,13 +82,7 @@ impl Field {
             Field::ObstacleMin(i) => format!("obstacles[{i}].min"),
             Field::ObstacleMax(i) => format!("obstacles[{i}].max"),
             Field::Obstacle(i) => format!("obstacles[{i}]"),
-            Field::MoverSize(i) => format!("movers[{i}].size"),
-            Field::MoverPath(i) => format!("movers[{i}].path"),
-            Field::MoverWaypoint(i, j) => format!("movers[{i}].path[{j}]"),
-            Field::MoverSpeed(i) => format!("movers[{i}].speed"),
-            Field::MoverPhase(i) => format!("movers[{i}].phase"),
-            Field::MoverMode(i) => format!("movers[{i}].mode"),
-            Field::Mover(i) => format!("movers[{i}]"),
+            Field::Mover(i, f) => format!("movers[{i}]{}", f.suffix()),
         }
     }
 }
@@ -183,7 +172,8 @@ impl MapSpec {
             }
         }
         for (i, m) in self.movers.iter().enumerate() {
-            m.check(i, r, self.start.into(), self.goal.into())?;
+            m.check(r, self.start.into(), self.goal.into())
+                .map_err(|(f, kind)| (Field::Mover(i, f), kind))?;
         }
         let d = Point::from(self.start).dist(Point::from(self.goal));
         if d <= self.goal_tolerance {

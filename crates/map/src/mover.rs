@@ -19,7 +19,6 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::ErrorKind;
-use crate::map::Field;
 use crate::math::Point;
 use crate::rect::Rect;
 use crate::segment_rect::segment_hits_open_rect;
@@ -33,6 +32,35 @@ pub enum MoverMode {
     Bounce,
     /// Round the closed polyline (the last waypoint joined to the first).
     Loop,
+}
+
+/// A field of a `[[movers]]` table, for errors.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MoverField {
+    Size,
+    Path,
+    /// One waypoint of the path.
+    Waypoint(usize),
+    Speed,
+    Mode,
+    Phase,
+    /// The table as a whole (it covers the start, say).
+    Whole,
+}
+
+impl MoverField {
+    /// What follows `movers[i]` in the field's path.
+    pub fn suffix(self) -> String {
+        match self {
+            MoverField::Size => ".size".into(),
+            MoverField::Path => ".path".into(),
+            MoverField::Waypoint(j) => format!(".path[{j}]"),
+            MoverField::Speed => ".speed".into(),
+            MoverField::Mode => ".mode".into(),
+            MoverField::Phase => ".phase".into(),
+            MoverField::Whole => String::new(),
+        }
+    }
 }
 
 /// One moving obstacle as written in a map file (see the [module docs](self)).
@@ -54,22 +82,21 @@ pub struct MoverSpec {
 pub const MAX_TURNS_PER_STEP: f64 = 1000.0;
 
 impl MoverSpec {
-    /// Checks the mover with index `i` of a map whose robot has clearance `radius` and
-    /// starts at `start` with its goal at `goal`.
+    /// Checks the mover of a map whose robot has clearance `radius` and starts at `start`
+    /// with its goal at `goal`; an error names the field of the mover's table.
     pub fn check(
         &self,
-        i: usize,
         radius: f64,
         start: Point,
         goal: Point,
-    ) -> Result<(), (Field, ErrorKind)> {
+    ) -> Result<(), (MoverField, ErrorKind)> {
         for v in self.size {
             if !v.is_finite() {
-                return Err((Field::MoverSize(i), ErrorKind::NonFinite { value: v }));
+                return Err((MoverField::Size, ErrorKind::NonFinite { value: v }));
             }
             if v <= 0.0 {
                 return Err((
-                    Field::MoverSize(i),
+                    MoverField::Size,
                     ErrorKind::OutOfRange {
                         value: v,
                         expected: "a positive width and height",
@@ -79,7 +106,7 @@ impl MoverSpec {
         }
         if self.path.len() < 2 {
             return Err((
-                Field::MoverPath(i),
+                MoverField::Path,
                 ErrorKind::MoverWaypoints {
                     found: self.path.len(),
                 },
@@ -87,15 +114,12 @@ impl MoverSpec {
         }
         for (j, w) in self.path.iter().enumerate() {
             if let Some(&v) = w.iter().find(|v| !v.is_finite()) {
-                return Err((
-                    Field::MoverWaypoint(i, j),
-                    ErrorKind::NonFinite { value: v },
-                ));
+                return Err((MoverField::Waypoint(j), ErrorKind::NonFinite { value: v }));
             }
         }
         for (field, v, expected) in [
-            (Field::MoverSpeed(i), self.speed, "a speed of 0 or more"),
-            (Field::MoverPhase(i), self.phase, "a distance of 0 or more"),
+            (MoverField::Speed, self.speed, "a speed of 0 or more"),
+            (MoverField::Phase, self.phase, "a distance of 0 or more"),
         ] {
             if !v.is_finite() {
                 return Err((field, ErrorKind::NonFinite { value: v }));
@@ -107,7 +131,7 @@ impl MoverSpec {
         let m = Mover::new(self);
         if m.period > 0.0 && self.speed > MAX_TURNS_PER_STEP * m.period {
             return Err((
-                Field::MoverSpeed(i),
+                MoverField::Speed,
                 ErrorKind::MoverTooFast {
                     speed: self.speed,
                     period: m.period,
@@ -115,10 +139,10 @@ impl MoverSpec {
             ));
         }
         if m.rect_at(0.0, radius).contains_open(start) {
-            return Err((Field::Mover(i), ErrorKind::MoverCoversStart));
+            return Err((MoverField::Whole, ErrorKind::MoverCoversStart));
         }
         if m.always_covers(goal, radius) {
-            return Err((Field::Mover(i), ErrorKind::MoverCoversGoal));
+            return Err((MoverField::Whole, ErrorKind::MoverCoversGoal));
         }
         Ok(())
     }

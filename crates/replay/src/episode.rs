@@ -29,6 +29,9 @@ pub struct Episode {
     /// based reward shaping: step `t`'s reward gains `gamma * phi_{t+1} - phi_t`, whatever
     /// goal it is relabelled with; see [`HerBuffer`](crate::HerBuffer)).
     pub potentials: Vec<f64>,
+    /// Its last step ended it by a mover striking the robot: terminal, with
+    /// `r_collision`, whatever goal it is relabelled with.
+    pub struck: bool,
 }
 
 impl Episode {
@@ -42,6 +45,7 @@ impl Episode {
             actions: Vec::new(),
             collided: Vec::new(),
             potentials: Vec::new(),
+            struck: false,
         }
     }
 
@@ -81,6 +85,9 @@ pub struct StoredEpisode {
     /// Absent from files written without shaping, so those stay as they were.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     potentials: Vec<f64>,
+    /// Absent from files of episodes without a strike.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    struck: bool,
 }
 
 impl StoredEpisode {
@@ -100,6 +107,7 @@ impl StoredEpisode {
             actions: ep.actions,
             collided: ep.collided,
             potentials: ep.potentials,
+            struck: ep.struck,
         };
         stored.validate(observation_dim, act_dim)?;
         Ok(stored)
@@ -201,6 +209,11 @@ impl StoredEpisode {
     #[inline]
     pub fn collided(&self, t: usize) -> bool {
         self.collided[t]
+    }
+
+    /// Step `t` ended the episode by a mover striking the robot.
+    pub fn struck(&self, t: usize) -> bool {
+        self.struck && t + 1 == self.collided.len()
     }
 }
 

@@ -307,10 +307,15 @@ impl HerBuffer {
             while m < n && t + m < steps {
                 let achieved = ep.achieved(t + m + 1);
                 let shaping = ep.shaping(t + m, self.gamma);
-                reward +=
-                    discount * (self.reward.reward(achieved, goal, ep.collided(t + m)) + shaping);
+                let struck = ep.struck(t + m);
+                let r = if struck {
+                    self.reward.r_collision
+                } else {
+                    self.reward.reward(achieved, goal, ep.collided(t + m))
+                };
+                reward += discount * (r + shaping);
                 m += 1;
-                if self.reward.reached(achieved, goal) {
+                if struck || self.reward.reached(achieved, goal) {
                     terminated = true;
                     break;
                 }

@@ -70,7 +70,7 @@ pub fn greedy_rollout(
         }
         if s.done() {
             return Ok(Rollout {
-                reached: s.terminated,
+                reached: s.reached(),
                 collisions: env.collisions(),
                 steps: env.steps(),
                 ret,

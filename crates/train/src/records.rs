@@ -125,7 +125,8 @@ pub struct Summary {
     pub final_spl: Option<f64>,
     /// One map, `final_success`: the final path's length after shortcut smoothing
     /// ([`rlpath_map::shortcut_path`]: straight cuts wherever the exact collision test
-    /// allows), a post-processing of the greedy path, not what the policy did.
+    /// allows), a post-processing of the greedy path, not what the policy did. None on a
+    /// map with movers (the cuts are tested against the static map only).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub final_shortcut_length: Option<f64>,
     /// One map, the final greedy episode failed: why, and what to try.

@@ -54,6 +54,12 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         println!("  start         {}", fmt_point(map.start()));
         println!("  goal          {}", fmt_point(map.goal()));
         println!("  obstacles     {}", map.obstacles().len());
+        if !map.movers().is_empty() {
+            println!(
+                "  movers        {} (the optimal path below ignores them)",
+                map.movers().len()
+            );
+        }
         println!("  straight line {:.3}", map.straight_line_length());
         println!(
             "  optimal path  {:.3} (exact shortest path, {} waypoints)",

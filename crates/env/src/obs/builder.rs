@@ -78,15 +78,24 @@ impl ObservationBuilder {
         self.config.dim()
     }
 
-    /// Writes the goal-free observation at `pos` into `out[..self.dim()]`; `last_action`
-    /// (the previous action in [-1, 1]) is used by the `ego` kind with `last_action` only.
-    pub fn write_observation(&self, map: &Map, pos: Point, last_action: [f32; 2], out: &mut [f32]) {
+    /// Writes the goal-free observation at `pos` and time `time` (steps since the
+    /// episode began: where the movers are, for the range readings) into
+    /// `out[..self.dim()]`; `last_action` (the previous action in [-1, 1]) is used by the
+    /// `ego` kind with `last_action` only.
+    pub fn write_observation(
+        &self,
+        map: &Map,
+        pos: Point,
+        last_action: [f32; 2],
+        time: f64,
+        out: &mut [f32],
+    ) {
         if let ObservationConfig::Ego {
             last_action: with, ..
         } = self.config
         {
             let n = self.rays.len();
-            self.write_readings(map, pos, &mut out[..n]);
+            self.write_readings(map, pos, time, &mut out[..n]);
             if with {
                 out[n..n + 2].copy_from_slice(&last_action);
             }
@@ -94,18 +103,22 @@ impl ObservationBuilder {
         }
         out[0] = scale(pos.x, self.width);
         out[1] = scale(pos.y, self.height);
-        self.write_readings(map, pos, &mut out[2..2 + self.rays.len()]);
+        self.write_readings(map, pos, time, &mut out[2..2 + self.rays.len()]);
         let (x, y) = (out[0], out[1]);
         self.write_features(x, y, &mut out[2 + self.rays.len()..self.dim()]);
     }
 
-    /// The range readings at `pos`, scaled to [-1, 1] by the range.
-    fn write_readings(&self, map: &Map, pos: Point, out: &mut [f32]) {
+    /// The range readings at `pos` and `time`, scaled to [-1, 1] by the range.
+    fn write_readings(&self, map: &Map, pos: Point, time: f64, out: &mut [f32]) {
         const CHUNK: usize = 64;
         let mut d = [0.0f64; CHUNK];
         for (o, dirs) in out.chunks_mut(CHUNK).zip(self.rays.chunks(CHUNK)) {
             let d = &mut d[..dirs.len()];
-            map.ray_distances(pos, dirs, self.max_range, d);
+            if map.movers().is_empty() {
+                map.ray_distances(pos, dirs, self.max_range, d);
+            } else {
+                map.ray_distances_at(pos, dirs, self.max_range, time, d);
+            }
             for (o, d) in o.iter_mut().zip(d.iter()) {
                 *o = scale(*d, self.max_range);
             }

@@ -57,7 +57,7 @@ fn range_sensors_with_fourier_features() {
 
     let b = ObservationBuilder::new(c.clone(), &map).unwrap();
     let mut o = vec![0.0f32; 14];
-    b.write_observation(&map, Point::new(1.0, 10.0), [0.0; 2], &mut o);
+    b.write_observation(&map, Point::new(1.0, 10.0), [0.0; 2], 0.0, &mut o);
     // +x: free for 3 (capped) -> 1; -x: the border 0.75 away.
     assert_eq!(o[2], 1.0);
     assert!((o[4] - (2.0 * 0.75 / 3.0 - 1.0) as f32).abs() < 1e-6);
@@ -70,7 +70,7 @@ fn range_sensors_with_fourier_features() {
     )
     .unwrap();
     let mut fo = vec![0.0f32; 10];
-    f.write_observation(&map, Point::new(1.0, 10.0), [0.0; 2], &mut fo);
+    f.write_observation(&map, Point::new(1.0, 10.0), [0.0; 2], 0.0, &mut fo);
     assert_eq!(&o[..2], &fo[..2]);
     assert_eq!(&o[6..], &fo[2..], "the same features, after the readings");
     let (mut g, mut fg) = (vec![0.0f32; 10], vec![0.0f32; 10]);
@@ -125,7 +125,7 @@ fn fourier_features_encode_position_and_goal() {
     assert_eq!(all.actor_columns(), None);
     assert_eq!(ObservationConfig::Position.actor_columns(), None);
     let mut o = vec![0.0f32; 14];
-    b.write_observation(&map, Point::new(15.0, 2.5), [0.0; 2], &mut o);
+    b.write_observation(&map, Point::new(15.0, 2.5), [0.0; 2], 0.0, &mut o);
     let (x, y) = (0.5f64, -0.5f64);
     assert_eq!(&o[..2], &[x as f32, y as f32]);
     for k in 0..3 {
@@ -226,7 +226,7 @@ fn ego_goal_is_relative_and_capped() {
     assert_eq!(g, [-1.0, 0.0, 0.0], "on the goal");
     let with = ObservationBuilder::new(ego(true), &map).unwrap();
     let mut o = [0.0f32; 10];
-    with.write_observation(&map, Point::new(5.0, 9.0), [0.25, -1.0], &mut o);
+    with.write_observation(&map, Point::new(5.0, 9.0), [0.25, -1.0], 0.0, &mut o);
     assert_eq!(&o[8..], &[0.25, -1.0]);
 }
 
@@ -246,7 +246,7 @@ fn ego_inputs_are_invariant_to_translation_and_world_size() {
         let pos = Point::new(o0.x - 1.0, o0.y + 1.0);
         let goal = Point::new(o0.x + 4.0, o0.y + 1.0);
         let mut v = vec![0.0f32; 13];
-        b.write_observation(map, pos, [0.5, 0.5], &mut v[..10]);
+        b.write_observation(map, pos, [0.5, 0.5], 0.0, &mut v[..10]);
         b.write_goal(pos, goal, &mut v[10..]);
         inputs.push(v);
     }
@@ -262,7 +262,13 @@ fn ego_inputs_are_invariant_to_translation_and_world_size() {
         let b = ObservationBuilder::new(ObservationConfig::Position, map).unwrap();
         let mut v = [0.0f32; 2];
         let o0 = map.obstacles()[0].min;
-        b.write_observation(map, Point::new(o0.x - 1.0, o0.y + 1.0), [0.0; 2], &mut v);
+        b.write_observation(
+            map,
+            Point::new(o0.x - 1.0, o0.y + 1.0),
+            [0.0; 2],
+            0.0,
+            &mut v,
+        );
         v
     };
     assert_ne!(p(&cases[0]), p(&cases[1]));

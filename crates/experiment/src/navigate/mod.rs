@@ -259,8 +259,8 @@ impl Navigator {
             }
             if s.done() {
                 return Ok(NavEpisode {
-                    success: s.terminated && env.collisions() == 0,
-                    reached: s.terminated,
+                    success: s.reached() && env.collisions() == 0,
+                    reached: s.reached(),
                     collisions: env.collisions(),
                     steps: env.steps(),
                     step_limit,

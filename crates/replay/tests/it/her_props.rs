@@ -255,6 +255,7 @@ proptest! {
             actions: vec![0.5; n_actions],
             collided: vec![false; n_collided],
             potentials: Vec::new(),
+            struck: false,
         };
         // poison: 0 = none, 1..=4 = a non-finite value in one field, 5 = NaN goal.
         let poisoned = match poison {

@@ -2,6 +2,7 @@
 
 mod common;
 mod her_env;
+mod her_movers;
 mod her_nstep;
 mod her_priority;
 mod her_props;

@@ -123,7 +123,8 @@ impl Session<'_> {
                 )?;
             }
             if s.done() {
-                break s.terminated;
+                ep.struck = s.struck;
+                break s.reached();
             }
         };
         let record = EpisodeRecord {

@@ -60,7 +60,8 @@ impl Session<'_> {
             },
             final_success_rate: many.then_some(last.record.success_rate),
             final_spl: Some(last.record.spl),
-            final_shortcut_length: (!many && last.record.success)
+            // Shortcuts are cut against the static map: with movers they could meet one.
+            final_shortcut_length: (!many && last.record.success && self.map.movers().is_empty())
                 .then(|| polyline_length(&shortcut_path(self.map, &final_rollout.waypoints))),
             diagnosis: (!many && !last.record.success).then(|| {
                 let greedy = GreedyEpisode {
