@@ -201,6 +201,11 @@ impl Mover {
         self.half
     }
 
+    /// The course of its centre: the waypoints, for `loop` with the first again at the end.
+    pub fn course(&self) -> &[Point] {
+        &self.points
+    }
+
     /// Where its centre is at arc length `d` from the first waypoint, going on round its
     /// course.
     fn centre_at_arc(&self, d: f64) -> Point {

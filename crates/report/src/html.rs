@@ -29,21 +29,8 @@ pub(crate) struct Page<'a> {
     pub warnings: &'a [String],
 }
 
-/// `s` with `&`, `<`, `>`, `"` and `'` escaped, for text and attribute values.
-pub fn escape(s: &str) -> String {
-    let mut o = String::with_capacity(s.len());
-    for c in s.chars() {
-        match c {
-            '&' => o.push_str("&amp;"),
-            '<' => o.push_str("&lt;"),
-            '>' => o.push_str("&gt;"),
-            '"' => o.push_str("&quot;"),
-            '\'' => o.push_str("&#39;"),
-            c => o.push(c),
-        }
-    }
-    o
-}
+/// Escaping for text and attribute values (in [`crate::render`], whose animated SVGs use it too).
+pub use crate::render::escape;
 
 const STYLE: &str = "
 body { font-family: 'DejaVu Sans', Verdana, sans-serif; margin: 2em auto; max-width: 1400px;

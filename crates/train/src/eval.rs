@@ -21,8 +21,11 @@ pub struct Rollout {
     #[doc(alias = "return")]
     pub ret: f64,
     pub path_length: f64,
-    /// Every position, from the start.
+    /// Every position after an accepted move, from the start.
     pub waypoints: Vec<Point>,
+    /// The position at every time, from the start: one per step, blocked ones included
+    /// (what an animation shows, in step with the movers).
+    pub trajectory: Vec<Point>,
 }
 
 impl Rollout {
@@ -35,6 +38,7 @@ impl Rollout {
             ret: 0.0,
             path_length: 0.0,
             waypoints: Vec::new(),
+            trajectory: Vec::new(),
         }
     }
 
@@ -56,6 +60,7 @@ pub fn greedy_rollout(
     let mut action = vec![0.0f64; env.action_dim()];
     let m = env.max_action();
     let mut waypoints = vec![env.position()];
+    let mut trajectory = vec![env.position()];
     let mut ret = 0.0;
     loop {
         env.write_obs(&mut obs);
@@ -68,6 +73,7 @@ pub fn greedy_rollout(
         if !s.collided {
             waypoints.push(s.achieved);
         }
+        trajectory.push(s.achieved);
         if s.done() {
             return Ok(Rollout {
                 reached: s.reached(),
@@ -76,6 +82,7 @@ pub fn greedy_rollout(
                 ret,
                 path_length: env.path_length(),
                 waypoints,
+                trajectory,
             });
         }
     }

@@ -10,7 +10,7 @@ use rlpath_train::{saved_run_rollout, SavedRun};
 use serde_json::json;
 
 use super::output::{fmt_point, print_json, waypoints_json};
-use super::paths::{draw_paths, PathKind};
+use super::paths::{animate, draw_paths, PathKind};
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -22,6 +22,10 @@ pub struct Args {
     /// Draw the greedy path (and the exact shortest path, dashed) to this .png or .svg.
     #[arg(long, value_name = "OUT")]
     pub plot: Option<PathBuf>,
+    /// Draw the episode step by step, movers included: an animated .gif (a frame a step)
+    /// or .svg (which browsers play).
+    #[arg(long, value_name = "OUT")]
+    pub animate: Option<PathBuf>,
     /// Print one JSON object on stdout instead of the human table.
     #[arg(long)]
     pub json: bool,
@@ -45,6 +49,9 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             out,
         )?;
     }
+    if let Some(out) = &args.animate {
+        animate(&map, &r.trajectory, saved.algo.name(), out)?;
+    }
     if args.json {
         print_json(&json!({
             "run_dir": args.run_dir.display().to_string(),
@@ -60,6 +67,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             "optimal_length": optimal.length,
             "waypoints": waypoints_json(&r.waypoints),
             "plot": args.plot.as_ref().map(|p| p.display().to_string()),
+            "animation": args.animate.as_ref().map(|p| p.display().to_string()),
         }));
     } else {
         println!(
@@ -82,6 +90,9 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         }
         if let Some(out) = &args.plot {
             println!("  plot         {}", out.display());
+        }
+        if let Some(out) = &args.animate {
+            println!("  animation    {}", out.display());
         }
     }
     Ok(if r.success() {

@@ -12,7 +12,7 @@ use rlpath_planners::load_validated_map;
 use serde_json::json;
 
 use super::output::{map_json, print_json, waypoints_json};
-use super::paths::{draw_paths, PathKind};
+use super::paths::{animate, draw_paths, PathKind};
 use super::UsageError;
 
 /// The bundled navigator, relative to the working directory or beside the executable's
@@ -57,6 +57,10 @@ pub struct Args {
     /// Draw the map with the path taken and the exact shortest path (.png or .svg).
     #[arg(long, value_name = "OUT")]
     pub plot: Option<PathBuf>,
+    /// Draw the episode step by step, movers included: an animated .gif (a frame a step)
+    /// or .svg (which browsers play).
+    #[arg(long, value_name = "OUT")]
+    pub animate: Option<PathBuf>,
     /// Print one JSON object on stdout instead of the human summary.
     #[arg(long)]
     pub json: bool,
@@ -141,6 +145,9 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             out,
         )?;
     }
+    if let Some(out) = &args.animate {
+        animate(&map, &ep.trajectory, "navigator", out)?;
+    }
     if args.json {
         print_json(&json!({
             "map": map_json(&map),
@@ -160,6 +167,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             "planning_seconds": ep.planning_seconds,
             "waypoints": waypoints_json(&ep.waypoints),
             "plot": args.plot.as_ref().map(|p| p.display().to_string()),
+            "animation": args.animate.as_ref().map(|p| p.display().to_string()),
         }));
     } else {
         println!(
@@ -203,6 +211,9 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         );
         if let Some(out) = &args.plot {
             println!("  plot            {}", out.display());
+        }
+        if let Some(out) = &args.animate {
+            println!("  animation       {}", out.display());
         }
     }
     Ok(ExitCode::SUCCESS)

@@ -34,3 +34,10 @@ pub fn draw_paths(
     render_with_exact(map, overlays, exact, out)?;
     Ok(())
 }
+
+/// Writes the episode `trajectory` (a position per step) on `map` as an animated .gif or
+/// .svg, movers included.
+pub fn animate(map: &Map, trajectory: &[Point], label: &str, out: &Path) -> anyhow::Result<()> {
+    rlpath_report::render::render_animation(map, trajectory, label, color(0), out)?;
+    Ok(())
+}

@@ -110,6 +110,8 @@ fn navigate_and_benchmark_run_a_policy_beside_the_planners() {
         .arg(root().join("maps/map2.toml"))
         .args(["--start", "1,1", "--goal", "18,3", "--plot"])
         .arg(&plot)
+        .arg("--animate")
+        .arg(dir.path().join("nav.svg"))
         .json();
     for key in [
         "success",
@@ -123,6 +125,19 @@ fn navigate_and_benchmark_run_a_policy_beside_the_planners() {
     }
     assert!(v["steps"].as_u64().is_some_and(|n| n >= 1));
     assert!(plot.is_file());
+    // The animation: the robot's x animated through a position per step (and the hold).
+    let svg = std::fs::read_to_string(dir.path().join("nav.svg")).expect("animation written");
+    assert_eq!(v["animation"].as_str(), dir.path().join("nav.svg").to_str());
+    let cx = svg
+        .split("attributeName=\"cx\"")
+        .nth(1)
+        .expect("the robot moves");
+    let values = cx
+        .split("values=\"")
+        .nth(1)
+        .and_then(|r| r.split('"').next());
+    let frames = values.expect("values").split(';').count() as u64;
+    assert_eq!(frames, v["steps"].as_u64().expect("steps") + 2);
     // Subgoals on a MovingAI map (its default start and goal).
     rlpath()
         .args(["navigate", "--subgoals", "astar", "--policy"])

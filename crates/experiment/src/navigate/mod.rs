@@ -94,6 +94,9 @@ pub struct NavEpisode {
     pub path_length: f64,
     /// Every position, from the start.
     pub waypoints: Vec<Point>,
+    /// The position at every time, from the start: one per step, blocked ones included
+    /// (what an animation shows, in step with the movers).
+    pub trajectory: Vec<Point>,
     /// Seconds spent deciding (observation and network; the subgoal search excluded).
     pub decision_seconds: f64,
     /// Seconds of the subgoal search (0 without subgoals).
@@ -213,6 +216,7 @@ impl Navigator {
         let mut action = vec![0.0f64; env.action_dim()];
         let m = env.max_action();
         let mut waypoints = vec![env.position()];
+        let mut trajectory = vec![env.position()];
         let mut decision_seconds = 0.0;
         let mut shielded = 0u32;
         self.rng = Streams::new(self.config.seed).act;
@@ -257,6 +261,7 @@ impl Navigator {
             if !s.collided {
                 waypoints.push(s.achieved);
             }
+            trajectory.push(s.achieved);
             if s.done() {
                 return Ok(NavEpisode {
                     success: s.reached() && env.collisions() == 0,
@@ -267,6 +272,7 @@ impl Navigator {
                     shielded,
                     path_length: env.path_length(),
                     waypoints,
+                    trajectory,
                     decision_seconds,
                     planning_seconds,
                 });

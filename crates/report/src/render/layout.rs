@@ -3,9 +3,7 @@
 
 use plotters::coord::Shift;
 use plotters::prelude::{ChartBuilder, DrawingArea, DrawingBackend, SeriesLabelPosition};
-#[cfg(test)]
-use rlpath_map::Point;
-use rlpath_map::Rect;
+use rlpath_map::{Point, Rect};
 
 use super::style::*;
 
@@ -78,11 +76,21 @@ impl Layout {
     }
 
     /// Top-left pixel of the plotting area in the image.
-    #[cfg(test)]
     pub fn plot_origin(&self) -> (i32, i32) {
         (
             (self.margins.left + Y_LABEL_AREA) as i32,
             (TITLE_HEIGHT + self.margins.top) as i32,
+        )
+    }
+
+    /// The image position of world point `p`, in fractional pixels.
+    pub fn position_of(&self, p: Point) -> (f64, f64) {
+        let (x0, y0) = self.plot_origin();
+        let sx = f64::from(self.plot.0) / self.world.0;
+        let sy = f64::from(self.plot.1) / self.world.1;
+        (
+            f64::from(x0) + p.x * sx,
+            f64::from(y0) + (self.world.1 - p.y) * sy,
         )
     }
 

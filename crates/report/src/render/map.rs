@@ -14,6 +14,7 @@ use rlpath_map::{polyline_length, Map, Point};
 
 use super::layout::{clip, tick_label, Layout};
 use super::legend::choose_legend_position;
+use super::movers::{draw_movers, draw_robot};
 use super::pipeline::{render_figure, Drawable, Format, RenderError};
 use super::style::*;
 use crate::fonts::FONT_FAMILY;
@@ -32,14 +33,23 @@ pub struct PathOverlay {
 
 /// Renders `map` with `overlays` on top to `out`: PNG (800 x 800 px) or SVG, chosen by
 /// the extension of `out` (case-insensitive). The file appears atomically or not at all;
-/// an existing file at `out` is replaced.
+/// an existing file at `out` is replaced. Movers are drawn where they are at step 0,
+/// over their courses.
 pub fn render_map(map: &Map, overlays: &[PathOverlay], out: &Path) -> Result<(), RenderError> {
     Format::of(out)?;
     check_overlays(map, overlays)?;
     render_figure(&Figure::new(map, overlays), IMAGE_SIZE, out)
 }
 
-fn check_overlays(map: &Map, overlays: &[PathOverlay]) -> Result<(), RenderError> {
+/// One instant of an episode on a map figure: the movers at `time` and the robot at
+/// `robot` (a disc of the robot's clearance radius).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Instant {
+    pub time: f64,
+    pub robot: Option<Point>,
+}
+
+pub(crate) fn check_overlays(map: &Map, overlays: &[PathOverlay]) -> Result<(), RenderError> {
     let (w, h) = (map.width(), map.height());
     let inside = |p: &Point| p.is_finite() && (0.0..=w).contains(&p.x) && (0.0..=h).contains(&p.y);
     for o in overlays {
@@ -58,9 +68,13 @@ fn check_overlays(map: &Map, overlays: &[PathOverlay]) -> Result<(), RenderError
 }
 
 /// Everything one figure needs, computed before any backend exists.
-struct Figure<'a> {
+pub(crate) struct Figure<'a> {
     map: &'a Map,
     overlays: &'a [PathOverlay],
+    instant: Instant,
+    /// Draw the static map only (no overlays, movers, robot or legend): the background of
+    /// an animated SVG.
+    background: bool,
     /// Legend text of each overlay.
     labels: Vec<String>,
     layout: Layout,
@@ -68,7 +82,23 @@ struct Figure<'a> {
 }
 
 impl<'a> Figure<'a> {
-    fn new(map: &'a Map, overlays: &'a [PathOverlay]) -> Self {
+    pub(crate) fn layout(&self) -> &Layout {
+        &self.layout
+    }
+
+    /// The figure at `instant` instead of step 0.
+    pub(crate) fn at(mut self, instant: Instant) -> Self {
+        self.instant = instant;
+        self
+    }
+
+    /// The static map alone.
+    pub(crate) fn background(mut self) -> Self {
+        self.background = true;
+        self
+    }
+
+    pub(crate) fn new(map: &'a Map, overlays: &'a [PathOverlay]) -> Self {
         let layout = Layout::new(map.width(), map.height());
         let labels: Vec<String> = overlays
             .iter()
@@ -86,6 +116,11 @@ impl<'a> Figure<'a> {
         Self {
             map,
             overlays,
+            instant: Instant {
+                time: 0.0,
+                robot: None,
+            },
+            background: false,
             labels,
             layout,
             legend,
@@ -163,7 +198,15 @@ impl<'a> Figure<'a> {
             GOAL_COLOR.stroke_width(1),
         )))?;
 
-        for (o, label) in self.overlays.iter().zip(&self.labels) {
+        if !self.background {
+            draw_movers(&mut chart, map, self.instant.time)?;
+        }
+        let overlays = if self.background {
+            &[][..]
+        } else {
+            self.overlays
+        };
+        for (o, label) in overlays.iter().zip(&self.labels) {
             if o.points.is_empty() {
                 continue;
             }
@@ -213,8 +256,11 @@ impl<'a> Figure<'a> {
             Circle::new((start.x, start.y), START_RADIUS, BLACK.stroke_width(2)),
             Circle::new((goal.x, goal.y), GOAL_RADIUS, GOAL_COLOR.filled()),
         ])?;
+        if let (Some(p), false) = (self.instant.robot, self.background) {
+            draw_robot(&mut chart, p, map.robot_radius())?;
+        }
 
-        if self.overlays.iter().any(|o| !o.points.is_empty()) {
+        if overlays.iter().any(|o| !o.points.is_empty()) {
             chart
                 .configure_series_labels()
                 .position(self.legend.clone())

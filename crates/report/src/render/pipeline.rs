@@ -23,6 +23,12 @@ pub enum RenderError {
         path.display()
     )]
     UnsupportedExtension { path: PathBuf },
+    /// An animation's extension names no supported format.
+    #[error(
+        "cannot animate to {}: unsupported file extension (expected .gif or .svg)",
+        path.display()
+    )]
+    UnsupportedAnimation { path: PathBuf },
     /// An overlay point is not finite or lies outside the world.
     #[error(
         "overlay `{label}`: point {index} ({x}, {y}) is not a finite point inside the world \
@@ -75,32 +81,43 @@ pub fn render_figure(
         path: out.to_path_buf(),
         message,
     };
-    let (w, h) = size;
     let bytes = match format {
         Format::Png => {
-            let mut rgb = vec![0u8; w as usize * h as usize * 3];
-            {
-                let backend = TextBackend::new(BitMapBackend::with_buffer(&mut rgb, size))?;
-                let root = backend.into_drawing_area();
-                figure.draw_on(&root).map_err(draw_err)?;
-                root.present().map_err(|e| draw_err(e.to_string()))?;
-            }
+            let rgb = draw_rgb(figure, size).map_err(draw_err)?;
             encode_png(&rgb, size).map_err(|source| RenderError::Encode {
                 path: out.to_path_buf(),
                 source,
             })?
         }
-        Format::Svg => {
-            let mut svg = String::new();
-            {
-                let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
-                figure.draw_on(&root).map_err(draw_err)?;
-                root.present().map_err(|e| draw_err(e.to_string()))?;
-            }
-            svg.into_bytes()
-        }
+        Format::Svg => draw_svg(figure, size).map_err(draw_err)?.into_bytes(),
     };
     write_atomically(out, &bytes)
+}
+
+/// `figure` drawn in memory as RGB pixels (the bundled font registered first by the
+/// caller).
+pub(crate) fn draw_rgb(figure: &impl Drawable, size: (u32, u32)) -> Result<Vec<u8>, String> {
+    let (w, h) = size;
+    let mut rgb = vec![0u8; w as usize * h as usize * 3];
+    {
+        let backend = TextBackend::new(BitMapBackend::with_buffer(&mut rgb, size))
+            .map_err(|e| e.to_string())?;
+        let root = backend.into_drawing_area();
+        figure.draw_on(&root)?;
+        root.present().map_err(|e| e.to_string())?;
+    }
+    Ok(rgb)
+}
+
+/// `figure` drawn as an SVG document.
+pub(crate) fn draw_svg(figure: &impl Drawable, size: (u32, u32)) -> Result<String, String> {
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
+        figure.draw_on(&root)?;
+        root.present().map_err(|e| e.to_string())?;
+    }
+    Ok(svg)
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -137,7 +154,7 @@ fn encode_png(rgb: &[u8], (w, h): (u32, u32)) -> Result<Vec<u8>, png::EncodingEr
     Ok(bytes)
 }
 
-fn write_atomically(out: &Path, bytes: &[u8]) -> Result<(), RenderError> {
+pub(crate) fn write_atomically(out: &Path, bytes: &[u8]) -> Result<(), RenderError> {
     rlpath_core::write_atomic(out, bytes).map_err(|source| RenderError::Io {
         path: out.to_path_buf(),
         source,
