@@ -29,6 +29,9 @@ pub struct PathWorld {
     /// Steps after which an episode is truncated (`config.max_steps`, or what `auto`
     /// gives on the current map).
     limit: u32,
+    /// The scaled range readings at the previous step's position and time (for the
+    /// observation's `changes`; empty without them).
+    prev_readings: Vec<f32>,
 }
 
 impl PathWorld {
@@ -62,6 +65,11 @@ impl PathWorld {
             done: false,
             last_action: [0.0; 2],
             limit,
+            prev_readings: Vec::new(),
+        })
+        .map(|mut w: Self| {
+            w.reset();
+            w
         })
     }
 
@@ -112,6 +120,33 @@ impl PathWorld {
         Ok(())
     }
 
+    /// With the observation's `changes`: the readings where the robot is now, for the
+    /// next observation's differences.
+    fn remember_readings(&mut self) {
+        if self.obs.changes().is_none() {
+            return;
+        }
+        let n = self.obs.readings().len();
+        self.prev_readings.resize(n, 0.0);
+        self.obs.write_readings_at(
+            &self.map,
+            self.pos,
+            f64::from(self.steps),
+            &mut self.prev_readings,
+        );
+    }
+
+    /// Writes each reading's change since the last step into the goal-free observation
+    /// `obs` (which holds the current readings).
+    fn fill_changes(&self, obs: &mut [f32]) {
+        if let Some(changes) = self.obs.changes() {
+            let readings = self.obs.readings();
+            for (i, prev) in self.prev_readings.iter().enumerate() {
+                obs[changes.start + i] = obs[readings.start + i] - prev;
+            }
+        }
+    }
+
     /// The robot's position.
     pub fn position(&self) -> Point {
         self.pos
@@ -132,7 +167,6 @@ impl PathWorld {
         self.path_length
     }
 
-    /// The episode has ended (terminated or truncated).
     /// Where `action` would take the robot from where it is (the action checked and
     /// clipped as a step does), whether or not that move is free.
     ///
@@ -143,6 +177,7 @@ impl PathWorld {
         Ok(self.pos + a)
     }
 
+    /// The episode has ended (terminated or truncated).
     pub fn is_done(&self) -> bool {
         self.done
     }
@@ -218,6 +253,7 @@ impl Env for PathWorld {
         self.path_length = 0.0;
         self.done = false;
         self.last_action = [0.0; 2];
+        self.remember_readings();
     }
 
     fn step(&mut self, action: &[f64]) -> Result<Step, Error> {
@@ -225,6 +261,7 @@ impl Env for PathWorld {
             return Err(Error::new(ErrorKind::EpisodeOver));
         }
         let a = clip_action(action, self.config.max_action, self.config.action_clip, 0)?;
+        self.remember_readings();
         let q = self.pos + a;
         let collided = !self.map.segment_free(self.pos, q);
         let to = if collided { self.pos } else { q };
@@ -275,6 +312,7 @@ impl Env for PathWorld {
             f64::from(self.steps),
             &mut out[..n],
         );
+        self.fill_changes(&mut out[..n]);
         self.obs
             .write_goal(self.pos, self.goal, &mut out[n..n + self.obs.goal_dim()]);
     }
@@ -309,6 +347,7 @@ impl GoalEnv for PathWorld {
             f64::from(self.steps),
             out,
         );
+        self.fill_changes(out);
     }
 
     fn write_goal(&self, at: Point, goal: Point, out: &mut [f32]) {

@@ -7,7 +7,7 @@ use crate::ray_rect::ray_rect;
 
 impl Map {
     /// The move from `p` at time `t0` to `q` at time `t0 + 1` meets a mover (exactly, in
-    /// continuous time: [`Mover::hits`] with the robot's clearance).
+    /// continuous time: [`crate::Mover::hits`] with the robot's clearance).
     pub fn struck_by_mover(&self, p: Point, q: Point, t0: f64) -> bool {
         let r = self.robot_radius();
         self.movers().iter().any(|m| m.hits(p, q, t0, r))

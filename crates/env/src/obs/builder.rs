@@ -99,6 +99,10 @@ impl ObservationBuilder {
             if with {
                 out[n..n + 2].copy_from_slice(&last_action);
             }
+            if let Some(changes) = self.changes() {
+                // The world that owns the previous readings fills them in.
+                out[changes].fill(0.0);
+            }
             return;
         }
         out[0] = scale(pos.x, self.width);
@@ -106,6 +110,26 @@ impl ObservationBuilder {
         self.write_readings(map, pos, time, &mut out[2..2 + self.rays.len()]);
         let (x, y) = (out[0], out[1]);
         self.write_features(x, y, &mut out[2 + self.rays.len()..self.dim()]);
+    }
+
+    /// Where the range readings sit in the goal-free observation.
+    pub fn readings(&self) -> std::ops::Range<usize> {
+        let n = self.rays.len();
+        match self.config {
+            ObservationConfig::Ego { .. } => 0..n,
+            _ => 2..2 + n,
+        }
+    }
+
+    /// Where each reading's change since the last step sits (`ego` with `changes`).
+    pub fn changes(&self) -> Option<std::ops::Range<usize>> {
+        let n = self.rays.len();
+        self.config.changes().then(|| self.dim() - n..self.dim())
+    }
+
+    /// The scaled range readings at `pos` and `time` into `out[..rays]`.
+    pub fn write_readings_at(&self, map: &Map, pos: Point, time: f64, out: &mut [f32]) {
+        self.write_readings(map, pos, time, out);
     }
 
     /// The range readings at `pos` and `time`, scaled to [-1, 1] by the range.

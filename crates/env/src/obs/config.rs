@@ -43,7 +43,9 @@ pub enum ObservationConfig {
     /// [-1, 1] (zeros at the start); the goal is seen relative to the robot: its distance
     /// capped at `goal_range` and scaled to [-1, 1], then the unit vector towards it
     /// (zeros on the goal). No input depends on the world's size or on absolute
-    /// coordinates, so a policy trained on some maps can be run on any other.
+    /// coordinates, so a policy trained on some maps can be run on any other. With
+    /// `changes`, the observation ends with each reading's change since the last step
+    /// (zeros at the start), so that motion (the movers') is observable.
     Ego {
         #[serde(default = "default_ego_rays")]
         rays: u32,
@@ -53,6 +55,9 @@ pub enum ObservationConfig {
         goal_range: f64,
         #[serde(default)]
         last_action: bool,
+        /// Absent from configurations without it, so their hashes stay as they were.
+        #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+        changes: bool,
     },
 }
 
@@ -134,10 +139,22 @@ impl ObservationConfig {
     pub fn dim(&self) -> usize {
         match self {
             ObservationConfig::Ego {
-                rays, last_action, ..
-            } => *rays as usize + if *last_action { 2 } else { 0 },
+                rays,
+                last_action,
+                changes,
+                ..
+            } => {
+                let rays = *rays as usize;
+                rays + if *last_action { 2 } else { 0 } + if *changes { rays } else { 0 }
+            }
             _ => 2 + self.rays() + 4 * self.frequencies(),
         }
+    }
+
+    /// Whether the observation ends with each reading's change since the last step (the
+    /// `ego` kind's `changes`).
+    pub fn changes(&self) -> bool {
+        matches!(self, ObservationConfig::Ego { changes: true, .. })
     }
 
     /// Whether the observation holds the previous action (the `ego` kind's option).

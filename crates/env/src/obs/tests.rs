@@ -158,6 +158,7 @@ fn ego(last_action: bool) -> ObservationConfig {
         max_range: 3.0,
         goal_range: 10.0,
         last_action,
+        changes: false,
     }
 }
 
@@ -193,7 +194,8 @@ fn ego_sizes_and_defaults() {
             rays: DEFAULT_EGO_RAYS,
             max_range: DEFAULT_EGO_RANGE,
             goal_range: DEFAULT_GOAL_RANGE,
-            last_action: false
+            last_action: false,
+            changes: false,
         }
     );
     let bad = ObservationConfig::Ego {
@@ -201,6 +203,7 @@ fn ego_sizes_and_defaults() {
         max_range: 3.0,
         goal_range: f64::NAN,
         last_action: false,
+        changes: false,
     };
     assert!(bad
         .validate()

@@ -101,3 +101,46 @@ fn the_vectorised_world_refuses_movers() {
     );
     assert!(e.to_string().contains("static maps only"), "{e}");
 }
+
+#[test]
+fn ego_changes_are_each_readings_change_since_the_last_step() {
+    let ego = |changes| ObservationConfig::Ego {
+        rays: 8,
+        max_range: 5.0,
+        goal_range: 10.0,
+        last_action: true,
+        changes,
+    };
+    let map = crossing(1.0);
+    let mut with =
+        PathWorld::with_observation(map.clone(), EnvConfig::default(), ego(true)).expect("env");
+    let mut plain =
+        PathWorld::with_observation(map, EnvConfig::default(), ego(false)).expect("env");
+    assert_eq!(with.observation_dim(), plain.observation_dim() + 8);
+    let (mut o, mut p) = (vec![0.0f32; 18], vec![0.0f32; 10]);
+    with.write_observation(&mut o);
+    plain.write_observation(&mut p);
+    assert_eq!(&o[..10], &p[..], "the same readings and last action first");
+    assert!(
+        o[10..].iter().all(|&c| c == 0.0),
+        "no change at the start: {o:?}"
+    );
+    let mut before = p.clone();
+    let mut moving = 0;
+    for _ in 0..3 {
+        with.step(&[0.5, 0.0]).expect("step");
+        plain.step(&[0.5, 0.0]).expect("step");
+        with.write_observation(&mut o);
+        plain.write_observation(&mut p);
+        assert_eq!(&o[..10], &p[..]);
+        for i in 0..8 {
+            assert_eq!(o[10 + i], p[i] - before[i], "ray {i}");
+        }
+        moving += o[10..].iter().filter(|&&c| c != 0.0).count();
+        before.clone_from(&p);
+    }
+    assert!(
+        moving > 0,
+        "the mover and the robot's own motion change some readings"
+    );
+}
