@@ -13,6 +13,7 @@ use rlpath_planners::exact_shortest_path;
 use crate::error::WorldsError;
 use crate::families;
 use crate::layout::Failure;
+use crate::movers::{draw_movers, MOVER_TRIES};
 use crate::pair::{find_pair, PairStats};
 use crate::spec::{Family, FamilySpec};
 use crate::split::{map_rng, Split};
@@ -117,7 +118,38 @@ impl FamilySpec {
                     &mut stats.pair,
                 ),
             };
-            if let Some((map, plan)) = found {
+            if let Some((mut map, plan)) = found {
+                if let Some(ranges) = &spec.movers {
+                    let movers = draw_movers(
+                        ranges,
+                        (spec.width, spec.height),
+                        spec.robot_radius,
+                        map.start(),
+                        map.goal(),
+                        &plan.waypoints,
+                        &mut rng,
+                    )
+                    .ok_or_else(|| WorldsError::Exhausted {
+                        name: name.clone(),
+                        field: "maps.movers",
+                        layouts: 1,
+                        detail: format!(
+                            "no mover crossing the shortest path clear of the start and the \
+                             goal in {MOVER_TRIES} draws"
+                        ),
+                        hint: "fewer, smaller or slower movers (maps.movers.count, \
+                               maps.movers.size, maps.movers.speed)"
+                            .into(),
+                    })?;
+                    map = Map::new(MapSpec {
+                        movers,
+                        ..map.spec().clone()
+                    })
+                    .map_err(|source| WorldsError::Bug {
+                        name: name.clone(),
+                        source: Box::new(source),
+                    })?;
+                }
                 return Ok(Generated {
                     map,
                     optimal_length: plan.length,

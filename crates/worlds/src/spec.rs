@@ -2,6 +2,7 @@
 //! their defaults ([`FamilySpec::new`], [`FamilySpec::resolved`]). The fields, their
 //! defaults and ranges are listed in the crate's documentation and in `docs/FAMILIES.md`.
 
+use crate::movers::MoverRanges;
 use std::fmt;
 use std::str::FromStr;
 
@@ -277,6 +278,9 @@ pub struct FamilySpec {
     /// `doors`: which way the walls run.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub orientation: Option<Orientation>,
+    /// Any family: movers added to every map (`[maps.movers]`, [`crate::movers`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub movers: Option<MoverRanges>,
 }
 
 impl FamilySpec {
@@ -308,6 +312,7 @@ impl FamilySpec {
             doors: None,
             door_offset: None,
             orientation: None,
+            movers: None,
         }
     }
 

@@ -67,6 +67,9 @@ impl FamilySpec {
                 ),
             ));
         }
+        if let Some(m) = &self.movers {
+            m.validate(side)?;
+        }
         let own = self.family.parameters();
         if let Some(p) = self
             .given_parameters()

@@ -6,4 +6,5 @@ mod determinism;
 mod distribution;
 mod errors;
 mod families;
+mod movers;
 mod validity;
