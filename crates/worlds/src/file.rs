@@ -198,16 +198,42 @@ impl FamilySpec {
             let name = set
                 .split_once('=')
                 .and_then(|(k, v)| Some((k.trim().strip_prefix("maps.")?, v.trim())))
-                .filter(|(k, _)| !k.is_empty() && !k.contains('.'));
+                .filter(|(k, _)| {
+                    let k = k.strip_prefix("movers.").unwrap_or(k);
+                    !k.is_empty() && !k.contains('.')
+                });
             let Some((name, raw)) = name else {
                 return Err(parse(
                     Some(set.clone()),
                     None,
-                    "expected `maps.KEY=VALUE`, e.g. `maps.width=30` or `maps.door_width=[1, 2]`"
+                    "expected `maps.KEY=VALUE` or `maps.movers.KEY=VALUE`, e.g. `maps.width=30` \
+                     or `maps.door_width=[1, 2]`"
                         .into(),
                 ));
             };
-            table.insert(name.to_string(), set_value(raw));
+            match name.strip_prefix("movers.") {
+                // A mover range goes into the `[maps.movers]` table.
+                Some(field) => {
+                    let movers = table
+                        .entry("movers")
+                        .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+                    match movers {
+                        toml::Value::Table(t) => {
+                            t.insert(field.to_string(), set_value(raw));
+                        }
+                        _ => {
+                            return Err(parse(
+                                Some(set.clone()),
+                                None,
+                                "`maps.movers` is not a table in the spec file".into(),
+                            ))
+                        }
+                    }
+                }
+                None => {
+                    table.insert(name.to_string(), set_value(raw));
+                }
+            }
             set_of.insert(name.to_string(), set.clone());
         }
         // Where a key was given: its last --set, else the file (and its line there).

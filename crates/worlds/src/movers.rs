@@ -10,6 +10,8 @@
 //! length = [4.0, 10.0]  # the length of its course (a straight segment, back and forth)
 //! ```
 //!
+//! Each key is optional, with the value shown as its default.
+//!
 //! Each mover's course crosses the exact shortest path of the static map at a random
 //! point of it, in a random direction (clipped to the world), so that the movers are in
 //! the way; it bounces along its course from a random phase. A mover that would cover the
@@ -36,14 +38,39 @@ pub const MOVER_TRIES: usize = 200;
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct MoverRanges {
-    #[serde(deserialize_with = "rlpath_core::exact::array")]
+    #[serde(default = "d_count", deserialize_with = "rlpath_core::exact::array")]
     pub count: [u32; 2],
-    #[serde(deserialize_with = "rlpath_core::exact::array")]
+    #[serde(default = "d_speed", deserialize_with = "rlpath_core::exact::array")]
     pub speed: [f64; 2],
-    #[serde(deserialize_with = "rlpath_core::exact::array")]
+    #[serde(default = "d_size", deserialize_with = "rlpath_core::exact::array")]
     pub size: [f64; 2],
-    #[serde(deserialize_with = "rlpath_core::exact::array")]
+    #[serde(default = "d_length", deserialize_with = "rlpath_core::exact::array")]
     pub length: [f64; 2],
+}
+
+/// The ranges of a `[maps.movers]` table that gives none (the module docs' example).
+impl Default for MoverRanges {
+    fn default() -> Self {
+        Self {
+            count: d_count(),
+            speed: d_speed(),
+            size: d_size(),
+            length: d_length(),
+        }
+    }
+}
+
+fn d_count() -> [u32; 2] {
+    [1, 3]
+}
+fn d_speed() -> [f64; 2] {
+    [0.25, 1.0]
+}
+fn d_size() -> [f64; 2] {
+    [0.5, 1.5]
+}
+fn d_length() -> [f64; 2] {
+    [4.0, 10.0]
 }
 
 impl MoverRanges {

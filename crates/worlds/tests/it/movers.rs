@@ -78,3 +78,21 @@ fn bad_ranges_are_named() {
         "maps.movers.size"
     );
 }
+
+#[test]
+fn mover_ranges_come_from_sets_with_defaults_for_the_rest() {
+    let sets = ["maps.movers.count=[2, 2]".to_string()];
+    let spec = FamilySpec::resolve(Some(Family::Sparse), None, &sets).expect("valid");
+    assert_eq!(
+        spec.movers,
+        Some(MoverRanges {
+            count: [2, 2],
+            ..MoverRanges::default()
+        })
+    );
+    let bad = ["maps.movers.speed=[2, 1]".to_string()];
+    let e = FamilySpec::resolve(Some(Family::Sparse), None, &bad).expect_err("bad speed");
+    assert!(e.to_string().contains("maps.movers.speed"), "{e}");
+    let deep = ["maps.movers.speed.x=1".to_string()];
+    assert!(FamilySpec::resolve(Some(Family::Sparse), None, &deep).is_err());
+}
