@@ -128,7 +128,7 @@ impl PathWorld {
         }
         let n = self.obs.readings().len();
         self.prev_readings.resize(n, 0.0);
-        self.obs.write_readings_at(
+        self.obs.write_readings(
             &self.map,
             self.pos,
             f64::from(self.steps),
@@ -267,10 +267,9 @@ impl Env for PathWorld {
         let to = if collided { self.pos } else { q };
         // Movers: the robot's motion during the step (staying put when blocked) against
         // theirs, in continuous time. A strike ends the episode where the step began.
-        let struck = !self.map.movers().is_empty()
-            && self
-                .map
-                .struck_by_mover(self.pos, to, f64::from(self.steps));
+        let struck = self
+            .map
+            .struck_by_mover(self.pos, to, f64::from(self.steps));
         let moved = if collided || struck {
             self.collisions += 1;
             0.0

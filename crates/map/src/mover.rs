@@ -259,48 +259,54 @@ impl Mover {
         self.points.iter().all(|&c| inside(c))
     }
 
-    /// The instants of the step from time `t0` to `t0 + 1`, as fractions in `(0, 1)`, at
-    /// which the centre passes a waypoint or turns back: between them it moves in a
-    /// straight line at constant speed.
-    fn breaks(&self, t0: f64, out: &mut Vec<f64>) {
-        out.clear();
+    /// Calls `visit` with the instants of the step from time `t0` to `t0 + 1`, as
+    /// fractions in `(0, 1)` in increasing order and each once, at which the centre passes
+    /// a waypoint or turns back: between them it moves in a straight line at constant
+    /// speed. Stops early when `visit` returns `false`; returns whether it went through.
+    fn each_break(&self, t0: f64, mut visit: impl FnMut(f64) -> bool) -> bool {
         if self.speed <= 0.0 || self.period <= 0.0 {
-            return;
+            return true;
         }
         let d0 = self.phase + self.speed * t0;
         let d1 = d0 + self.speed;
         let length = *self.arc.last().unwrap_or(&0.0);
-        let first = (d0 / self.period).floor();
-        let last = (d1 / self.period).floor();
-        let mut turn = first;
-        while turn <= last {
+        let bounce = self.mode == MoverMode::Bounce;
+        let mut last = f64::NEG_INFINITY;
+        let mut turn = (d0 / self.period).floor();
+        while turn <= (d1 / self.period).floor() {
             let base = turn * self.period;
-            let mut push = |a: f64| {
+            // Out along the waypoints, then (bouncing) back along them: increasing arcs.
+            let out = self.arc.iter().copied();
+            let back = self.arc.iter().rev().map(|&a| 2.0 * length - a);
+            let arcs = out.chain(back.take(if bounce { self.arc.len() } else { 0 }));
+            for a in arcs {
                 let d = base + a;
-                if d > d0 && d < d1 {
-                    out.push((d - d0) / self.speed);
-                }
-            };
-            for &a in &self.arc {
-                push(a);
-            }
-            if self.mode == MoverMode::Bounce {
-                for &a in &self.arc {
-                    push(2.0 * length - a);
+                if d > d0 && d < d1 && d > last {
+                    last = d;
+                    if !visit((d - d0) / self.speed) {
+                        return false;
+                    }
                 }
             }
             turn += 1.0;
         }
-        out.sort_by(f64::total_cmp);
-        out.dedup();
+        true
+    }
+
+    /// [`Mover::each_break`]'s instants, collected.
+    #[cfg(test)]
+    fn breaks(&self, t0: f64, out: &mut Vec<f64>) {
+        out.clear();
+        self.each_break(t0, |s| {
+            out.push(s);
+            true
+        });
     }
 
     /// The robot, moving from `p` at time `t0` to `q` at time `t0 + 1` at constant speed,
     /// enters the open interior of this mover's rectangle grown by `radius` at some
     /// instant of the step (exactly; see the [module docs](self)).
     pub fn hits(&self, p: Point, q: Point, t0: f64, radius: f64) -> bool {
-        let mut breaks = Vec::new();
-        self.breaks(t0, &mut breaks);
         let rect = Rect::new(
             -self.half.x - radius,
             -self.half.y - radius,
@@ -311,15 +317,15 @@ impl Mover {
             let robot = p + (q - p) * s;
             robot - self.centre(t0 + s)
         };
+        // Piece by piece, with no allocation: this runs for every mover at every step.
         let mut a = at(0.0);
-        for s in breaks.into_iter().chain(std::iter::once(1.0)) {
+        let clear = self.each_break(t0, |s| {
             let b = at(s);
-            if segment_hits_open_rect(a, b, &rect) {
-                return true;
-            }
+            let hit = segment_hits_open_rect(a, b, &rect);
             a = b;
-        }
-        false
+            !hit
+        });
+        !clear || segment_hits_open_rect(a, at(1.0), &rect)
     }
 }
 

@@ -127,22 +127,14 @@ impl ObservationBuilder {
         self.config.changes().then(|| self.dim() - n..self.dim())
     }
 
-    /// The scaled range readings at `pos` and `time` into `out[..rays]`.
-    pub fn write_readings_at(&self, map: &Map, pos: Point, time: f64, out: &mut [f32]) {
-        self.write_readings(map, pos, time, out);
-    }
-
-    /// The range readings at `pos` and `time`, scaled to [-1, 1] by the range.
-    fn write_readings(&self, map: &Map, pos: Point, time: f64, out: &mut [f32]) {
+    /// The range readings at `pos` and `time` (movers where they are then), scaled to
+    /// [-1, 1] by the range, into `out[..rays]`.
+    pub fn write_readings(&self, map: &Map, pos: Point, time: f64, out: &mut [f32]) {
         const CHUNK: usize = 64;
         let mut d = [0.0f64; CHUNK];
         for (o, dirs) in out.chunks_mut(CHUNK).zip(self.rays.chunks(CHUNK)) {
             let d = &mut d[..dirs.len()];
-            if map.movers().is_empty() {
-                map.ray_distances(pos, dirs, self.max_range, d);
-            } else {
-                map.ray_distances_at(pos, dirs, self.max_range, time, d);
-            }
+            map.ray_distances_at(pos, dirs, self.max_range, time, d);
             for (o, d) in o.iter_mut().zip(d.iter()) {
                 *o = scale(*d, self.max_range);
             }
