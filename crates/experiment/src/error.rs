@@ -22,6 +22,12 @@ pub enum ExperimentError {
     /// A run could not be set up or read back.
     #[error(transparent)]
     Train(#[from] TrainError),
+    /// A new run's directory could not be made under `out`.
+    #[error("cannot create a run directory under {}: {source}", out.display())]
+    RunDir {
+        out: PathBuf,
+        source: Box<TrainError>,
+    },
     /// A results file could not be written or read.
     #[error("{}: {source}", path.display())]
     Io {

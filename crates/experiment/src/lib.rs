@@ -14,6 +14,7 @@
 //!   families, MovingAI scenarios), with success, collision and time-out rates and SPL.
 //! - [`navigate`]: a trained policy run on any map ([`Navigator`]), alone or under exact
 //!   or A* subgoals ([`Subgoals`]), with or without the shield ([`Control`]).
+//! - [`single`]: one run as `rlpath train` makes it, new or resumed ([`SingleRun`]).
 //! - [`ExperimentError`].
 //!
 //! One run is `rlpath-train`'s; figures and `report.html` are `rlpath-report`'s.
@@ -26,6 +27,7 @@ pub mod navigate;
 pub mod plan;
 pub mod planner_runs;
 pub mod results;
+pub mod single;
 pub mod table;
 
 pub use error::ExperimentError;
@@ -37,4 +39,5 @@ pub use planner_runs::{
     map_hash, plan_or_resume, planner_record_path, planner_seeds, run_planner, PlannerRecord,
 };
 pub use results::{load_results, load_run, LoadedRun, Results};
+pub use single::{Resumed, SingleRun};
 pub use table::{planner_rows, table, table_markdown, write_table, Row, RowKind, TABLE_HEADER};

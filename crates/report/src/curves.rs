@@ -256,6 +256,65 @@ pub fn render_curves(curves: &Curves<'_>, out: &Path) -> Result<(), RenderError>
     render_figure(curves, curves.size(), out)
 }
 
+/// The two figures of a finished run, in its directory: `path.png` (the final greedy path
+/// over the map, the exact shortest path dashed) and `curves.png` (these curves from its
+/// records). `rlpath train` and `rlpath.train` both draw them; returns their paths.
+///
+/// # Errors
+/// A figure that cannot be drawn or written.
+pub fn draw_run_figures(
+    rundir: &rlpath_train::RunDir,
+    map: &rlpath_map::Map,
+    optimal: &[rlpath_map::Point],
+    outcome: &rlpath_train::Outcome,
+    over_maps: bool,
+) -> Result<(std::path::PathBuf, std::path::PathBuf), RenderError> {
+    use rlpath_train::files::{CURVES_FIGURE, PATH_FIGURE};
+    let summary = &outcome.summary;
+    let plot = rundir.path().join(PATH_FIGURE);
+    let overlay = crate::render::PathOverlay {
+        label: summary.algo.clone(),
+        points: outcome.final_rollout.waypoints.clone(),
+        color: crate::figures::color(0),
+        dashed: false,
+    };
+    crate::figures::paths::render_with_exact(map, vec![overlay], Some(optimal), &plot)?;
+    let curves_png = rundir.path().join(CURVES_FIGURE);
+    let returns: Vec<f64> = rundir.episodes().iter().map(|e| e.ret).collect();
+    let steps: Vec<f64> = rundir
+        .episodes()
+        .iter()
+        .map(|e| f64::from(e.steps))
+        .collect();
+    let evals: Vec<(usize, bool)> = rundir
+        .evals()
+        .iter()
+        .map(|e| (e.episode, e.success))
+        .collect();
+    // A run over many maps evaluates on many episodes: its rates are what to plot.
+    let eval_rates: Vec<(usize, f64, f64)> = if over_maps {
+        rundir
+            .evals()
+            .iter()
+            .map(|e| (e.episode, e.success_rate, e.spl))
+            .collect()
+    } else {
+        Vec::new()
+    };
+    render_curves(
+        &Curves {
+            title: format!("{} on {}, seed {}", summary.algo, summary.map, summary.seed),
+            returns: &returns,
+            steps: &steps,
+            evals: &evals,
+            solved_at: summary.solved_at,
+            eval_rates: &eval_rates,
+        },
+        &curves_png,
+    )?;
+    Ok((plot, curves_png))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

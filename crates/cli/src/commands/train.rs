@@ -2,19 +2,14 @@
 
 use std::path::PathBuf;
 use std::process::ExitCode;
-use std::sync::Arc;
 
 use anyhow::Context;
-use rlpath_planners::{load_validated_map, validate_reachable};
-use rlpath_report::curves::{render_curves, Curves};
-use rlpath_train::files::{CURVES_FIGURE, PATH_FIGURE};
-use rlpath_train::{
-    Algo, Callback, RunConfig, RunDir, StopWhen, Summary, TrainError, TrainState, Trainer,
-};
+use rlpath_experiment::{Resumed, SingleRun};
+use rlpath_report::curves::draw_run_figures;
+use rlpath_train::{Algo, Callback, RunConfig, StopWhen, Summary, TrainError};
 use serde_json::json;
 
 use super::output::print_json;
-use super::paths::{draw_paths, PathKind};
 use super::progress::Progress;
 use super::UsageError;
 use crate::interrupt;
@@ -74,17 +69,7 @@ pub struct Args {
     pub resume: Option<PathBuf>,
 }
 
-/// The run directory, trainer and state of a new run, or of one resumed.
-struct Prepared {
-    rundir: RunDir,
-    trainer: Trainer,
-    state: Option<TrainState<'static>>,
-    map: Arc<rlpath_map::Map>,
-    optimal: rlpath_planners::Plan,
-    algo: Algo,
-}
-
-fn prepare_new(args: &Args) -> anyhow::Result<Prepared> {
+fn prepare_new(args: &Args) -> anyhow::Result<SingleRun> {
     let mut sets = args.sets.clone();
     if let Some(s) = args.seed {
         sets.push(format!("seed={s}"));
@@ -93,82 +78,51 @@ fn prepare_new(args: &Args) -> anyhow::Result<Prepared> {
         sets.push(format!("episodes={e}"));
     }
     let config = RunConfig::resolve(args.algo, args.config.as_deref(), &sets)?;
-    let algo = config.algo;
-    if config.maps.is_some() {
-        if args.map.is_some() {
-            return Err(UsageError(
-                "--map is not for a configuration with a [maps] section, which trains over \
-                 many maps (leave out --map, or the section)"
-                    .into(),
-            )
-            .into());
-        }
-        let trainer = Trainer::over_maps(config)?;
-        let map = trainer.map().clone();
-        let optimal = validate_reachable(&map)?;
-        let rundir = RunDir::create_named(&args.out, &trainer.map_name(), trainer.config(), &map)
-            .with_context(|| {
-            format!("cannot create a run directory under {}", args.out.display())
-        })?;
-        return Ok(Prepared {
-            rundir,
-            trainer,
-            state: None,
-            map,
-            optimal,
-            algo,
-        });
-    }
-    let map_path = args.map.as_ref().ok_or_else(|| {
-        UsageError(
+    match (config.maps.is_some(), args.map.is_some()) {
+        (true, true) => Err(UsageError(
+            "--map is not for a configuration with a [maps] section, which trains over \
+             many maps (leave out --map, or the section)"
+                .into(),
+        )
+        .into()),
+        (false, false) => Err(UsageError(
             "--map is required (unless --resume, or a --config whose [maps] section trains \
              over many maps)"
                 .into(),
         )
-    })?;
-    let (map, optimal) = load_validated_map(map_path)?;
-    let map = Arc::new(map);
-    // Before any training: an unwritable --out fails here.
-    let rundir = RunDir::create(&args.out, &config, &map)
-        .with_context(|| format!("cannot create a run directory under {}", args.out.display()))?;
-    let trainer = Trainer::new(config, map.clone(), optimal.length)?;
-    Ok(Prepared {
-        rundir,
-        trainer,
-        state: None,
-        map,
-        optimal,
-        algo,
-    })
+        .into()),
+        _ => Ok(SingleRun::new(config, args.map.as_deref(), &args.out)?),
+    }
 }
 
 /// `Ok(None)`: the run is complete already (its summary is printed).
-fn prepare_resume(args: &Args, dir: &std::path::Path) -> anyhow::Result<Option<Prepared>> {
-    let (rundir, resume) =
-        RunDir::resume(dir).with_context(|| format!("cannot resume {}", dir.display()))?;
-    if let Some(s) = &resume.finished {
-        if args.json {
-            let mut v = serde_json::to_value(s)?;
-            v["run_dir"] = json!(dir.display().to_string());
-            print_json(&v);
-        } else {
-            println!(
-                "{} is complete already ({} episodes): nothing to resume",
-                dir.display(),
-                s.episodes
-            );
+fn prepare_resume(args: &Args, dir: &std::path::Path) -> anyhow::Result<Option<SingleRun>> {
+    let resumed =
+        SingleRun::resume(dir).with_context(|| format!("cannot resume {}", dir.display()))?;
+    let run = match resumed {
+        Resumed::Complete(s) => {
+            if args.json {
+                let mut v = serde_json::to_value(&s)?;
+                v["run_dir"] = json!(dir.display().to_string());
+                print_json(&v);
+            } else {
+                println!(
+                    "{} is complete already ({} episodes): nothing to resume",
+                    dir.display(),
+                    s.episodes
+                );
+            }
+            return Ok(None);
         }
-        return Ok(None);
-    }
-    let optimal =
-        validate_reachable(&resume.map).with_context(|| format!("the map of {}", dir.display()))?;
+        Resumed::Ready(run) => *run,
+    };
     if !args.json {
-        match &resume.state {
+        match &run.state {
             Some(st) => eprintln!(
                 "resuming {} after episode {} of {}",
                 dir.display(),
                 st.episode(),
-                resume.config.episodes
+                run.trainer.config().episodes
             ),
             None => eprintln!(
                 "{} has no checkpoint yet: training it again from its first episode",
@@ -176,21 +130,7 @@ fn prepare_resume(args: &Args, dir: &std::path::Path) -> anyhow::Result<Option<P
             ),
         }
     }
-    let map = Arc::new(resume.map);
-    let algo = resume.config.algo;
-    let trainer = if resume.config.maps.is_some() {
-        Trainer::over_maps(resume.config)?
-    } else {
-        Trainer::new(resume.config, map.clone(), optimal.length)?
-    };
-    Ok(Some(Prepared {
-        rundir,
-        trainer,
-        state: resume.state,
-        map,
-        optimal,
-        algo,
-    }))
+    Ok(Some(run))
 }
 
 /// Threads for an update by default: the two critics' work needs two; more would idle.
@@ -207,13 +147,13 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         },
     };
     let threads = args.threads.map_or_else(default_threads, usize::from);
-    let Prepared {
+    let SingleRun {
         mut rundir,
         trainer,
         state,
         map,
         optimal,
-        algo,
+        ..
     } = prepared;
     let trainer = trainer.with_threads(threads);
     let trainer_over_maps = trainer.maps().is_some();
@@ -253,51 +193,12 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             rundir.path().display()
         ));
     }
-    let plot = rundir.path().join(PATH_FIGURE);
-    draw_paths(
+    let (plot, curves_png) = draw_run_figures(
+        &rundir,
         &map,
-        &[(
-            PathKind::Learned(algo.name()),
-            outcome.final_rollout.waypoints.clone(),
-        )],
-        Some(&optimal.waypoints),
-        &plot,
-    )?;
-    let curves_png = rundir.path().join(CURVES_FIGURE);
-    let returns: Vec<f64> = rundir.episodes().iter().map(|e| e.ret).collect();
-    let steps: Vec<f64> = rundir
-        .episodes()
-        .iter()
-        .map(|e| f64::from(e.steps))
-        .collect();
-    let evals: Vec<(usize, bool)> = rundir
-        .evals()
-        .iter()
-        .map(|e| (e.episode, e.success))
-        .collect();
-    // A run over many maps evaluates on many episodes: its rates are what to plot.
-    let eval_rates: Vec<(usize, f64, f64)> = if trainer_over_maps {
-        rundir
-            .evals()
-            .iter()
-            .map(|e| (e.episode, e.success_rate, e.spl))
-            .collect()
-    } else {
-        Vec::new()
-    };
-    render_curves(
-        &Curves {
-            title: format!(
-                "{} on {}, seed {}",
-                algo, outcome.summary.map, outcome.summary.seed
-            ),
-            returns: &returns,
-            steps: &steps,
-            evals: &evals,
-            solved_at: outcome.summary.solved_at,
-            eval_rates: &eval_rates,
-        },
-        &curves_png,
+        &optimal.waypoints,
+        &outcome,
+        trainer_over_maps,
     )?;
     if args.json {
         let mut v = serde_json::to_value(&outcome.summary)?;

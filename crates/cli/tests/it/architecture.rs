@@ -90,7 +90,7 @@ fn crates_depend_only_downward_and_agents_know_no_map_env_or_replay() {
         vec!["rlpath-train"],
         vec!["rlpath-experiment"],
         vec!["rlpath-report"],
-        vec!["rlpath", "rlpath-bench"],
+        vec!["rlpath", "rlpath-bench", "rlpath-python"],
     ];
     let layer = |name: &str| {
         layers
@@ -426,6 +426,8 @@ fn crate_dirs() -> Vec<PathBuf> {
         .filter(|p| p.is_dir())
         .collect();
     dirs.sort();
+    // The Python package's native module is a workspace crate too.
+    dirs.push(workspace_root().join("python").join("src"));
     dirs
 }
 

@@ -69,6 +69,37 @@ pub fn render_animation(
     write_atomically(out, &bytes)
 }
 
+/// One frame as RGB bytes (`IMAGE_SIZE`, row-major, 3 bytes a pixel): `map` with the
+/// episode `trajectory` so far (positions at times 0..=T) drawn as a path labelled
+/// `label`, the robot at its last position and the movers where they are at time T
+/// (what `render_mode="rgb_array"` of the Python environment returns).
+///
+/// # Errors
+/// An empty trajectory, or a position off the map.
+pub fn render_frame_rgb(
+    map: &Map,
+    trajectory: &[Point],
+    label: &str,
+    color: RGBColor,
+) -> Result<(Vec<u8>, (u32, u32)), String> {
+    let Some(&robot) = trajectory.last() else {
+        return Err("a frame needs at least the episode's start".into());
+    };
+    let overlays = [PathOverlay {
+        label: label.to_string(),
+        points: trajectory.to_vec(),
+        color,
+        dashed: false,
+    }];
+    check_overlays(map, &overlays).map_err(|e| e.to_string())?;
+    register_fonts().map_err(|e| e.to_string())?;
+    let figure = Figure::new(map, &overlays).at(Instant {
+        time: (trajectory.len() - 1) as f64,
+        robot: Some(robot),
+    });
+    Ok((draw_rgb(&figure, IMAGE_SIZE)?, IMAGE_SIZE))
+}
+
 /// One frame a step: the path up to it, the robot and the movers where they are.
 fn gif_bytes(map: &Map, overlay: &PathOverlay, out: &Path) -> Result<Vec<u8>, RenderError> {
     let (w, h) = IMAGE_SIZE;

@@ -13,7 +13,7 @@ pub mod movers;
 pub mod pipeline;
 pub mod style;
 
-pub use animate::render_animation;
+pub use animate::{render_animation, render_frame_rgb};
 pub use map::{render_map, Instant, PathOverlay};
 pub use markup::escape;
 pub use pipeline::{render_figure, Drawable, RenderError, ALLOWED_EXTENSIONS};
