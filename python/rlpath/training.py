@@ -39,7 +39,9 @@ def train(
         seed, episodes: as ``--seed`` and ``--episodes``.
         callback: called with each record: ``{"kind": "episode", ...}`` after every
             training episode (the columns of ``episodes.csv``) and ``{"kind": "eval",
-            ...}`` after every evaluation (``evals.csv``). Returning ``False`` stops the run
+            ...}`` after every evaluation (``evals.csv``); a resumed run first hands over
+            the records it had up to its checkpoint, as ``"resumed_episode"`` and
+            ``"resumed_eval"``. Returning ``False`` stops the run
             at the next episode boundary; it is then saved (``summary["complete"]`` is
             false) and can be resumed. An exception in the callback stops it the same way
             and is raised once the run is saved; so is Ctrl-C.

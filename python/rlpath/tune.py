@@ -50,7 +50,7 @@ import math
 import os
 import sys
 import tempfile
-from typing import Any, Dict, List, Mapping, Optional, Tuple
+from typing import Any, Callable, Dict, List, Mapping, Optional, Tuple
 
 from ._config import toml_value
 
@@ -187,20 +187,55 @@ class _Tracker:
         }
 
 
-def _trainable(params: Dict[str, Any], setup: Dict[str, Any]) -> None:
-    from ray import tune
-
+def train_trial(
+    setup: Dict[str, Any],
+    params: Mapping[str, Any],
+    trial_dir: str,
+    resume_run: Optional[str] = None,
+    report: Callable[[Dict[str, Any], Optional[str]], None] = lambda metrics, run_dir: None,
+) -> Dict[str, Any]:
+    """One trial without Ray: trains ``params`` (the searched keys and ``seed``) over the
+    sweep's fixed configuration in ``trial_dir`` (or goes on with ``resume_run``, the
+    trial's run directory from its checkpoint), calling ``report(metrics, run_dir)`` at
+    every evaluation. Returns the run's summary."""
     import rlpath
 
     sweep = setup["sweep"]
     seed = int(params["seed"])
     searched = {k: v for k, v in params.items() if k != "seed"}
     config = {**setup["config"], **searched}
-    # Each trial its own directory: the one run directory in it is the trial's.
-    runs = os.path.join(os.path.abspath(sweep["out"]), "runs", tune.get_context().get_trial_id())
     tracker = _Tracker(sweep["episodes"])
-    state = {"run_dir": None}
+    state: Dict[str, Optional[str]] = {"run_dir": resume_run}
 
+    def on_record(rec: Dict[str, Any]) -> None:
+        if rec["kind"] == "resumed_eval":  # the evaluations before the checkpoint
+            tracker.metrics(rec)
+            return
+        if rec["kind"] != "eval":
+            return
+        m = tracker.metrics(rec)
+        m["seed"] = seed
+        state["run_dir"] = state["run_dir"] or _run_dir_in(trial_dir)
+        m["run_dir"] = state["run_dir"] or ""
+        report(m, state["run_dir"])
+
+    if resume_run is not None:
+        return rlpath.train(resume=resume_run, callback=on_record, threads=sweep["threads"])
+    os.makedirs(trial_dir, exist_ok=True)
+    return rlpath.train(
+        sweep["algo"], sweep.get("map"), config=config, seed=seed,
+        episodes=sweep["episodes"], out=trial_dir, callback=on_record,
+        threads=sweep["threads"],
+    )
+
+
+def _trainable(params: Dict[str, Any], setup: Dict[str, Any]) -> None:
+    """The Ray Tune function trainable: :func:`train_trial` with Tune's reports and
+    checkpoints (a checkpoint names the trial's run directory)."""
+    from ray import tune
+
+    # Each trial its own directory: the one run directory in it is the trial's.
+    trial_dir = os.path.join(setup["sweep"]["out"], "runs", tune.get_context().get_trial_id())
     resume = None
     ckpt = tune.get_checkpoint()
     if ckpt is not None:
@@ -208,29 +243,13 @@ def _trainable(params: Dict[str, Any], setup: Dict[str, Any]) -> None:
             with open(os.path.join(d, "run.json")) as f:
                 resume = json.load(f)["run_dir"]
 
-    def report(rec: Dict[str, Any]) -> None:
-        if rec["kind"] != "eval":
-            return
-        m = tracker.metrics(rec)
-        m["seed"] = seed
-        run_dir = state["run_dir"] or _run_dir_in(runs)
-        state["run_dir"] = run_dir
-        m["run_dir"] = run_dir or ""
+    def report(metrics: Dict[str, Any], run_dir: Optional[str]) -> None:
         with tempfile.TemporaryDirectory() as d:
             with open(os.path.join(d, "run.json"), "w") as f:
-                json.dump({"run_dir": run_dir, "seed": seed}, f)
-            tune.report(m, checkpoint=tune.Checkpoint.from_directory(d))
+                json.dump({"run_dir": run_dir, "seed": metrics["seed"]}, f)
+            tune.report(metrics, checkpoint=tune.Checkpoint.from_directory(d))
 
-    if resume is not None:
-        state["run_dir"] = resume
-        rlpath.train(resume=resume, callback=report, threads=sweep["threads"])
-    else:
-        os.makedirs(runs, exist_ok=True)
-        rlpath.train(
-            sweep["algo"], sweep.get("map"), config=config, seed=seed,
-            episodes=sweep["episodes"], out=runs, callback=report,
-            threads=sweep["threads"],
-        )
+    train_trial(setup, params, trial_dir, resume, report)
 
 
 def _run_dir_in(runs: str) -> Optional[str]:

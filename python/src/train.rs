@@ -10,7 +10,7 @@ use pyo3::types::PyBool;
 
 use rlpath_experiment::{Resumed, SingleRun};
 use rlpath_report::curves::draw_run_figures;
-use rlpath_train::{Callback, EpisodeRecord, EvalRecord, UpdateInfo};
+use rlpath_train::{Callback, EpisodeRecord, EvalRecord, History, UpdateInfo};
 
 use crate::errors;
 use crate::setup;
@@ -56,6 +56,15 @@ impl PyCallback {
 }
 
 impl Callback for PyCallback {
+    fn on_resume(&mut self, history: &History) {
+        for e in &history.episodes {
+            self.send("resumed_episode", e);
+        }
+        for e in &history.evals {
+            self.send("resumed_eval", e);
+        }
+    }
+
     fn on_episode(&mut self, record: &EpisodeRecord, _updates: &UpdateInfo) -> ControlFlow<()> {
         self.send("episode", record);
         if self.stop || self.error.is_some() {

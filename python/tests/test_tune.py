@@ -72,3 +72,34 @@ def test_a_bad_config_key_in_a_sweep_is_named(tmp_path, open10):
     with pytest.raises(rtune.SweepError, match="n_trian"):
         rtune.read_sweep(path)
     assert rtune.main(["--check", path]) == 2
+
+
+def test_a_trial_killed_mid_run_goes_on_from_its_run_directory(tmp_path, open10):
+    setup = rtune.read_sweep(write_sweep(tmp_path, open10))
+    params = {"train.n_train": 20, "sac.actor_lr": 3e-4, "seed": 1}
+    whole = []
+    s = rtune.train_trial(setup, params, str(tmp_path / "whole"), report=lambda m, d: whole.append(m))
+
+    class Killed(Exception):
+        pass
+
+    seen = []
+
+    def dies_after_two(m, run_dir):
+        seen.append(m)
+        if len(seen) == 2:
+            raise Killed()
+
+    with pytest.raises(Killed):
+        rtune.train_trial(setup, params, str(tmp_path / "cut"), report=dies_after_two)
+    run_dir = seen[-1]["run_dir"]
+    assert run_dir.startswith(str(tmp_path / "cut"))
+    rest = []
+    done = rtune.train_trial(setup, params, str(tmp_path / "cut"), resume_run=run_dir,
+                             report=lambda m, d: rest.append(m))
+    assert done["complete"] and done["episodes"] == s["episodes"]
+    strip = lambda m: {k: v for k, v in m.items() if k != "run_dir"}
+    # The evaluations after the cut are those of the uninterrupted trial, solved_at included.
+    assert [strip(m) for m in seen[:2] + rest] == [strip(m) for m in whole]
+    cols = lambda p: [",".join(r.split(",")[:-1]) for r in open(p).read().splitlines()]
+    assert cols(os.path.join(run_dir, "episodes.csv")) == cols(os.path.join(s["run_dir"], "episodes.csv"))
