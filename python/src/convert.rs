@@ -1,7 +1,7 @@
 //! Actions in: NumPy float arrays (float32 or float64) or sequences of numbers, checked
 //! for shape with errors that name the argument, its shape and its dtype.
 
-use numpy::{PyReadonlyArrayDyn, PyUntypedArrayMethods};
+use numpy::{PyReadonlyArray2, PyReadonlyArrayDyn, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 
 use crate::errors;
@@ -67,6 +67,29 @@ pub fn action(obj: &Bound<'_, PyAny>) -> PyResult<[f64; 2]> {
         )));
     }
     Ok([v[0], v[1]])
+}
+
+/// `n` actions of shape `(n, 2)`, row-major, into `buf` (reused between steps): a
+/// contiguous float array is read as one slice.
+pub fn actions_into(obj: &Bound<'_, PyAny>, n: usize, buf: &mut Vec<f64>) -> PyResult<()> {
+    buf.clear();
+    if let Ok(a) = obj.extract::<PyReadonlyArray2<'_, f32>>() {
+        if a.shape() == [n, 2] {
+            if let Ok(s) = a.as_slice() {
+                buf.extend(s.iter().map(|&v| f64::from(v)));
+                return Ok(());
+            }
+        }
+    } else if let Ok(a) = obj.extract::<PyReadonlyArray2<'_, f64>>() {
+        if a.shape() == [n, 2] {
+            if let Ok(s) = a.as_slice() {
+                buf.extend_from_slice(s);
+                return Ok(());
+            }
+        }
+    }
+    *buf = actions(obj, n)?;
+    Ok(())
 }
 
 /// `n` actions of shape `(n, 2)`, row-major.

@@ -41,6 +41,8 @@ pub struct VecWorld {
     obs_dim: usize,
     max_action: f64,
     bounds: (Vec<f32>, Vec<f32>),
+    /// The last step's actions as `f64` (reused).
+    actions: Vec<f64>,
 }
 
 /// What a step gives back: next observations (after any reset), rewards, terminated,
@@ -109,6 +111,7 @@ impl VecWorld {
             obs_dim,
             max_action,
             bounds: (low, high),
+            actions: Vec::new(),
         };
         w.reset_all()?;
         Ok(w)
@@ -142,14 +145,21 @@ impl VecWorld {
         py: Python<'py>,
         actions: &Bound<'py, PyAny>,
     ) -> PyResult<VecStepTuple<'py>> {
-        let a = convert::actions(actions, self.n)?;
+        let mut a = std::mem::take(&mut self.actions);
+        let parsed = convert::actions_into(actions, self.n, &mut a);
         let (n, d) = (self.n, self.obs_dim);
-        let obs = PyArray2::<f32>::zeros(py, [n, d], false);
+        // SAFETY: `step_into` writes every element of these five, in either engine (and
+        // on an error they are dropped unread).
+        let (obs, reward, terminated, truncated, collided) = unsafe {
+            (
+                PyArray2::<f32>::new(py, [n, d], false),
+                PyArray1::<f64>::new(py, n, false),
+                PyArray1::<bool>::new(py, n, false),
+                PyArray1::<bool>::new(py, n, false),
+                PyArray1::<bool>::new(py, n, false),
+            )
+        };
         let final_obs = PyArray2::<f32>::zeros(py, [n, d], false);
-        let reward = PyArray1::<f64>::zeros(py, n, false);
-        let terminated = PyArray1::<bool>::zeros(py, n, false);
-        let truncated = PyArray1::<bool>::zeros(py, n, false);
-        let collided = PyArray1::<bool>::zeros(py, n, false);
         let struck = PyArray1::<bool>::zeros(py, n, false);
         let ep_steps = PyArray1::<u32>::zeros(py, n, false);
         let ep_length = PyArray1::<f64>::zeros(py, n, false);
@@ -174,7 +184,9 @@ impl VecWorld {
                 episode_steps: es.as_slice_mut().map_err(errors::run)?,
                 episode_path_length: el.as_slice_mut().map_err(errors::run)?,
             };
-            self.step_into(&a, out)?;
+            let r = parsed.and_then(|()| self.step_into(&a, out));
+            self.actions = a;
+            r?;
         }
         Ok((
             obs, reward, terminated, truncated, final_obs, collided, struck, ep_steps, ep_length,
