@@ -320,7 +320,10 @@ def _write_results(results: Any, setup: Dict[str, Any], out: str, metric: str, m
         pts: List[Tuple[float, float]] = []
         if df is not None and metric in df and "episode" in df:
             pts = [(float(e), float(v)) for e, v in zip(df["episode"], df[metric]) if v == v]
-        curves.append((f"trial {i}", pts))
+        label = ", ".join(f"{k.split('.')[-1]}={_short(r.config.get(k))}" for k in searched)
+        last = m.get(metric)
+        label = f"{i}: {label}, seed {r.config.get('seed')} -> {_short(last)}"
+        curves.append((label, pts))
     _atomic_write(os.path.join(out, "results.csv"), _csv(rows))
     best = results.get_best_result(metric=metric, mode=mode)
     best_config = {**setup["config"], **{k: best.config[k] for k in searched}}
@@ -358,6 +361,12 @@ def _config_toml(sweep: Mapping[str, Any], config: Mapping[str, Any], best: Mapp
     return "\n".join(lines) + "\n"
 
 
+def _short(v: Any) -> str:
+    if isinstance(v, float):
+        return f"{v:.3g}"
+    return str(v)
+
+
 def _csv(rows: List[Dict[str, Any]]) -> str:
     import csv
     import io
@@ -374,7 +383,7 @@ def _csv(rows: List[Dict[str, Any]]) -> str:
 
 def _svg(curves: List[Tuple[str, List[Tuple[float, float]]]], metric: str, best: int, sweep: Mapping[str, Any]) -> str:
     """The metric over episodes, one line per trial (the best thick), as a plain SVG."""
-    W, H, L, R, T, B = 900, 520, 70, 30, 40, 60
+    W, H, L, R, T, B = 1200, 520, 70, 400, 40, 60
     xs = [x for _, pts in curves for x, _ in pts] or [0.0, 1.0]
     ys = [y for _, pts in curves for _, y in pts] or [0.0, 1.0]
     x0, x1 = 0.0, max(xs) or 1.0
@@ -402,9 +411,25 @@ def _svg(curves: List[Tuple[str, List[Tuple[float, float]]]], metric: str, best:
             continue
         d = " ".join(f"{px(x):.1f},{py(y):.1f}" for x, y in pts)
         width = 3.5 if i == best else 1.3
-        s.append(f'<polyline points="{d}" fill="none" stroke="{palette[i % len(palette)]}" stroke-width="{width}" opacity="{1 if i == best else 0.75}"><title>{label}</title></polyline>')
+        color = palette[i % len(palette)]
+        s.append(f'<polyline points="{d}" fill="none" stroke="{color}" stroke-width="{width}" opacity="{1 if i == best else 0.75}"><title>{_esc(label)}</title></polyline>')
+        for x, y in pts:
+            s.append(f'<circle cx="{px(x):.1f}" cy="{py(y):.1f}" r="{3.5 if i == best else 2.5}" fill="{color}"/>')
+    # The legend: each trial's searched values, seed and last value; the best in bold.
+    for i, (label, _) in enumerate(curves[:24]):
+        y = T + 14 + 18 * i
+        color = palette[i % len(palette)]
+        weight = ' font-weight="bold"' if i == best else ""
+        s.append(f'<line x1="{W - R + 15}" x2="{W - R + 40}" y1="{y - 4}" y2="{y - 4}" stroke="{color}" stroke-width="{3.5 if i == best else 1.5}"/>')
+        s.append(f'<text x="{W - R + 46}" y="{y}" font-size="12"{weight}>{_esc(label)}{" (best)" if i == best else ""}</text>')
+    if len(curves) > 24:
+        s.append(f'<text x="{W - R + 15}" y="{T + 14 + 18 * 24}" font-size="12">... {len(curves) - 24} more in results.csv</text>')
     s.append("</svg>")
     return "\n".join(s) + "\n"
+
+
+def _esc(text: str) -> str:
+    return text.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
 
 
 def _atomic_write(path: str, text: str) -> None:
