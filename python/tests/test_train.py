@@ -126,3 +126,31 @@ def test_the_actor_loads_in_pytorch(root):
     with pytest.raises(SystemExit) as e:
         runpy.run_path(str(root / "python" / "examples" / "torch_actor.py"), run_name="__main__")
     assert e.value.code == 0
+
+
+def test_the_python_episode_is_rlpath_evals_step_for_step(map2, root, tmp_path):
+    import shutil
+    import subprocess
+
+    cli = next((p for p in [root / "target" / "debug" / "rlpath", root / "target" / "release" / "rlpath"]
+                if p.exists()), None) or shutil.which("rlpath")
+    if cli is None:
+        pytest.skip("no rlpath binary built (cargo build)")
+    s = rlpath.train("her-sac", map2, seed=2, episodes=40, out=tmp_path, threads=1, figures=False)
+    # `rlpath eval` exits 1 when the greedy episode fails; its JSON is printed either way.
+    out = subprocess.run([str(cli), "eval", s["run_dir"], "--json"], capture_output=True,
+                         text=True)
+    assert out.returncode in (0, 1), out.stderr
+    rust = json.loads(out.stdout)["waypoints"]
+    policy = Policy.load(s["run_dir"])
+    env = PathWorldEnv(map2, config=policy.env_config(), goal_conditioned=False)
+    obs, info = env.reset(seed=0)
+    py = [list(info["position"])]
+    while True:
+        obs, r, te, tr, info = env.step(policy.act(obs))
+        if not info["collided"]:
+            py.append(list(info["position"]))
+        if te or tr:
+            break
+    assert len(rust) > 2
+    assert py == rust  # bit for bit: the same floats
