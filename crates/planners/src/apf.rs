@@ -78,9 +78,15 @@ impl Apf {
 
     /// The total force at `p`.
     fn force(&self, map: &Map, p: Point) -> Point {
-        let to_goal = map.goal() - p;
+        self.force_with(map, p, map.goal(), &[])
+    }
+
+    /// The force at `p` towards `goal`, with the rectangles `extra` (already grown by the
+    /// robot's radius: the movers where they are) repelling like the grown obstacles.
+    pub fn force_with(&self, map: &Map, p: Point, goal: Point, extra: &[Rect]) -> Point {
+        let to_goal = goal - p;
         let mut f = to_goal * (self.attraction / to_goal.norm().max(1.0));
-        for g in map.grown_obstacles() {
+        for g in map.grown_obstacles().iter().chain(extra) {
             let (rho, away) = away_from_rect(p, g);
             f = f + self.repel(rho, away);
         }

@@ -39,6 +39,7 @@ pub mod kind;
 pub mod octile;
 pub mod plan;
 pub mod prm;
+pub mod reactive;
 pub mod rrt_star;
 #[cfg(test)]
 mod testing;
@@ -54,6 +55,7 @@ pub use kind::PlannerKind;
 pub use octile::{octile_distance, octile_shortest_path, OctilePath, OctileSearch};
 pub use plan::{Plan, Planner};
 pub use prm::{Prm, PRM_MAX_DRAWS_PER_SAMPLE};
+pub use reactive::{Reactive, ReactiveKind};
 pub use rrt_star::RrtStar;
 pub use validate::{load_validated_map, validate_reachable};
 pub use visibility::{ObstacleIndex, VisibilityGraph};

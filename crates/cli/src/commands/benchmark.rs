@@ -11,7 +11,7 @@ use rlpath_experiment::benchmark::{
     Method, SuiteOptions, SuiteSpec,
 };
 use rlpath_experiment::{Control, Navigator, Subgoals};
-use rlpath_planners::PlannerKind;
+use rlpath_planners::{PlannerKind, ReactiveKind};
 use rlpath_report::figures::benchmark::write_benchmark_figures;
 use rlpath_worlds::Split;
 
@@ -24,7 +24,9 @@ use super::UsageError;
 #[command(after_help = "Examples:\n  \
     rlpath benchmark --suite rooms --suite maze --count 200 --planners exact,apf\n  \
     rlpath benchmark --suite ../shared/benchmarks/movingai/room-32-32-4-random-1.scen --limit 100\n  \
-    rlpath benchmark --suite bench/maps --policy runs/RUN --subgoals none,exact --shield also --json")]
+    rlpath benchmark --suite bench/maps --policy runs/RUN --subgoals none,exact --shield also --json\n  \
+    rlpath benchmark --suite sparse --count 100 --mover-speeds 0.25,0.5,0.75,1.0 \\\n      \
+    --planners apf-live,astar-replan,orca,exact-follow --out bench-movers")]
 pub struct Args {
     /// What to run on (repeatable): a family name (sparse, clutter, rooms, maze, doors:
     /// its defaults), a family spec file (TOML), a MovingAI `.scen` file (its `.map`
@@ -51,9 +53,19 @@ pub struct Args {
     #[arg(long, default_value = "none", value_parser = ["none", "also", "only"])]
     pub shield: String,
     /// Classical planners on the same episodes, comma-separated: exact, astar, rrt-star,
-    /// prm, apf (default: exact,astar,apf; `none` for none).
+    /// prm, apf (default: exact,astar,apf; `none` for none); and the baselines among
+    /// moving obstacles, stepped in the environment like the policy: apf-live (the
+    /// potential field with the movers repelling where they are), astar-replan (A* on the
+    /// current snapshot every step), orca (ORCA velocity obstacles along the exact path),
+    /// exact-follow (the exact path at full speed, blind to the movers).
     #[arg(long, default_value = "exact,astar,apf")]
     pub planners: String,
+    /// Family suites: run each once per mover speed (comma-separated, world units per
+    /// step, e.g. 0.25,0.5,0.75,1.0), every mover at that speed (a family without movers
+    /// gets the default `[maps.movers]`); groups are named `{family} speed {s}`, and
+    /// `--out` adds the figure metrics_by_speed.
+    #[arg(long, value_name = "SPEEDS", value_delimiter = ',')]
+    pub mover_speeds: Vec<f64>,
     /// Family suites: the split to draw maps from.
     #[arg(long, default_value = "test", value_parser = |s: &str| s.parse::<Split>().map_err(|e| e.to_string()))]
     pub split: Split,
@@ -112,10 +124,18 @@ fn methods(args: &Args) -> anyhow::Result<(Vec<Method>, bool)> {
             .map(str::trim)
             .filter(|s| !s.is_empty())
         {
-            let kind: PlannerKind = name
-                .parse()
-                .map_err(|e| UsageError(format!("--planners: {e}")))?;
-            m.push(Method::Planner(kind));
+            if let Ok(kind) = name.parse::<PlannerKind>() {
+                m.push(Method::Planner(kind));
+            } else if let Ok(kind) = name.parse::<ReactiveKind>() {
+                m.push(Method::Reactive(kind));
+            } else {
+                return Err(UsageError(format!(
+                    "--planners: unknown planner or baseline {name:?}; expected one of {}, {}",
+                    PlannerKind::ALL.map(|k| k.name()).join(", "),
+                    ReactiveKind::ALL.map(|k| k.name()).join(", ")
+                ))
+                .into());
+            }
         }
     }
     if m.is_empty() {
@@ -141,14 +161,37 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     } else {
         None
     };
-    let suites = args
-        .suite
+    if let Some(bad) = args
+        .mover_speeds
         .iter()
-        .map(|s| {
-            let spec = SuiteSpec::parse(s, options)?;
-            spec.load().with_context(|| format!("--suite {s}"))
-        })
-        .collect::<anyhow::Result<Vec<_>>>()?;
+        .find(|s| !(s.is_finite() && **s >= 0.0))
+    {
+        return Err(UsageError(format!(
+            "--mover-speeds: {bad} is not a speed (a non-negative number of world units per step)"
+        ))
+        .into());
+    }
+    let mut suites = Vec::new();
+    for s in &args.suite {
+        let spec = SuiteSpec::parse(s, options)?;
+        if args.mover_speeds.is_empty() {
+            suites.push(spec.load().with_context(|| format!("--suite {s}"))?);
+            continue;
+        }
+        for &speed in &args.mover_speeds {
+            let at = spec.with_mover_speed(speed).ok_or_else(|| {
+                UsageError(format!(
+                    "--mover-speeds: --suite {s} is not a family suite (the speeds apply to \
+                     generated maps)"
+                ))
+            })?;
+            suites.push(
+                at.load()
+                    .with_context(|| format!("--suite {s} at mover speed {speed}"))?
+                    .suffixed(&format!("speed {speed}")),
+            );
+        }
+    }
     // The figures' example episodes (only drawn with --out).
     let keep = if args.out.is_some() {
         choose_examples(&suites, EXAMPLES)

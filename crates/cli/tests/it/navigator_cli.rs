@@ -327,3 +327,83 @@ fn the_shield_keeps_the_bundled_navigator_off_the_obstacles() {
         .code(2)
         .stderr(predicate::str::contains("--lookahead"));
 }
+
+#[test]
+fn the_baselines_among_movers_run_at_each_speed_and_draw_the_measures_by_speed() {
+    // 12 sparse maps at two mover speeds: the blind follower of the exact path is struck
+    // far more often than the replanner that sees the movers; the table has a group per
+    // speed, and --out draws metrics_by_speed.
+    let out = tempfile::tempdir().expect("tempdir");
+    let table: Value = rlpath()
+        .args([
+            "benchmark",
+            "--json",
+            "--policy",
+            "none",
+            "--suite",
+            "sparse",
+        ])
+        .args(["--count", "12", "--mover-speeds", "0.25,1.0"])
+        .args([
+            "--planners",
+            "exact-follow,astar-replan,orca,apf-live",
+            "--out",
+        ])
+        .arg(out.path())
+        .json();
+    let rows = table.as_array().expect("rows");
+    let row = |method: &str, group: &str| {
+        rows.iter()
+            .find(|r| r["method"] == method && r["group"] == group)
+            .unwrap_or_else(|| panic!("no {method} / {group} row in {table}"))
+    };
+    let rate = |r: &Value, k: &str| r[k].as_f64().expect("a rate");
+    for group in ["sparse speed 0.25", "sparse speed 1"] {
+        let blind = row("exact-follow", group);
+        let replan = row("astar-replan", group);
+        assert!(rate(blind, "strike_rate") >= 0.3, "{blind}");
+        assert!(
+            rate(replan, "strike_rate") < rate(blind, "strike_rate"),
+            "{replan}"
+        );
+        assert!(
+            rate(replan, "success_rate") > rate(blind, "success_rate"),
+            "{replan}"
+        );
+        row("orca", group);
+        row("apf-live", group);
+    }
+    assert!(out.path().join("metrics_by_speed.png").exists());
+    assert!(out.path().join("metrics_by_speed.svg").exists());
+    let csv = std::fs::read_to_string(out.path().join("episodes.csv")).expect("episodes.csv");
+    assert!(
+        csv.lines().next().is_some_and(|h| h.contains("struck")),
+        "{csv}"
+    );
+    // The speeds apply to generated maps only; a bad baseline is named with the list.
+    rlpath()
+        .args(["benchmark", "--policy", "none", "--suite"])
+        .arg(root().join("maps"))
+        .args(["--mover-speeds", "0.5"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("not a family suite"));
+    rlpath()
+        .args([
+            "benchmark",
+            "--policy",
+            "none",
+            "--suite",
+            "sparse",
+            "--planners",
+            "dwa",
+        ])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("orca"));
+    rlpath()
+        .args(["benchmark", "--suite", "sparse", "--mover-speeds=0.5,nan"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("--mover-speeds"));
+}

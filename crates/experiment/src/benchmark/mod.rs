@@ -22,12 +22,13 @@
 //! every method's path ([`Example`]), for the figures; `episodes.csv` holds no paths.
 
 pub mod output;
+pub mod reactive;
 pub mod suite;
 
 use std::time::Instant;
 
 use rlpath_map::{Map, Point};
-use rlpath_planners::{exact_shortest_path, GridAstar, PlannerKind};
+use rlpath_planners::{exact_shortest_path, GridAstar, PlannerKind, ReactiveKind};
 use rlpath_train::metrics::{optimal_to_region, spl_term};
 use serde::{Deserialize, Serialize};
 
@@ -44,6 +45,8 @@ pub enum Method {
     Policy(Control),
     /// A classical planner.
     Planner(PlannerKind),
+    /// A baseline controller stepped in the environment (movers seen or not).
+    Reactive(ReactiveKind),
 }
 
 impl Method {
@@ -53,6 +56,7 @@ impl Method {
         match self {
             Method::Policy(c) => c.method_name(),
             Method::Planner(k) => k.name().into(),
+            Method::Reactive(k) => k.name().into(),
         }
     }
 }
@@ -70,7 +74,12 @@ pub struct EpisodeResult {
     pub goal_x: f64,
     pub goal_y: f64,
     pub success: bool,
+    /// A blocked move, or a mover's strike.
     pub collided: bool,
+    /// A mover struck the robot (which ended the episode).
+    #[serde(default)]
+    pub struck: bool,
+    /// The episode ran out of steps (or a planner found no path).
     pub timed_out: bool,
     /// The path taken (a policy's to where it stopped; a planner's to the goal region).
     pub path_length: f64,
@@ -94,6 +103,9 @@ pub struct MethodSummary {
     pub episodes: usize,
     pub success_rate: f64,
     pub collision_rate: f64,
+    /// Episodes a mover ended by striking the robot (part of `collision_rate`).
+    #[serde(default)]
+    pub strike_rate: f64,
     pub timeout_rate: f64,
     pub spl: f64,
     /// Mean path length over the exact optimum (both to the goal region), on the successes
@@ -217,12 +229,18 @@ pub fn run_benchmark_with_examples(
                     run_policy(nav, ep, index, *control, &method.name())?
                 }
                 Method::Planner(kind) => run_one_planner(ep, index, *kind, seed)?,
+                Method::Reactive(kind) => {
+                    let env = policy
+                        .as_deref()
+                        .map_or_else(reactive::default_env, |n| n.config().env.clone());
+                    reactive::run_reactive(ep, index, *kind, &env)?
+                }
             };
             on_episode(&r);
             for x in kept.iter_mut().filter(|x| x.index == index) {
                 x.paths.push(MethodPath {
                     method: r.method.clone(),
-                    policy: matches!(method, Method::Policy(_)),
+                    policy: !matches!(method, Method::Planner(_)),
                     success: r.success,
                     waypoints: waypoints.clone(),
                 });
@@ -233,7 +251,7 @@ pub fn run_benchmark_with_examples(
     Ok((out, kept))
 }
 
-fn base(ep: &BenchEpisode, index: usize, method: &str) -> EpisodeResult {
+pub(crate) fn base(ep: &BenchEpisode, index: usize, method: &str) -> EpisodeResult {
     EpisodeResult {
         method: method.to_string(),
         group: ep.group.clone(),
@@ -245,6 +263,7 @@ fn base(ep: &BenchEpisode, index: usize, method: &str) -> EpisodeResult {
         goal_y: ep.goal.y,
         success: false,
         collided: false,
+        struck: false,
         timed_out: false,
         path_length: 0.0,
         optimal_length: ep.optimal_length,
@@ -279,7 +298,8 @@ fn run_policy(
     let mut r = base(ep, index, name);
     r.success = e.success;
     r.collided = e.collisions > 0;
-    r.timed_out = !e.reached;
+    r.struck = e.struck;
+    r.timed_out = !e.reached && !e.struck;
     r.path_length = e.path_length;
     r.steps = e.steps;
     r.spl = spl_term(e.success, r.optimal_to_region, e.path_length);
@@ -406,6 +426,7 @@ fn summary_of(method: &str, group: &str, rs: &[&EpisodeResult]) -> MethodSummary
         episodes: rs.len(),
         success_rate: rate(&|r| r.success),
         collision_rate: rate(&|r| r.collided),
+        strike_rate: rate(&|r| r.struck),
         timeout_rate: rate(&|r| r.timed_out),
         spl: rs.iter().map(|r| r.spl).sum::<f64>() / n,
         mean_path_ratio: (!ratios.is_empty())
@@ -446,6 +467,7 @@ mod tests {
             goal_y: 1.0,
             success,
             collided,
+            struck: false,
             timed_out: !success && !collided,
             path_length: 12.0,
             optimal_length: 10.0,

@@ -36,17 +36,18 @@ fn write(path: &Path, bytes: &[u8]) -> Result<(), ExperimentError> {
 /// The table in markdown: one row per method and group.
 pub fn table_markdown(summaries: &[MethodSummary]) -> String {
     let mut s = String::from(
-        "| method | group | episodes | success | collisions | time-outs | SPL | path / optimal | ms per decision |\n\
-         |---|---|---:|---:|---:|---:|---:|---:|---:|\n",
+        "| method | group | episodes | success | collisions | of them movers' | time-outs | SPL | path / optimal | ms per decision |\n\
+         |---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n",
     );
     for m in summaries {
         s.push_str(&format!(
-            "| {} | {} | {} | {:.1} % | {:.1} % | {:.1} % | {:.3} | {} | {:.4} |\n",
+            "| {} | {} | {} | {:.1} % | {:.1} % | {:.1} % | {:.1} % | {:.3} | {} | {:.4} |\n",
             m.method,
             m.group,
             m.episodes,
             100.0 * m.success_rate,
             100.0 * m.collision_rate,
+            100.0 * m.strike_rate,
             100.0 * m.timeout_rate,
             m.spl,
             m.mean_path_ratio

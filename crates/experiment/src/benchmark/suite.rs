@@ -37,6 +37,18 @@ pub struct Suite {
     pub episodes: Vec<BenchEpisode>,
 }
 
+impl Suite {
+    /// The suite with ` {suffix}` after its name and every episode's group (`sparse
+    /// speed 0.5`).
+    pub fn suffixed(mut self, suffix: &str) -> Self {
+        self.name = format!("{} {suffix}", self.name);
+        for e in &mut self.episodes {
+            e.group = format!("{} {suffix}", e.group);
+        }
+        self
+    }
+}
+
 /// What a suite is read from.
 #[derive(Clone, Debug, PartialEq)]
 pub enum SuiteSpec {
@@ -127,6 +139,32 @@ impl SuiteSpec {
             split: o.split,
             count: o.count,
             seed: o.seed,
+        })
+    }
+
+    /// This family suite with every mover at `speed` (a family without movers gets the
+    /// default `[maps.movers]` ranges at that speed); `None` for the other suites. The
+    /// static maps, pairs and mover courses stay those of any other speed (the speed is
+    /// drawn last, from a range of one value).
+    pub fn with_mover_speed(&self, speed: f64) -> Option<SuiteSpec> {
+        let SuiteSpec::Family {
+            spec,
+            split,
+            count,
+            seed,
+        } = self
+        else {
+            return None;
+        };
+        let mut spec = spec.clone();
+        let mut movers = spec.movers.unwrap_or_default();
+        movers.speed = [speed, speed];
+        spec.movers = Some(movers);
+        Some(SuiteSpec::Family {
+            spec,
+            split: *split,
+            count: *count,
+            seed: *seed,
         })
     }
 

@@ -84,6 +84,8 @@ pub struct NavEpisode {
     /// Reached the goal with no blocked move (PATHWORLD.md's success).
     pub success: bool,
     pub reached: bool,
+    /// A mover struck the robot (the episode's end; counted in `collisions` too).
+    pub struck: bool,
     /// Blocked moves.
     pub collisions: u32,
     pub steps: u32,
@@ -266,6 +268,7 @@ impl Navigator {
                 return Ok(NavEpisode {
                     success: s.reached() && env.collisions() == 0,
                     reached: s.reached(),
+                    struck: s.struck,
                     collisions: env.collisions(),
                     steps: env.steps(),
                     step_limit,

@@ -24,6 +24,7 @@ fn result(method: &str, group: &str, index: usize, success: bool) -> EpisodeResu
         goal_x: 18.0,
         goal_y: 18.0,
         success,
+        struck: false,
         collided: !success && index.is_multiple_of(2),
         timed_out: !success && !index.is_multiple_of(2),
         path_length: optimal * 1.2,

@@ -5,11 +5,14 @@
 //!   order they first appear), a bar per method: the success rate in %, the mean SPL;
 //! - `success_by_length`: the success rate against the exact shortest path's length, the
 //!   episodes in [`LENGTH_BINS`] bins of equal count, a line per method;
+//! - `metrics_by_speed` (runs at several mover speeds): success, collision and time-out
+//!   rates against the speed, a line per method (`benchmark/speed.rs`);
 //! - `example_paths`: the kept example episodes ([`Example`]), a panel each: the map, the
 //!   policy methods' paths (the planners' without a policy) and the exact path dashed
 //!   (drawn in `benchmark/examples.rs`).
 
 mod examples;
+pub mod speed;
 
 use std::path::{Path, PathBuf};
 
@@ -31,6 +34,7 @@ pub const SUCCESS_BY_GROUP: &str = "success_by_group";
 pub const SPL_BY_GROUP: &str = "spl_by_group";
 pub const SUCCESS_BY_LENGTH: &str = "success_by_length";
 pub const EXAMPLE_PATHS: &str = "example_paths";
+pub const METRICS_BY_SPEED: &str = "metrics_by_speed";
 /// Bins of the success-by-length figure (fewer with fewer distinct lengths).
 pub const LENGTH_BINS: usize = 8;
 
@@ -71,6 +75,12 @@ pub fn write_benchmark_figures(
         &|p| Ok(render_figure(&lines, lines.size(), p)?),
         SUCCESS_BY_LENGTH,
     )?;
+    if let Some(lines) = speed::SpeedLines::new(results, &methods) {
+        write(
+            &|p| Ok(render_figure(&lines, lines.size(), p)?),
+            METRICS_BY_SPEED,
+        )?;
+    }
     if !examples.is_empty() {
         let grid = ExampleGrid {
             methods: &methods,

@@ -1,0 +1,150 @@
+//! `metrics_by_speed`: a benchmark run at several mover speeds (`rlpath benchmark
+//! --mover-speeds`, groups named `{family} speed {s}`): success, collision and time-out
+//! rates against the movers' speed, a panel each, a line per method.
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use rlpath_experiment::benchmark::EpisodeResult;
+
+use super::super::{caption, color, layout, legend_strip, padded_range, Grid, Sample};
+use super::legend_of;
+use crate::fonts::FONT_FAMILY;
+use crate::render::Drawable;
+
+/// The speed in a group's name (`"sparse speed 0.5"`), if it has one.
+pub fn speed_of(group: &str) -> Option<f64> {
+    let (_, s) = group.rsplit_once(" speed ")?;
+    s.parse::<f64>().ok().filter(|v| v.is_finite())
+}
+
+/// The measures of each method at each speed.
+pub struct SpeedLines {
+    methods: Vec<String>,
+    speeds: Vec<f64>,
+    /// `rates[measure][method][speed]` in %, measure 0 success, 1 collisions, 2 time-outs.
+    rates: [Vec<Vec<Option<f64>>>; 3],
+}
+
+const PANEL: (u32, u32) = (560, 430);
+
+impl SpeedLines {
+    /// `None` unless the results hold at least two speeds.
+    pub fn new(results: &[EpisodeResult], methods: &[String]) -> Option<Self> {
+        let mut speeds: Vec<f64> = results.iter().filter_map(|r| speed_of(&r.group)).collect();
+        speeds.sort_by(f64::total_cmp);
+        speeds.dedup();
+        if speeds.len() < 2 {
+            return None;
+        }
+        let measure = |f: fn(&EpisodeResult) -> bool| -> Vec<Vec<Option<f64>>> {
+            methods
+                .iter()
+                .map(|m| {
+                    speeds
+                        .iter()
+                        .map(|&s| {
+                            let rs: Vec<&EpisodeResult> = results
+                                .iter()
+                                .filter(|r| &r.method == m && speed_of(&r.group) == Some(s))
+                                .collect();
+                            (!rs.is_empty()).then(|| {
+                                100.0 * rs.iter().filter(|r| f(r)).count() as f64 / rs.len() as f64
+                            })
+                        })
+                        .collect()
+                })
+                .collect()
+        };
+        Some(Self {
+            methods: methods.to_vec(),
+            rates: [
+                measure(|r| r.success),
+                measure(|r| r.collided),
+                measure(|r| r.timed_out),
+            ],
+            speeds,
+        })
+    }
+
+    pub fn size(&self) -> (u32, u32) {
+        Grid::new(1, 3, PANEL, 0).size()
+    }
+}
+
+impl Drawable for SpeedLines {
+    fn draw_on<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+        let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+        let grid = Grid::new(1, 3, PANEL, 0);
+        let (legend, panels) = layout(
+            root,
+            &grid,
+            "Among moving obstacles: the measures by mover speed",
+        )?;
+        legend_strip(&legend, &legend_of(&self.methods, Sample::LineMarker))?;
+        let x = padded_range(self.speeds.iter().copied());
+        for (k, (panel, name)) in panels
+            .iter()
+            .zip([
+                "(a) success",
+                "(b) collisions (movers' strikes and blocked moves)",
+                "(c) time-outs",
+            ])
+            .enumerate()
+        {
+            let body = caption(panel, name)?;
+            let mut chart = ChartBuilder::on(&body)
+                .margin(10)
+                .margin_right(20)
+                .x_label_area_size(48)
+                .y_label_area_size(60)
+                .build_cartesian_2d(x.0..x.1, -4f64..104.0)
+                .map_err(err)?;
+            chart
+                .configure_mesh()
+                .x_desc("mover speed (world units per step)")
+                .y_desc("episodes (%)")
+                .x_labels(self.speeds.len().max(2))
+                .y_labels(6)
+                .x_label_formatter(&|v| format!("{v:.2}"))
+                .y_label_formatter(&|v| format!("{v:.0}"))
+                .label_style((FONT_FAMILY, 14))
+                .axis_desc_style((FONT_FAMILY, 15))
+                .light_line_style(WHITE)
+                .bold_line_style(RGBColor(225, 225, 225))
+                .draw()
+                .map_err(err)?;
+            let n = self.methods.len();
+            for (m, row) in self.rates[k].iter().enumerate() {
+                let under = (n - 1 - m) as u32;
+                let (width, radius) = ((2 + 2 * under).min(8), (4 + 2 * under).min(10) as i32);
+                let pts: Vec<(f64, f64)> = self
+                    .speeds
+                    .iter()
+                    .zip(row)
+                    .filter_map(|(&s, r)| r.map(|r| (s, r)))
+                    .collect();
+                let c = color(m);
+                chart
+                    .draw_series(LineSeries::new(pts.clone(), c.stroke_width(width)))
+                    .map_err(err)?;
+                chart
+                    .draw_series(pts.into_iter().map(|p| Circle::new(p, radius, c.filled())))
+                    .map_err(err)?;
+            }
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn speeds_come_from_group_names() {
+        assert_eq!(speed_of("sparse speed 0.5"), Some(0.5));
+        assert_eq!(speed_of("rooms speed 1"), Some(1.0));
+        assert_eq!(speed_of("sparse"), None);
+        assert_eq!(speed_of("a speed x"), None);
+    }
+}
