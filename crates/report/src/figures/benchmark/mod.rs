@@ -16,6 +16,7 @@ pub mod speed;
 
 use std::path::{Path, PathBuf};
 
+use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -428,27 +429,39 @@ impl Drawable for LengthLines {
                 )
             }))
             .map_err(err)?;
-        // Earlier methods wider, later ones thinner on top: coinciding lines stay visible.
         let n = self.methods.len();
         for (k, row) in self.rates.iter().enumerate() {
-            let under = (n - 1 - k) as u32;
-            let (width, radius) = ((2 + 2 * under).min(8), (4 + 2 * under).min(10) as i32);
             let pts: Vec<(f64, f64)> = self
                 .bins
                 .iter()
                 .zip(row)
                 .filter_map(|(b, r)| r.map(|r| (b.centre, 100.0 * r)))
                 .collect();
-            let c = color(k);
-            chart
-                .draw_series(LineSeries::new(pts.clone(), c.stroke_width(width)))
-                .map_err(err)?;
-            chart
-                .draw_series(pts.into_iter().map(|p| Circle::new(p, radius, c.filled())))
-                .map_err(err)?;
+            draw_method_line(&mut chart, k, n, pts)?;
         }
         Ok(())
     }
+}
+
+/// Method `k` of `n`'s line through `pts`, with a marker at each: earlier methods wider,
+/// later ones thinner on top, so that coinciding lines stay visible.
+fn draw_method_line<DB: DrawingBackend>(
+    chart: &mut ChartContext<'_, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    k: usize,
+    n: usize,
+    pts: Vec<(f64, f64)>,
+) -> Result<(), String> {
+    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    let under = (n - 1 - k) as u32;
+    let (width, radius) = ((2 + 2 * under).min(8), (4 + 2 * under).min(10) as i32);
+    let c = color(k);
+    chart
+        .draw_series(LineSeries::new(pts.clone(), c.stroke_width(width)))
+        .map_err(err)?;
+    chart
+        .draw_series(pts.into_iter().map(|p| Circle::new(p, radius, c.filled())))
+        .map_err(err)?;
+    Ok(())
 }
 
 #[cfg(test)]

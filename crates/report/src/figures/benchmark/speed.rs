@@ -6,8 +6,8 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use rlpath_experiment::benchmark::EpisodeResult;
 
-use super::super::{caption, color, layout, legend_strip, padded_range, Grid, Sample};
-use super::legend_of;
+use super::super::{caption, layout, legend_strip, padded_range, Grid, Sample};
+use super::{draw_method_line, legend_of};
 use crate::fonts::FONT_FAMILY;
 use crate::render::Drawable;
 
@@ -115,21 +115,13 @@ impl Drawable for SpeedLines {
                 .map_err(err)?;
             let n = self.methods.len();
             for (m, row) in self.rates[k].iter().enumerate() {
-                let under = (n - 1 - m) as u32;
-                let (width, radius) = ((2 + 2 * under).min(8), (4 + 2 * under).min(10) as i32);
                 let pts: Vec<(f64, f64)> = self
                     .speeds
                     .iter()
                     .zip(row)
                     .filter_map(|(&s, r)| r.map(|r| (s, r)))
                     .collect();
-                let c = color(m);
-                chart
-                    .draw_series(LineSeries::new(pts.clone(), c.stroke_width(width)))
-                    .map_err(err)?;
-                chart
-                    .draw_series(pts.into_iter().map(|p| Circle::new(p, radius, c.filled())))
-                    .map_err(err)?;
+                draw_method_line(&mut chart, m, n, pts)?;
             }
         }
         Ok(())
