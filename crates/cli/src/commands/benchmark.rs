@@ -12,6 +12,7 @@ use rlpath_experiment::benchmark::{
 };
 use rlpath_experiment::{Control, Navigator, Subgoals};
 use rlpath_planners::{PlannerKind, ReactiveKind};
+use rlpath_report::figures::benchmark::page::write_benchmark_page;
 use rlpath_report::figures::benchmark::write_benchmark_figures;
 use rlpath_worlds::Split;
 
@@ -216,11 +217,22 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     }
     let summaries = summarise(&results);
     let mut figures = Vec::new();
+    let mut page_path = None;
     if let Some(out) = &args.out {
         write_benchmark(out, &results, &summaries)
             .with_context(|| format!("writing the benchmark to {}", out.display()))?;
         figures = write_benchmark_figures(out, &results, &examples)
             .with_context(|| format!("drawing the benchmark's figures in {}", out.display()))?;
+        let title = format!("rlpath benchmark: {}", args.suite.join(", "));
+        let page = write_benchmark_page(
+            out,
+            &title,
+            &table_markdown(&summaries),
+            &figures,
+            &examples,
+        )
+        .with_context(|| format!("writing the benchmark's page in {}", out.display()))?;
+        page_path = Some(page);
     }
     if args.json {
         print_json(&serde_json::to_value(&summaries)?);
@@ -228,6 +240,12 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         print!("{}", table_markdown(&summaries));
         if let Some(out) = &args.out {
             println!("\nepisodes and tables in {}", out.display());
+            if let Some(p) = &page_path {
+                println!(
+                    "the page (table, figures, example episodes step by step): {}",
+                    p.display()
+                );
+            }
             let png: Vec<_> = figures
                 .iter()
                 .filter(|p| p.extension().is_some_and(|e| e == "png"))

@@ -375,6 +375,19 @@ fn the_baselines_among_movers_run_at_each_speed_and_draw_the_measures_by_speed()
     }
     assert!(out.path().join("metrics_by_speed.png").exists());
     assert!(out.path().join("metrics_by_speed.svg").exists());
+    // The page embeds the figures and the example episodes step by step (animated SVGs).
+    let page = std::fs::read_to_string(out.path().join("report.html")).expect("report.html");
+    assert!(
+        page.contains("data:image/png;base64,"),
+        "no figure in the page"
+    );
+    assert!(
+        page.contains("data:image/svg+xml;base64,"),
+        "no animation in the page"
+    );
+    let anim = out.path().join("animations/example-0-astar-replan.svg");
+    let svg = std::fs::read_to_string(&anim).expect("an animation");
+    assert!(svg.contains("<animate"), "{}", anim.display());
     let csv = std::fs::read_to_string(out.path().join("episodes.csv")).expect("episodes.csv");
     assert!(
         csv.lines().next().is_some_and(|h| h.contains("struck")),

@@ -119,11 +119,12 @@ pub struct MethodSummary {
 #[derive(Clone, Debug, PartialEq)]
 pub struct MethodPath {
     pub method: String,
-    /// A policy method (the loaded policy, with or without subgoals), not a planner.
+    /// A method stepped in the environment (the policy, with or without subgoals, or a
+    /// baseline among movers), not a planner's one-decision path.
     pub policy: bool,
     pub success: bool,
-    /// A policy's every position from the start; a planner's polyline (empty when it found
-    /// no valid path).
+    /// A policy's or baseline's position at every step from the start (blocked steps
+    /// repeat one); a planner's polyline (empty when it found no valid path).
     pub waypoints: Vec<Point>,
 }
 
@@ -308,7 +309,7 @@ fn run_policy(
     } else {
         0.0
     };
-    Ok((r, e.waypoints))
+    Ok((r, e.trajectory))
 }
 
 fn run_one_planner(

@@ -5,6 +5,8 @@
 //!   order they first appear), a bar per method: the success rate in %, the mean SPL;
 //! - `success_by_length`: the success rate against the exact shortest path's length, the
 //!   episodes in [`LENGTH_BINS`] bins of equal count, a line per method;
+//! - `report.html` ([`page`]): the table, these figures and the example episodes step by
+//!   step (animated SVGs), in one self-contained page;
 //! - `metrics_by_speed` (runs at several mover speeds): success, collision and time-out
 //!   rates against the speed, a line per method (`benchmark/speed.rs`);
 //! - `example_paths`: the kept example episodes ([`Example`]), a panel each: the map, the
@@ -12,6 +14,7 @@
 //!   (drawn in `benchmark/examples.rs`).
 
 mod examples;
+pub mod page;
 pub mod speed;
 
 use std::path::{Path, PathBuf};
