@@ -67,6 +67,11 @@ pub struct Args {
     /// `--out` adds the figure metrics_by_speed.
     #[arg(long, value_name = "SPEEDS", value_delimiter = ',')]
     pub mover_speeds: Vec<f64>,
+    /// Family suites: run each once per number of movers a map (comma-separated, e.g.
+    /// 1,2,4; with --mover-speeds, every count at every speed); groups are named
+    /// `{family} movers {n}`, and `--out` adds the figure metrics_by_count.
+    #[arg(long, value_name = "COUNTS", value_delimiter = ',')]
+    pub mover_counts: Vec<u32>,
     /// Family suites: the split to draw maps from.
     #[arg(long, default_value = "test", value_parser = |s: &str| s.parse::<Split>().map_err(|e| e.to_string()))]
     pub split: Split,
@@ -173,24 +178,45 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         .into());
     }
     let mut suites = Vec::new();
+    // Each (count, speed) asked for; `None` leaves the family's own range.
+    let counts: Vec<Option<u32>> = if args.mover_counts.is_empty() {
+        vec![None]
+    } else {
+        args.mover_counts.iter().copied().map(Some).collect()
+    };
+    let speeds: Vec<Option<f64>> = if args.mover_speeds.is_empty() {
+        vec![None]
+    } else {
+        args.mover_speeds.iter().copied().map(Some).collect()
+    };
     for s in &args.suite {
         let spec = SuiteSpec::parse(s, options)?;
-        if args.mover_speeds.is_empty() {
+        if args.mover_speeds.is_empty() && args.mover_counts.is_empty() {
             suites.push(spec.load().with_context(|| format!("--suite {s}"))?);
             continue;
         }
-        for &speed in &args.mover_speeds {
-            let at = spec.with_mover_speed(speed).ok_or_else(|| {
-                UsageError(format!(
-                    "--mover-speeds: --suite {s} is not a family suite (the speeds apply to \
-                     generated maps)"
-                ))
-            })?;
-            suites.push(
-                at.load()
-                    .with_context(|| format!("--suite {s} at mover speed {speed}"))?
-                    .suffixed(&format!("speed {speed}")),
-            );
+        for &count in &counts {
+            for &speed in &speeds {
+                let at = spec.with_movers(count, speed).ok_or_else(|| {
+                    UsageError(format!(
+                        "--mover-speeds, --mover-counts: --suite {s} is not a family suite \
+                         (they apply to generated maps)"
+                    ))
+                })?;
+                let suffix = [
+                    count.map(|n| format!("movers {n}")),
+                    speed.map(|v| format!("speed {v}")),
+                ]
+                .into_iter()
+                .flatten()
+                .collect::<Vec<_>>()
+                .join(" ");
+                suites.push(
+                    at.load()
+                        .with_context(|| format!("--suite {s} with {suffix}"))?
+                        .suffixed(&suffix),
+                );
+            }
         }
     }
     // The figures' example episodes (only drawn with --out).

@@ -393,7 +393,25 @@ fn the_baselines_among_movers_run_at_each_speed_and_draw_the_measures_by_speed()
         csv.lines().next().is_some_and(|h| h.contains("struck")),
         "{csv}"
     );
-    // The speeds apply to generated maps only; a bad baseline is named with the list.
+    // By count: every count at every speed, a group each, and the figure by count.
+    let out2 = tempfile::tempdir().expect("tempdir");
+    let by_count: Value = rlpath()
+        .args(["benchmark", "--json", "--policy", "none", "--suite", "sparse"])
+        .args(["--count", "4", "--mover-counts", "1,3", "--mover-speeds", "0.5"])
+        .args(["--planners", "exact-follow", "--out"])
+        .arg(out2.path())
+        .json();
+    for group in ["sparse movers 1 speed 0.5", "sparse movers 3 speed 0.5"] {
+        assert!(
+            by_count
+                .as_array()
+                .is_some_and(|rows| rows.iter().any(|r| r["group"] == group)),
+            "no {group} in {by_count}"
+        );
+    }
+    assert!(out2.path().join("metrics_by_count.png").exists());
+    assert!(!out2.path().join("metrics_by_speed.png").exists());
+    // The settings apply to generated maps only; a bad baseline is named with the list.
     rlpath()
         .args(["benchmark", "--policy", "none", "--suite"])
         .arg(root().join("maps"))

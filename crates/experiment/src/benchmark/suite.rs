@@ -142,15 +142,16 @@ impl SuiteSpec {
         })
     }
 
-    /// This family suite with every mover at `speed` (a family without movers gets the
-    /// default `[maps.movers]` ranges at that speed); `None` for the other suites. The
-    /// static maps, pairs and mover courses stay those of any other speed (the speed is
-    /// drawn last, from a range of one value).
-    pub fn with_mover_speed(&self, speed: f64) -> Option<SuiteSpec> {
+    /// This family suite with `count` movers a map and every mover at `speed` (each when
+    /// given; a family without movers gets the default `[maps.movers]` ranges for the
+    /// rest); `None` for the other suites. The static maps and pairs stay those of any
+    /// other setting (the movers are drawn after them), and at one count the courses stay
+    /// those of any other speed (the speed is drawn last, from a range of one value).
+    pub fn with_movers(&self, count: Option<u32>, speed: Option<f64>) -> Option<SuiteSpec> {
         let SuiteSpec::Family {
             spec,
             split,
-            count,
+            count: maps,
             seed,
         } = self
         else {
@@ -158,12 +159,17 @@ impl SuiteSpec {
         };
         let mut spec = spec.clone();
         let mut movers = spec.movers.unwrap_or_default();
-        movers.speed = [speed, speed];
+        if let Some(s) = speed {
+            movers.speed = [s, s];
+        }
+        if let Some(n) = count {
+            movers.count = [n, n];
+        }
         spec.movers = Some(movers);
         Some(SuiteSpec::Family {
             spec,
             split: *split,
-            count: *count,
+            count: *maps,
             seed: *seed,
         })
     }

@@ -39,6 +39,7 @@ pub const SPL_BY_GROUP: &str = "spl_by_group";
 pub const SUCCESS_BY_LENGTH: &str = "success_by_length";
 pub const EXAMPLE_PATHS: &str = "example_paths";
 pub const METRICS_BY_SPEED: &str = "metrics_by_speed";
+pub const METRICS_BY_COUNT: &str = "metrics_by_count";
 /// Bins of the success-by-length figure (fewer with fewer distinct lengths).
 pub const LENGTH_BINS: usize = 8;
 
@@ -79,11 +80,13 @@ pub fn write_benchmark_figures(
         &|p| Ok(render_figure(&lines, lines.size(), p)?),
         SUCCESS_BY_LENGTH,
     )?;
-    if let Some(lines) = speed::SpeedLines::new(results, &methods) {
-        write(
-            &|p| Ok(render_figure(&lines, lines.size(), p)?),
-            METRICS_BY_SPEED,
-        )?;
+    for (setting, stem) in [
+        (speed::Setting::Speed, METRICS_BY_SPEED),
+        (speed::Setting::Count, METRICS_BY_COUNT),
+    ] {
+        if let Some(lines) = speed::SpeedLines::new(results, &methods, setting) {
+            write(&|p| Ok(render_figure(&lines, lines.size(), p)?), stem)?;
+        }
     }
     if !examples.is_empty() {
         let grid = ExampleGrid {

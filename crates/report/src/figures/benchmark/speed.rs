@@ -1,6 +1,7 @@
-//! `metrics_by_speed`: a benchmark run at several mover speeds (`rlpath benchmark
-//! --mover-speeds`, groups named `{family} speed {s}`): success, collision and time-out
-//! rates against the movers' speed, a panel each, a line per method.
+//! `metrics_by_speed` and `metrics_by_count`: a benchmark run at several mover speeds or
+//! counts (`rlpath benchmark --mover-speeds`, `--mover-counts`; groups named `{family}
+//! movers {n} speed {s}`): success, collision and time-out rates against the movers'
+//! speed (or number), a panel each, a line per method, over every other setting.
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -11,14 +12,51 @@ use super::{draw_method_line, legend_of};
 use crate::fonts::FONT_FAMILY;
 use crate::render::Drawable;
 
-/// The speed in a group's name (`"sparse speed 0.5"`), if it has one.
-pub fn speed_of(group: &str) -> Option<f64> {
-    let (_, s) = group.rsplit_once(" speed ")?;
-    s.parse::<f64>().ok().filter(|v| v.is_finite())
+/// Which setting a figure is drawn against.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Setting {
+    Speed,
+    Count,
 }
 
-/// The measures of each method at each speed.
+impl Setting {
+    fn key(self) -> &'static str {
+        match self {
+            Setting::Speed => " speed ",
+            Setting::Count => " movers ",
+        }
+    }
+
+    fn axis(self) -> &'static str {
+        match self {
+            Setting::Speed => "mover speed (world units per step)",
+            Setting::Count => "movers a map",
+        }
+    }
+
+    fn title(self) -> &'static str {
+        match self {
+            Setting::Speed => "Among moving obstacles: the measures by mover speed",
+            Setting::Count => "Among moving obstacles: the measures by number of movers",
+        }
+    }
+
+    /// The value in a group's name (`"sparse movers 2 speed 0.5"`), if it has one.
+    pub fn of(self, group: &str) -> Option<f64> {
+        let (_, rest) = group.split_once(self.key())?;
+        let token = rest.split(' ').next()?;
+        token.parse::<f64>().ok().filter(|v| v.is_finite())
+    }
+}
+
+/// The speed in a group's name (`"sparse speed 0.5"`), if it has one.
+pub fn speed_of(group: &str) -> Option<f64> {
+    Setting::Speed.of(group)
+}
+
+/// The measures of each method at each value of a setting.
 pub struct SpeedLines {
+    setting: Setting,
     methods: Vec<String>,
     speeds: Vec<f64>,
     /// `rates[measure][method][speed]` in %, measure 0 success, 1 collisions, 2 time-outs.
@@ -28,8 +66,9 @@ pub struct SpeedLines {
 const PANEL: (u32, u32) = (560, 430);
 
 impl SpeedLines {
-    /// `None` unless the results hold at least two speeds.
-    pub fn new(results: &[EpisodeResult], methods: &[String]) -> Option<Self> {
+    /// `None` unless the results hold at least two values of `setting`.
+    pub fn new(results: &[EpisodeResult], methods: &[String], setting: Setting) -> Option<Self> {
+        let speed_of = |g: &str| setting.of(g);
         let mut speeds: Vec<f64> = results.iter().filter_map(|r| speed_of(&r.group)).collect();
         speeds.sort_by(f64::total_cmp);
         speeds.dedup();
@@ -37,6 +76,7 @@ impl SpeedLines {
             return None;
         }
         let measure = |f: fn(&EpisodeResult) -> bool| -> Vec<Vec<Option<f64>>> {
+            let speed_of = |g: &str| setting.of(g);
             methods
                 .iter()
                 .map(|m| {
@@ -56,6 +96,7 @@ impl SpeedLines {
                 .collect()
         };
         Some(Self {
+            setting,
             methods: methods.to_vec(),
             rates: [
                 measure(|r| r.success),
@@ -75,11 +116,7 @@ impl Drawable for SpeedLines {
     fn draw_on<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
         let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
         let grid = Grid::new(1, 3, PANEL, 0);
-        let (legend, panels) = layout(
-            root,
-            &grid,
-            "Among moving obstacles: the measures by mover speed",
-        )?;
+        let (legend, panels) = layout(root, &grid, self.setting.title())?;
         legend_strip(&legend, &legend_of(&self.methods, Sample::LineMarker))?;
         let x = padded_range(self.speeds.iter().copied());
         for (k, (panel, name)) in panels
@@ -101,11 +138,14 @@ impl Drawable for SpeedLines {
                 .map_err(err)?;
             chart
                 .configure_mesh()
-                .x_desc("mover speed (world units per step)")
+                .x_desc(self.setting.axis())
                 .y_desc("episodes (%)")
                 .x_labels(self.speeds.len().max(2))
                 .y_labels(6)
-                .x_label_formatter(&|v| format!("{v:.2}"))
+                .x_label_formatter(&|v| match self.setting {
+                    Setting::Speed => format!("{v:.2}"),
+                    Setting::Count => format!("{v:.0}"),
+                })
                 .y_label_formatter(&|v| format!("{v:.0}"))
                 .label_style((FONT_FAMILY, 14))
                 .axis_desc_style((FONT_FAMILY, 15))
@@ -138,5 +178,8 @@ mod tests {
         assert_eq!(speed_of("rooms speed 1"), Some(1.0));
         assert_eq!(speed_of("sparse"), None);
         assert_eq!(speed_of("a speed x"), None);
+        assert_eq!(Setting::Count.of("sparse movers 2 speed 0.5"), Some(2.0));
+        assert_eq!(Setting::Speed.of("sparse movers 2 speed 0.5"), Some(0.5));
+        assert_eq!(Setting::Count.of("sparse speed 0.5"), None);
     }
 }
