@@ -396,8 +396,22 @@ fn the_baselines_among_movers_run_at_each_speed_and_draw_the_measures_by_speed()
     // By count: every count at every speed, a group each, and the figure by count.
     let out2 = tempfile::tempdir().expect("tempdir");
     let by_count: Value = rlpath()
-        .args(["benchmark", "--json", "--policy", "none", "--suite", "sparse"])
-        .args(["--count", "4", "--mover-counts", "1,3", "--mover-speeds", "0.5"])
+        .args([
+            "benchmark",
+            "--json",
+            "--policy",
+            "none",
+            "--suite",
+            "sparse",
+        ])
+        .args([
+            "--count",
+            "4",
+            "--mover-counts",
+            "1,3",
+            "--mover-speeds",
+            "0.5",
+        ])
         .args(["--planners", "exact-follow", "--out"])
         .arg(out2.path())
         .json();

@@ -15,10 +15,12 @@
 //! episode still ends at the real goal.
 //!
 //! With the *shield* ([`Control::shield`]), a move the policy chooses that would be
-//! blocked is not made: the policy's own exploring actions are drawn instead, up to
+//! blocked, or met by a mover during the step (the movers' courses are part of the map,
+//! as the baselines among them know them too), is not made: the policy's own exploring actions are drawn instead, up to
 //! [`SHIELD_SAMPLES`] of them, and the first free one is taken; when none is free, the
 //! chosen move slides along the obstacle (its x or its y part alone), or else is
-//! shortened to the free part of it. The map is known (the readings come from it), so
+//! shortened to the free part of it; among movers, before that, the free move of 16
+//! directions (full or half length, or staying) nearest the chosen one's end. The map is known (the readings come from it), so
 //! this is a check of the move, a safety layer under a learned controller (Alshiekh et
 //! al. 2018, "Safe reinforcement learning via shielding"); without it, a deterministic
 //! policy whose move is blocked sees the same inputs again and repeats the blocked move
@@ -131,6 +133,8 @@ const STALL_RADIUS: f64 = 1.0;
 
 /// How many of the policy's exploring actions the shield tries for a free move.
 pub const SHIELD_SAMPLES: usize = 16;
+/// Directions the shield tries among movers when no exploring action is free.
+pub const SHIELD_DIRECTIONS: usize = 16;
 
 impl Navigator {
     /// Loads the policy of a run or policy directory.
@@ -296,11 +300,12 @@ impl Navigator {
     ) -> Result<bool, ExperimentError> {
         let map = env.map();
         let p = env.position();
+        let t = f64::from(env.steps());
         let free = |env: &PathWorld, action: &[f64]| -> Result<bool, ExperimentError> {
             let q = env
                 .proposed(action)
                 .map_err(rlpath_train::TrainError::from)?;
-            Ok(map.segment_free(p, q))
+            Ok(map.segment_free(p, q) && !map.struck_by_mover(p, q, t))
         };
         if free(env, action)? {
             return Ok(true);
@@ -328,6 +333,29 @@ impl Navigator {
         for slide in axes {
             if slide != [0.0, 0.0] && free(env, &slide)? {
                 action.copy_from_slice(&slide);
+                return Ok(false);
+            }
+        }
+        // Among movers: the free move (SHIELD_DIRECTIONS directions at full and half
+        // length, or staying) that ends nearest where the chosen one would have.
+        if !map.movers().is_empty() {
+            let want = Point::new(p.x + action[0], p.y + action[1]);
+            let mut best: Option<(f64, [f64; 2])> = None;
+            for k in 0..=2 * SHIELD_DIRECTIONS {
+                let cand = if k == 2 * SHIELD_DIRECTIONS {
+                    [0.0, 0.0]
+                } else {
+                    let angle = std::f64::consts::TAU * (k / 2) as f64 / SHIELD_DIRECTIONS as f64;
+                    let length = if k % 2 == 0 { m } else { 0.5 * m };
+                    [angle.cos() * length, angle.sin() * length]
+                };
+                let d = Point::new(p.x + cand[0], p.y + cand[1]).dist(want);
+                if best.is_none_or(|(b, _)| d < b) && free(env, &cand)? {
+                    best = Some((d, cand));
+                }
+            }
+            if let Some((_, cand)) = best {
+                action.copy_from_slice(&cand);
                 return Ok(false);
             }
         }
