@@ -34,12 +34,13 @@ class Policy:
         return cls(_rlpath.Policy.load(path))
 
     @classmethod
-    def navigator(cls) -> "Policy":
-        """The bundled navigator (policies/navigator, built into the package): trained over
-        map families with the transferable ``ego`` observation; run it with the
-        environment configured as it was trained (``PathWorldEnv(map,
+    def navigator(cls, name: str = "static") -> "Policy":
+        """A bundled navigator, built into the package: ``"static"`` (policies/navigator,
+        trained over map families with the transferable ``ego`` observation) or
+        ``"movers"`` (policies/navigator-movers, trained among moving obstacles). Run it
+        with the environment configured as it was trained (``PathWorldEnv(map,
         config=policy.env_config(), goal_conditioned=False)``)."""
-        return cls(_rlpath.Policy.navigator())
+        return cls(_rlpath.Policy.navigator(name))
 
     def act(self, obs: Any, explore: bool = False, seed: Optional[int] = None) -> np.ndarray:
         return self._p.act(obs, explore, seed)

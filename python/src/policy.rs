@@ -13,8 +13,26 @@ use rlpath_train::{RunConfig, SavedRun, Streams};
 use crate::convert;
 use crate::errors;
 
-/// The files of `policies/navigator`, built into the module so that an installed package
-/// carries its navigator.
+/// The files of `policies/navigator` and `policies/navigator-movers`, built into the module
+/// so that an installed package carries its navigators.
+const MOVERS_FILES: [(&str, &[u8]); 4] = [
+    (
+        "config.toml",
+        include_bytes!("../../policies/navigator-movers/config.toml"),
+    ),
+    (
+        "map.toml",
+        include_bytes!("../../policies/navigator-movers/map.toml"),
+    ),
+    (
+        "checkpoint.json",
+        include_bytes!("../../policies/navigator-movers/checkpoint.json"),
+    ),
+    (
+        "checkpoint.safetensors",
+        include_bytes!("../../policies/navigator-movers/checkpoint.safetensors"),
+    ),
+];
 const NAVIGATOR_FILES: [(&str, &[u8]); 4] = [
     (
         "config.toml",
@@ -68,12 +86,23 @@ impl Policy {
         Self::from_dir(&dir, Some(dir.clone()))
     }
 
-    /// The bundled navigator (policies/navigator): trained over map families with the
-    /// transferable `ego` observation.
+    /// A bundled navigator: "static" (policies/navigator, trained over map families with
+    /// the transferable `ego` observation) or "movers" (policies/navigator-movers, trained
+    /// among moving obstacles).
     #[staticmethod]
-    fn navigator() -> PyResult<Self> {
+    #[pyo3(signature = (name="static"))]
+    fn navigator(name: &str) -> PyResult<Self> {
+        let files = match name {
+            "static" => NAVIGATOR_FILES,
+            "movers" => MOVERS_FILES,
+            other => {
+                return Err(errors::config(format!(
+                    "navigator: expected \"static\" or \"movers\", found {other:?}"
+                )))
+            }
+        };
         let tmp = tempfile::tempdir().map_err(errors::run)?;
-        for (name, bytes) in NAVIGATOR_FILES {
+        for (name, bytes) in files {
             std::fs::write(tmp.path().join(name), bytes).map_err(errors::run)?;
         }
         Self::from_dir(tmp.path(), None)

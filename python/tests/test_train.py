@@ -92,6 +92,10 @@ def test_the_bundled_navigator_loads_and_drives_on_an_unseen_map(map2):
         if te or tr:
             break
     assert info["path_length"] > 1.0 and not np.allclose(info["position"], start)
+    movers = Policy.navigator("movers")
+    assert movers.transferable and "changes" in movers.config_toml
+    with pytest.raises(rlpath.ConfigError, match="navigator"):
+        Policy.navigator("fast")
 
 
 def test_bad_runs_and_arguments(open10, tmp_path):
