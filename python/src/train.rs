@@ -8,7 +8,7 @@ use std::path::PathBuf;
 use pyo3::prelude::*;
 use pyo3::types::PyBool;
 
-use rlpath_experiment::{Resumed, SingleRun};
+use rlpath_experiment::{Resumed, SingleRun, Trained};
 use rlpath_report::curves::draw_run_figures;
 use rlpath_train::{Callback, EpisodeRecord, EvalRecord, History, UpdateInfo};
 
@@ -138,23 +138,14 @@ pub fn train(
         error: None,
     };
     let result = py.detach(|| {
-        let SingleRun {
+        let Trained {
             mut rundir,
-            trainer,
-            state,
             map,
             optimal,
+            over_maps,
+            outcome,
             ..
-        } = run;
-        let trainer = trainer.with_threads(threads);
-        let over_maps = trainer.maps().is_some();
-        let outcome = {
-            let mut callbacks: [&mut dyn Callback; 2] = [&mut rundir, &mut cb];
-            match state {
-                Some(st) => trainer.resume(st, &mut callbacks),
-                None => trainer.run(&mut callbacks),
-            }
-        };
+        } = run.train(threads, &mut [&mut cb]);
         let dir = rundir.path().to_path_buf();
         let outcome = outcome.map_err(|e| format!("training the run {}: {e}", dir.display()))?;
         if let Some(e) = rundir.take_error() {

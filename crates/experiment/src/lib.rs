@@ -39,5 +39,5 @@ pub use planner_runs::{
     map_hash, plan_or_resume, planner_record_path, planner_seeds, run_planner, PlannerRecord,
 };
 pub use results::{load_results, load_run, LoadedRun, Results};
-pub use single::{Resumed, SingleRun};
+pub use single::{Resumed, SingleRun, Trained};
 pub use table::{planner_rows, table, table_markdown, write_table, Row, RowKind, TABLE_HEADER};

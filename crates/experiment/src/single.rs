@@ -7,7 +7,9 @@ use std::sync::Arc;
 
 use rlpath_map::Map;
 use rlpath_planners::{load_validated_map, validate_reachable, Plan};
-use rlpath_train::{Algo, RunConfig, RunDir, Summary, TrainError, TrainState, Trainer};
+use rlpath_train::{
+    Algo, Callback, Outcome, RunConfig, RunDir, Summary, TrainError, TrainState, Trainer,
+};
 
 use crate::error::ExperimentError;
 
@@ -123,4 +125,50 @@ impl SingleRun {
     pub fn dir(&self) -> PathBuf {
         self.rundir.path().to_path_buf()
     }
+
+    /// Trains the run (from its state when resumed) with `threads` threads per update,
+    /// handing every record to its run directory first, then to `others` in order.
+    pub fn train(self, threads: usize, others: &mut [&mut dyn Callback]) -> Trained {
+        let SingleRun {
+            mut rundir,
+            trainer,
+            state,
+            map,
+            optimal,
+            algo,
+        } = self;
+        let trainer = trainer.with_threads(threads);
+        let over_maps = trainer.maps().is_some();
+        let outcome = {
+            let mut callbacks: Vec<&mut dyn Callback> = Vec::with_capacity(1 + others.len());
+            callbacks.push(&mut rundir);
+            for c in others.iter_mut() {
+                callbacks.push(&mut **c);
+            }
+            match state {
+                Some(st) => trainer.resume(st, &mut callbacks),
+                None => trainer.run(&mut callbacks),
+            }
+        };
+        Trained {
+            rundir,
+            map,
+            optimal,
+            algo,
+            over_maps,
+            outcome,
+        }
+    }
+}
+
+/// A run after [`SingleRun::train`]: its directory (whose `take_error` says whether every
+/// file was written), map, exact path and the trainer's result.
+pub struct Trained {
+    pub rundir: RunDir,
+    pub map: Arc<Map>,
+    pub optimal: Plan,
+    pub algo: Algo,
+    /// The run trained over many maps (its evaluations are rates).
+    pub over_maps: bool,
+    pub outcome: Result<Outcome, TrainError>,
 }

@@ -4,9 +4,9 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::Context;
-use rlpath_experiment::{Resumed, SingleRun};
+use rlpath_experiment::{Resumed, SingleRun, Trained};
 use rlpath_report::curves::draw_run_figures;
-use rlpath_train::{Algo, Callback, RunConfig, StopWhen, Summary, TrainError};
+use rlpath_train::{Algo, RunConfig, StopWhen, Summary, TrainError};
 use serde_json::json;
 
 use super::output::print_json;
@@ -147,26 +147,17 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         },
     };
     let threads = args.threads.map_or_else(default_threads, usize::from);
-    let SingleRun {
-        mut rundir,
-        trainer,
-        state,
-        map,
-        optimal,
-        ..
-    } = prepared;
-    let trainer = trainer.with_threads(threads);
-    let trainer_over_maps = trainer.maps().is_some();
     interrupt::install().map_err(anyhow::Error::msg)?;
     let mut progress = Progress::new(args.json || args.quiet);
     let mut stop = StopWhen(|| interrupt::requested().is_some());
-    let result = {
-        let mut callbacks: [&mut dyn Callback; 3] = [&mut progress, &mut rundir, &mut stop];
-        match state {
-            Some(st) => trainer.resume(st, &mut callbacks),
-            None => trainer.run(&mut callbacks),
-        }
-    };
+    let Trained {
+        mut rundir,
+        map,
+        optimal,
+        over_maps: trainer_over_maps,
+        outcome: result,
+        ..
+    } = prepared.train(threads, &mut [&mut progress, &mut stop]);
     let outcome = match result {
         Ok(o) => o,
         Err(e @ TrainError::Diverged { .. }) => {
