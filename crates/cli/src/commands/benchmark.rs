@@ -41,7 +41,9 @@ pub struct Args {
     pub policy: Option<PathBuf>,
     /// How the policy is told where to go, comma-separated, one method each: `none` (the
     /// goal itself), `exact` (carrots on the exact shortest path), `astar` (carrots on a
-    /// grid A* path); e.g. `none,exact`.
+    /// grid A* path), `replan` (carrots on the exact path of the current snapshot, the
+    /// movers' boxes over the step as obstacles, planned again every step); e.g.
+    /// `none,exact`.
     #[arg(long, default_value = "none")]
     pub subgoals: String,
     /// With subgoals: how far ahead on the path the policy's goal (the carrot) may be,

@@ -40,8 +40,10 @@ pub struct Args {
     pub policy: Option<PathBuf>,
     /// `exact` or `astar`: give the policy the next waypoint (the carrot, at most
     /// --lookahead ahead) of an exact shortest path or a grid A* path as its goal, a global
-    /// plan with learned control; `none` (default): the goal itself.
-    #[arg(long, default_value = "none", value_parser = ["none", "astar", "exact"])]
+    /// plan with learned control; `replan`: the carrot on the exact path of the current
+    /// snapshot (movers as obstacles), planned again every step; `none` (default): the
+    /// goal itself.
+    #[arg(long, default_value = "none", value_parser = ["none", "astar", "exact", "replan"])]
     pub subgoals: String,
     /// With subgoals: how far ahead on the path the policy's goal (the carrot) may be,
     /// in world units.

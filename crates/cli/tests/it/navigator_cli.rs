@@ -424,6 +424,25 @@ fn the_baselines_among_movers_run_at_each_speed_and_draw_the_measures_by_speed()
         );
     }
     assert!(out2.path().join("metrics_by_count.png").exists());
+    // The bundled navigator among movers with carrots on the replanned snapshot path.
+    let nav: Value = rlpath()
+        .args(["benchmark", "--json", "--suite", "sparse", "--count", "4"])
+        .args([
+            "--mover-speeds",
+            "0.5",
+            "--subgoals",
+            "replan",
+            "--shield",
+            "only",
+        ])
+        .args(["--planners", "none"])
+        .json();
+    assert!(
+        nav.as_array().is_some_and(|rows| rows
+            .iter()
+            .any(|r| r["method"] == "navigator+replan+shield" && r["episodes"] == 4)),
+        "{nav}"
+    );
     assert!(!out2.path().join("metrics_by_speed.png").exists());
     // The settings apply to generated maps only; a bad baseline is named with the list.
     rlpath()

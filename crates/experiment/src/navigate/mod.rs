@@ -43,7 +43,7 @@ use crate::error::ExperimentError;
 
 mod subgoals;
 
-use subgoals::{subgoal_path, Carrot};
+use subgoals::{replan_carrot, subgoal_path, Carrot};
 pub use subgoals::{Subgoals, SUBGOAL_MARGIN};
 
 /// How a policy is run: what it is told of the goal, and whether the shield checks its
@@ -199,7 +199,7 @@ impl Navigator {
         let t_plan = Instant::now();
         // The carrot, its lookahead and the grid's resolution (none: exact paths).
         let mut path = match control.subgoals {
-            Subgoals::None => None,
+            Subgoals::None | Subgoals::Replan { .. } => None,
             Subgoals::Astar {
                 resolution,
                 lookahead,
@@ -247,9 +247,15 @@ impl Navigator {
                 }
             }
             let t = Instant::now();
-            match path.as_mut() {
-                None => env.write_obs(&mut obs),
-                Some((carrot, lookahead, _)) => {
+            match (path.as_mut(), control.subgoals) {
+                (None, Subgoals::Replan { lookahead }) => {
+                    let p = env.position();
+                    let target = replan_carrot(map, p, goal, f64::from(env.steps()), lookahead);
+                    env.write_observation(&mut obs[..od]);
+                    env.write_goal(p, target, &mut obs[od..]);
+                }
+                (None, _) => env.write_obs(&mut obs),
+                (Some((carrot, lookahead, _)), _) => {
                     let target = carrot.next(map, env.position(), *lookahead);
                     env.write_observation(&mut obs[..od]);
                     env.write_goal(env.position(), target, &mut obs[od..]);

@@ -16,6 +16,10 @@ pub enum Subgoals {
     /// Carrots on the exact shortest path (the visibility graph), at most `lookahead`
     /// ahead.
     Exact { lookahead: f64 },
+    /// Carrots `lookahead` ahead on the exact shortest path of the current snapshot,
+    /// planned again every step: the static obstacles and every mover's box over the step
+    /// (`rlpath_planners::reactive::snapshot`); on a map without movers, the exact path.
+    Replan { lookahead: f64 },
 }
 
 impl Subgoals {
@@ -52,8 +56,9 @@ impl Subgoals {
                 lookahead,
             }),
             "exact" => Ok(Subgoals::Exact { lookahead }),
+            "replan" => Ok(Subgoals::Replan { lookahead }),
             other => Err(format!(
-                "unknown subgoals `{other}`: expected none, astar or exact"
+                "unknown subgoals `{other}`: expected none, astar, exact or replan"
             )),
         }
     }
@@ -64,6 +69,7 @@ impl Subgoals {
             Subgoals::None => "none",
             Subgoals::Astar { .. } => "astar",
             Subgoals::Exact { .. } => "exact",
+            Subgoals::Replan { .. } => "replan",
         }
     }
 }
@@ -103,6 +109,23 @@ pub(super) fn subgoal_path(
         ExperimentError::Usage(format!("{}: no path for the subgoals: {e}", map.name()))
     })?;
     Ok(densify(&p.waypoints, 0.25))
+}
+
+/// The carrot of [`Subgoals::Replan`] for the robot at `p` at time `t`: `lookahead` along
+/// the snapshot's exact shortest path (the goal itself while there is none).
+pub(super) fn replan_carrot(map: &Map, p: Point, goal: Point, t: f64, lookahead: f64) -> Point {
+    let Some(path) = rlpath_planners::reactive::snapshot_path(map, p, goal, t) else {
+        return goal;
+    };
+    let mut left = lookahead;
+    for w in path.windows(2) {
+        let d = w[0].dist(w[1]);
+        if d >= left {
+            return w[0] + (w[1] - w[0]) * (left / d);
+        }
+        left -= d;
+    }
+    path.last().copied().unwrap_or(goal)
 }
 
 /// The polyline with points at most `step` apart.

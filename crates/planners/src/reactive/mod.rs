@@ -214,9 +214,7 @@ impl Reactive {
     }
 
     fn replan_move(&self, map: &Map, p: Point, t: f64) -> Point {
-        let target = snapshot(map, p, self.goal, t)
-            .and_then(|s| exact_shortest_path(&s).ok())
-            .and_then(|plan| plan.waypoints.get(1).copied());
+        let target = snapshot_path(map, p, self.goal, t).and_then(|w| w.get(1).copied());
         // Boxed in for now (or a mover on the robot or the goal, left out of the
         // snapshot): the safest move nearest the goal.
         let wanted = target.map_or(Point::new(0.0, 0.0), |q| toward(p, q, self.max_step));
@@ -251,10 +249,17 @@ fn toward(p: Point, target: Point, max_step: f64) -> Point {
     }
 }
 
+/// The exact shortest path from `p` to `goal` on the snapshot of the movers at time `t`
+/// (see [`snapshot`]), or `None` when there is none for now.
+pub fn snapshot_path(map: &Map, p: Point, goal: Point, t: f64) -> Option<Vec<Point>> {
+    let s = snapshot(map, p, goal, t)?;
+    exact_shortest_path(&s).ok().map(|plan| plan.waypoints)
+}
+
 /// The map with every mover's box over `[t, t + 1]` as a static obstacle, from `p` to
 /// `goal`; a mover whose box holds `p` or the goal is left out (it cannot be planned
 /// round). `None` if even that map is invalid.
-fn snapshot(map: &Map, p: Point, goal: Point, t: f64) -> Option<Map> {
+pub fn snapshot(map: &Map, p: Point, goal: Point, t: f64) -> Option<Map> {
     let r = map.robot_radius();
     let mut spec: MapSpec = map.spec().clone();
     spec.movers.clear();
