@@ -148,17 +148,12 @@ impl VecWorld {
         let mut a = std::mem::take(&mut self.actions);
         let parsed = convert::actions_into(actions, self.n, &mut a);
         let (n, d) = (self.n, self.obs_dim);
-        // SAFETY: `step_into` writes every element of these five, in either engine (and
-        // on an error they are dropped unread).
-        let (obs, reward, terminated, truncated, collided) = unsafe {
-            (
-                PyArray2::<f32>::new(py, [n, d], false),
-                PyArray1::<f64>::new(py, n, false),
-                PyArray1::<bool>::new(py, n, false),
-                PyArray1::<bool>::new(py, n, false),
-                PyArray1::<bool>::new(py, n, false),
-            )
-        };
+        // Zeroed: references to numpy's uninitialised elements would be undefined behaviour.
+        let obs = PyArray2::<f32>::zeros(py, [n, d], false);
+        let reward = PyArray1::<f64>::zeros(py, n, false);
+        let terminated = PyArray1::<bool>::zeros(py, n, false);
+        let truncated = PyArray1::<bool>::zeros(py, n, false);
+        let collided = PyArray1::<bool>::zeros(py, n, false);
         let final_obs = PyArray2::<f32>::zeros(py, [n, d], false);
         let struck = PyArray1::<bool>::zeros(py, n, false);
         let ep_steps = PyArray1::<u32>::zeros(py, n, false);
