@@ -183,6 +183,26 @@ impl Source {
     }
 }
 
+/// What both environments start from: the resolved configuration, the starts, the
+/// source of episodes and a world on its first map.
+pub fn prepare(
+    map: Option<&Path>,
+    sets: &[String],
+    config_file: Option<&Path>,
+    starts: &str,
+) -> PyResult<(RunConfig, Starts, Source, rlpath_env::PathWorld)> {
+    let config = resolve(None, config_file, sets, false)?;
+    let starts = Starts::parse(starts)?;
+    let source = Source::new(&config, map)?;
+    let world = rlpath_env::PathWorld::with_observation(
+        source.first_map()?,
+        config.env.clone(),
+        config.observation.clone(),
+    )
+    .map_err(errors::config)?;
+    Ok((config, starts, source, world))
+}
+
 /// The step limit of an episode whose exact shortest path is `optimal` long.
 pub fn step_limit(config: &RunConfig, optimal: f64) -> u32 {
     config.env.max_steps.limit(optimal, config.env.max_action)

@@ -76,16 +76,9 @@ impl VecWorld {
         if n == 0 {
             return Err(errors::config("num_envs: must be at least 1"));
         }
-        let config = setup::resolve(None, config_file.as_deref(), &sets, false)?;
-        let starts = Starts::parse(starts)?;
-        let source = Source::new(&config, map.as_deref())?;
-        let first = source.first_map()?;
-        let probe = PathWorld::with_observation(
-            first.clone(),
-            config.env.clone(),
-            config.observation.clone(),
-        )
-        .map_err(errors::config)?;
+        let (config, starts, source, probe) =
+            setup::prepare(map.as_deref(), &sets, config_file.as_deref(), starts)?;
+        let first = probe.map().clone();
         let obs_dim = probe.obs_dim();
         let max_action = probe.max_action();
         let (mut low, mut high) = observation_bounds(&probe);

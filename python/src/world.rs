@@ -85,13 +85,8 @@ impl World {
         starts: &str,
         seed: Option<u64>,
     ) -> PyResult<Self> {
-        let config = setup::resolve(None, config_file.as_deref(), &sets, false)?;
-        let starts = Starts::parse(starts)?;
-        let source = Source::new(&config, map.as_deref())?;
-        let first = source.first_map()?;
-        let world =
-            PathWorld::with_observation(first, config.env.clone(), config.observation.clone())
-                .map_err(errors::config)?;
+        let (config, starts, source, world) =
+            setup::prepare(map.as_deref(), &sets, config_file.as_deref(), starts)?;
         let input = vec![0.0; world.obs_dim()];
         let mut w = Self {
             config,
