@@ -23,16 +23,25 @@ impl ActionClip {
     #[inline(always)]
     pub fn apply(self, x: f64, y: f64, max_action: f64) -> (f64, f64) {
         match self {
-            ActionClip::Box => (
-                x.clamp(-max_action, max_action),
-                y.clamp(-max_action, max_action),
-            ),
+            ActionClip::Box => (clamp(x, max_action), clamp(y, max_action)),
             ActionClip::Disk => {
                 let n = (x * x + y * y).sqrt();
                 let s = if n > max_action { max_action / n } else { 1.0 };
                 (x * s, y * s)
             }
         }
+    }
+}
+
+/// `v.clamp(-m, m)` for `m > 0`, as two compare-and-selects (no panic path, so loops of
+/// it vectorise); the same value as `clamp` for every `v`, NaN included.
+#[inline(always)]
+fn clamp(v: f64, m: f64) -> f64 {
+    let v = if v < -m { -m } else { v };
+    if v > m {
+        m
+    } else {
+        v
     }
 }
 

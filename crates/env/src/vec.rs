@@ -9,16 +9,13 @@
 
 use std::sync::Arc;
 
-use rlpath_map::{Map, Point, SegmentBatch};
+use rlpath_map::{or_hits_any, Map, Point, Rect};
 
-use crate::config::EnvConfig;
+use crate::config::{ActionClip, EnvConfig};
 use crate::error::{Error, ErrorKind};
 use crate::obs::scale;
 use crate::reward::RewardFn;
 use crate::world::{check_free, reward_fn};
-
-/// Instances processed together in the collision loop (fits the L1 cache).
-const CHUNK: usize = 256;
 
 /// Per-instance outputs of one [`VecPathWorld::step`], preallocated and reused.
 #[derive(Clone, Debug, Default)]
@@ -72,7 +69,6 @@ pub struct VecPathWorld {
     qx: Vec<f64>,
     qy: Vec<f64>,
     blocked: Vec<bool>,
-    segs: SegmentBatch,
 }
 
 impl VecPathWorld {
@@ -106,7 +102,6 @@ impl VecPathWorld {
             qx: vec![0.0; n],
             qy: vec![0.0; n],
             blocked: vec![false; n],
-            segs: SegmentBatch::with_capacity(CHUNK),
         })
     }
 
@@ -179,7 +174,9 @@ impl VecPathWorld {
                 found: actions.len(),
             }));
         }
-        if let Some(k) = actions.iter().position(|a| !a.is_finite()) {
+        // A full pass without an early exit vectorises; the position only on failure.
+        if !actions.iter().fold(true, |ok, a| ok & a.is_finite()) {
+            let k = actions.iter().position(|a| !a.is_finite()).unwrap_or(0);
             return Err(Error::new(ErrorKind::NonFiniteAction {
                 instance: k / 2,
                 component: k % 2,
@@ -211,6 +208,47 @@ impl VecPathWorld {
     }
 }
 
+/// `if c { a } else { b }` on the bits, so that a loop of it blends registers instead of
+/// gathering from one array or the other.
+#[inline(always)]
+fn select(c: bool, a: f64, b: f64) -> f64 {
+    let m = u64::from(c).wrapping_neg();
+    f64::from_bits((a.to_bits() & m) | (b.to_bits() & !m))
+}
+
+/// Clipped actions, the targets `q = p + a` and whether each target leaves the world.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn move_targets(
+    clip: ActionClip,
+    m: f64,
+    bounds: Rect,
+    actions: &[f64],
+    x: &[f64],
+    y: &[f64],
+    ax: &mut [f64],
+    ay: &mut [f64],
+    qx: &mut [f64],
+    qy: &mut [f64],
+    blocked: &mut [bool],
+) {
+    let n = x.len();
+    let (y, ax, ay, qx, qy, blocked) = (
+        &y[..n],
+        &mut ax[..n],
+        &mut ay[..n],
+        &mut qx[..n],
+        &mut qy[..n],
+        &mut blocked[..n],
+    );
+    for (i, a) in actions.chunks_exact(2).enumerate().take(n) {
+        (ax[i], ay[i]) = clip.apply(a[0], a[1], m);
+        qx[i] = x[i] + ax[i];
+        qy[i] = y[i] + ay[i];
+        blocked[i] = !bounds.contains_closed(Point::new(qx[i], qy[i]));
+    }
+}
+
 impl VecPathWorld {
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx512f,avx512vl,avx512bw,avx512dq")]
@@ -237,30 +275,51 @@ impl VecPathWorld {
             let (qx, qy) = (&mut self.qx[..n], &mut self.qy[..n]);
             let (x, y) = (&self.x[..n], &self.y[..n]);
             let blocked = &mut self.blocked[..n];
-            let clip = self.config.action_clip;
-            for (i, a) in actions.chunks_exact(2).enumerate().take(n) {
-                (ax[i], ay[i]) = clip.apply(a[0], a[1], m);
-                qx[i] = x[i] + ax[i];
-                qy[i] = y[i] + ay[i];
-                blocked[i] = !bounds.contains_closed(Point::new(qx[i], qy[i]));
+            let actions = &actions[..2 * n];
+            // One loop per clipping rule, so that neither tests the rule per instance.
+            match self.config.action_clip {
+                ActionClip::Box => move_targets(
+                    ActionClip::Box,
+                    m,
+                    bounds,
+                    actions,
+                    x,
+                    y,
+                    ax,
+                    ay,
+                    qx,
+                    qy,
+                    blocked,
+                ),
+                ActionClip::Disk => move_targets(
+                    ActionClip::Disk,
+                    m,
+                    bounds,
+                    actions,
+                    x,
+                    y,
+                    ax,
+                    ay,
+                    qx,
+                    qy,
+                    blocked,
+                ),
             }
         }
-        for lo in (0..n).step_by(CHUNK) {
-            let hi = (lo + CHUNK).min(n);
-            self.segs.set_from(
-                &self.x[lo..hi],
-                &self.y[lo..hi],
-                &self.qx[lo..hi],
-                &self.qy[lo..hi],
-            );
-            for g in self.map.grown_obstacles() {
-                self.segs.or_hits_generic(g, &mut self.blocked[lo..hi]);
-            }
-        }
+        or_hits_any(
+            &self.x[..n],
+            &self.y[..n],
+            &self.qx[..n],
+            &self.qy[..n],
+            self.map.grown_obstacles(),
+            &mut self.blocked[..n],
+        );
         let max_steps = self.config.max_steps.initial();
         let reward = self.reward;
-        // Local slices of one length, so the compiler sees no aliasing and no bounds checks.
+        // Local slices of one length, so the compiler sees no aliasing and no bounds checks;
+        // loops of one element type each, selects instead of branches, so each vectorises.
         let (x, y) = (&mut self.x[..n], &mut self.y[..n]);
+        let (sx, sy) = (&self.start_x[..n], &self.start_y[..n]);
         let (qx, qy) = (&self.qx[..n], &self.qy[..n]);
         let (ax, ay) = (&self.ax[..n], &self.ay[..n]);
         let (gx, gy) = (&self.goal_x[..n], &self.goal_y[..n]);
@@ -273,31 +332,35 @@ impl VecPathWorld {
         let (o_x, o_y) = (&mut out.achieved_x[..n], &mut out.achieved_y[..n]);
         let o_steps = &mut out.episode_steps[..n];
         let o_path = &mut out.episode_path_length[..n];
+        o_coll.copy_from_slice(blocked);
         for i in 0..n {
             let collided = blocked[i];
+            let (xi, yi, qxi, qyi) = (x[i], y[i], qx[i], qy[i]);
             let moved = Point::new(ax[i], ay[i]).norm();
-            x[i] = if collided { x[i] } else { qx[i] };
-            y[i] = if collided { y[i] } else { qy[i] };
-            path[i] += if collided { 0.0 } else { moved };
-            steps[i] += 1;
-            let pos = Point::new(x[i], y[i]);
+            let pos = Point::new(select(collided, xi, qxi), select(collided, yi, qyi));
             let goal = Point::new(gx[i], gy[i]);
-            let terminated = reward.reached(pos, goal);
-            let truncated = !terminated & (steps[i] >= max_steps);
-            let done = terminated | truncated;
             o_reward[i] = reward.reward(pos, goal, collided);
-            o_term[i] = terminated;
-            o_trunc[i] = truncated;
-            o_coll[i] = collided;
+            o_term[i] = reward.reached(pos, goal);
             o_x[i] = pos.x;
             o_y[i] = pos.y;
-            o_steps[i] = if done { steps[i] } else { 0 };
-            o_path[i] = if done { path[i] } else { 0.0 };
+            path[i] += if collided { 0.0 } else { moved };
         }
         for i in 0..n {
-            if out.terminated[i] | out.truncated[i] {
-                self.reset_instance(i);
-            }
+            let s = steps[i] + 1;
+            let truncated = !o_term[i] & (s >= max_steps);
+            let done = o_term[i] | truncated;
+            o_trunc[i] = truncated;
+            o_steps[i] = if done { s } else { 0 };
+            // An ended episode starts again at its start (auto-reset).
+            steps[i] = if done { 0 } else { s };
+        }
+        for i in 0..n {
+            let done = o_term[i] | o_trunc[i];
+            let p = path[i];
+            o_path[i] = if done { p } else { 0.0 };
+            path[i] = if done { 0.0 } else { p };
+            x[i] = if done { sx[i] } else { o_x[i] };
+            y[i] = if done { sy[i] } else { o_y[i] };
         }
     }
 }

@@ -36,5 +36,5 @@ pub use math::{polyline_length, Point};
 pub use mover::{Mover, MoverField, MoverMode, MoverSpec};
 pub use movingai::{load_movingai_map, GridMap};
 pub use rect::Rect;
-pub use segment_rect::{segment_hits_open_rect, Segment, SegmentBatch};
+pub use segment_rect::{or_hits_any, segment_hits_open_rect, Segment, LANES};
 pub use shortcut::shortcut_path;

@@ -35,14 +35,15 @@ impl Segment {
     /// many segments vectorise; both end points are also tested directly, so rounding in
     /// the slab parameters can never accept a move whose end lies inside the rectangle.
     /// A segment whose bounding box misses the rectangle's interior is rejected first
-    /// with comparisons alone (the same condition [`SegmentBatch`] applies without a
-    /// branch), so the slab arithmetic runs only for nearby rectangles.
+    /// with comparisons alone (the condition [`or_hits_any`] applies to a whole block of
+    /// segments), so the slab arithmetic runs only for nearby rectangles.
     #[inline(always)]
     pub fn hits_open_rect(&self, r: &Rect) -> bool {
         if !bbox_overlaps([self.p.x, self.p.y], [self.q.x, self.q.y], r) {
             return false;
         }
         hit(
+            true,
             [self.p.x, self.p.y],
             [self.q.x, self.q.y],
             [self.d.x, self.d.y],
@@ -56,163 +57,140 @@ impl Segment {
 /// exact (no arithmetic, so no rounding).
 #[inline(always)]
 fn bbox_overlaps(p: [f64; 2], q: [f64; 2], r: &Rect) -> bool {
-    (p[0].max(q[0]) > r.min.x)
-        & (p[0].min(q[0]) < r.max.x)
-        & (p[1].max(q[1]) > r.min.y)
-        & (p[1].min(q[1]) < r.max.y)
+    (max(p[0], q[0]) > r.min.x)
+        & (min(p[0], q[0]) < r.max.x)
+        & (max(p[1], q[1]) > r.min.y)
+        & (min(p[1], q[1]) < r.max.y)
 }
 
 /// The slab test on raw components: `p`, `q`, `d = q - p`, `inv = 1 / d`, restricted to
-/// segments whose bounding box meets the interior (which also settles, without rounding,
-/// every segment that stays on the far side of an edge line).
+/// segments whose bounding box meets the interior (`near`, [`bbox_overlaps`]; which also
+/// settles, without rounding, every segment that stays on the far side of an edge line).
+///
+/// No NaN reaches a `min` or `max` that counts: a slab parameter is NaN only for a
+/// direction component of 0 (`0 * inf`), and those lanes take the flat interval instead.
 #[inline(always)]
-fn hit(p: [f64; 2], q: [f64; 2], d: [f64; 2], inv: [f64; 2], r: &Rect) -> bool {
-    let near = bbox_overlaps(p, q, r);
+fn hit(near: bool, p: [f64; 2], q: [f64; 2], d: [f64; 2], inv: [f64; 2], r: &Rect) -> bool {
     let (tx0, tx1) = slab(p[0], q[0], d[0], inv[0], r.min.x, r.max.x);
     let (ty0, ty1) = slab(p[1], q[1], d[1], inv[1], r.min.y, r.max.y);
-    let lo = tx0.max(ty0);
-    let hi = tx1.min(ty1);
+    let lo = max(tx0, ty0);
+    let hi = min(tx1, ty1);
     let q_inside = (q[0] > r.min.x) & (q[0] < r.max.x) & (q[1] > r.min.y) & (q[1] < r.max.y);
     let p_inside = (p[0] > r.min.x) & (p[0] < r.max.x) & (p[1] > r.min.y) & (p[1] < r.max.y);
     near & ((lo < hi) & (lo < 1.0) & (hi > 0.0) | q_inside | p_inside)
 }
 
-/// Many segments as a struct of arrays, tested together against one rectangle at a time:
-/// the same arithmetic as [`Segment::hits_open_rect`], laid out so the loop vectorises.
-#[derive(Clone, Debug, Default)]
-pub struct SegmentBatch {
-    p: [Vec<f64>; 2],
-    q: [Vec<f64>; 2],
-    d: [Vec<f64>; 2],
-    inv: [Vec<f64>; 2],
+/// Segments tested together in [`or_hits_any`]: one AVX-512 register of `f64`s.
+pub const LANES: usize = 8;
+
+/// `blocked[i] |= the closed segment (px[i], py[i]) -> (qx[i], qy[i]) passes through the
+/// open interior of one of rects`, for every `i`: the same arithmetic as
+/// [`Segment::hits_open_rect`], so the same answers, laid out for vector units.
+///
+/// Segments go in blocks of [`LANES`], held in registers while every rectangle is tried;
+/// a rectangle that no segment of the block comes near (the exact bounding-box test) is
+/// skipped without the slab arithmetic. Inline into a caller built for the processor's
+/// widest vector unit (with `#[target_feature]`).
+///
+/// # Panics
+/// If the slices differ in length.
+#[inline(always)]
+pub fn or_hits_any(
+    px: &[f64],
+    py: &[f64],
+    qx: &[f64],
+    qy: &[f64],
+    rects: &[Rect],
+    blocked: &mut [bool],
+) {
+    let n = blocked.len();
+    assert!(
+        px.len() == n && py.len() == n && qx.len() == n && qy.len() == n,
+        "or_hits_any: slices differ in length"
+    );
+    let whole = n - n % LANES;
+    for b in (0..whole).step_by(LANES) {
+        let lane = |v: &[f64]| -> [f64; LANES] {
+            let mut a = [0.0; LANES];
+            a.copy_from_slice(&v[b..b + LANES]);
+            a
+        };
+        let (p0, p1, q0, q1) = (lane(px), lane(py), lane(qx), lane(qy));
+        let mut d0 = [0.0; LANES];
+        let mut d1 = [0.0; LANES];
+        let mut i0 = [0.0; LANES];
+        let mut i1 = [0.0; LANES];
+        let mut lo0 = [0.0; LANES];
+        let mut lo1 = [0.0; LANES];
+        let mut hi0 = [0.0; LANES];
+        let mut hi1 = [0.0; LANES];
+        for l in 0..LANES {
+            // The same arithmetic as `Segment::new`.
+            d0[l] = q0[l] - p0[l];
+            d1[l] = q1[l] - p1[l];
+            i0[l] = 1.0 / d0[l];
+            i1[l] = 1.0 / d1[l];
+            lo0[l] = min(p0[l], q0[l]);
+            lo1[l] = min(p1[l], q1[l]);
+            hi0[l] = max(p0[l], q0[l]);
+            hi1[l] = max(p1[l], q1[l]);
+        }
+        let mut acc = [0u8; LANES];
+        for (a, &h) in acc.iter_mut().zip(&blocked[b..b + LANES]) {
+            *a = u8::from(h);
+        }
+        for r in rects {
+            let mut near = [0u8; LANES];
+            for l in 0..LANES {
+                near[l] = u8::from(
+                    (hi0[l] > r.min.x)
+                        & (lo0[l] < r.max.x)
+                        & (hi1[l] > r.min.y)
+                        & (lo1[l] < r.max.y),
+                );
+            }
+            if u64::from_ne_bytes(near) == 0 {
+                continue;
+            }
+            for l in 0..LANES {
+                acc[l] |= u8::from(hit(
+                    near[l] != 0,
+                    [p0[l], p1[l]],
+                    [q0[l], q1[l]],
+                    [d0[l], d1[l]],
+                    [i0[l], i1[l]],
+                    r,
+                ));
+            }
+        }
+        for (h, &a) in blocked[b..b + LANES].iter_mut().zip(&acc) {
+            *h = a != 0;
+        }
+    }
+    for i in whole..n {
+        let s = Segment::new(Point::new(px[i], py[i]), Point::new(qx[i], qy[i]));
+        blocked[i] |= rects.iter().any(|r| s.hits_open_rect(r));
+    }
 }
 
-impl SegmentBatch {
-    /// An empty batch with room for `n` segments.
-    pub fn with_capacity(n: usize) -> Self {
-        let v = || [Vec::with_capacity(n), Vec::with_capacity(n)];
-        Self {
-            p: v(),
-            q: v(),
-            d: v(),
-            inv: v(),
-        }
+/// The smaller of two numbers that are never NaN here, as one compare and select (which
+/// vectorises to a single instruction; `f64::min` adds NaN handling around it).
+#[inline(always)]
+fn min(a: f64, b: f64) -> f64 {
+    if a < b {
+        a
+    } else {
+        b
     }
+}
 
-    pub fn clear(&mut self) {
-        for v in [&mut self.p, &mut self.q, &mut self.d, &mut self.inv] {
-            v[0].clear();
-            v[1].clear();
-        }
-    }
-
-    pub fn len(&self) -> usize {
-        self.p[0].len()
-    }
-
-    pub fn is_empty(&self) -> bool {
-        self.p[0].is_empty()
-    }
-
-    /// Replaces the batch with the segments `(px[i], py[i]) -> (qx[i], qy[i])`.
-    ///
-    /// # Panics
-    /// If the slices differ in length.
-    #[inline(always)]
-    pub fn set_from(&mut self, px: &[f64], py: &[f64], qx: &[f64], qy: &[f64]) {
-        let n = px.len();
-        assert!(py.len() == n && qx.len() == n && qy.len() == n);
-        for v in [&mut self.p, &mut self.q, &mut self.d, &mut self.inv] {
-            v[0].resize(n, 0.0);
-            v[1].resize(n, 0.0);
-        }
-        self.p[0].copy_from_slice(px);
-        self.p[1].copy_from_slice(py);
-        self.q[0].copy_from_slice(qx);
-        self.q[1].copy_from_slice(qy);
-        for k in 0..2 {
-            let (p, q) = (&self.p[k][..n], &self.q[k][..n]);
-            let (d, inv) = (&mut self.d[k][..n], &mut self.inv[k][..n]);
-            for i in 0..n {
-                // The same arithmetic as `Segment::new`.
-                d[i] = q[i] - p[i];
-                inv[i] = 1.0 / d[i];
-            }
-        }
-    }
-
-    /// Appends the segment `p -> q`.
-    #[inline]
-    pub fn push(&mut self, p: Point, q: Point) {
-        let s = Segment::new(p, q);
-        for (k, (a, b)) in [(s.p.x, s.q.x), (s.p.y, s.q.y)].into_iter().enumerate() {
-            self.p[k].push(a);
-            self.q[k].push(b);
-        }
-        self.d[0].push(s.d.x);
-        self.d[1].push(s.d.y);
-        self.inv[0].push(s.inv.x);
-        self.inv[1].push(s.inv.y);
-    }
-
-    /// `hit[i] |= segment i passes through the open interior of r`.
-    ///
-    /// Dispatches at run time to a build of the same loop for the widest vector unit the
-    /// processor has (AVX-512, AVX2, or the baseline); the arithmetic and so the result
-    /// are the same on every path (Rust never fuses multiply-adds on its own).
-    ///
-    /// # Panics
-    /// If `hit` is shorter than the batch.
-    pub fn or_hits_open_rect(&self, r: &Rect, hit_out: &mut [bool]) {
-        #[cfg(target_arch = "x86_64")]
-        {
-            if std::arch::is_x86_feature_detected!("avx512f")
-                && std::arch::is_x86_feature_detected!("avx512vl")
-                && std::arch::is_x86_feature_detected!("avx512bw")
-                && std::arch::is_x86_feature_detected!("avx512dq")
-            {
-                // SAFETY: the target features were detected on this processor.
-                return unsafe { self.or_hits_avx512(r, hit_out) };
-            }
-            if std::arch::is_x86_feature_detected!("avx2") {
-                // SAFETY: as above.
-                return unsafe { self.or_hits_avx2(r, hit_out) };
-            }
-        }
-        self.or_hits_generic(r, hit_out)
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx512f,avx512vl,avx512bw,avx512dq")]
-    fn or_hits_avx512(&self, r: &Rect, hit_out: &mut [bool]) {
-        self.or_hits_generic(r, hit_out)
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    fn or_hits_avx2(&self, r: &Rect, hit_out: &mut [bool]) {
-        self.or_hits_generic(r, hit_out)
-    }
-
-    /// [`SegmentBatch::or_hits_open_rect`] without the run-time dispatch, inlined into the
-    /// caller: for callers that dispatch a larger kernel themselves.
-    #[inline(always)]
-    pub fn or_hits_generic(&self, r: &Rect, hit_out: &mut [bool]) {
-        let n = self.len();
-        let (px, py) = (&self.p[0][..n], &self.p[1][..n]);
-        let (qx, qy) = (&self.q[0][..n], &self.q[1][..n]);
-        let (dx, dy) = (&self.d[0][..n], &self.d[1][..n]);
-        let (ix, iy) = (&self.inv[0][..n], &self.inv[1][..n]);
-        let out = &mut hit_out[..n];
-        for i in 0..n {
-            out[i] |= hit(
-                [px[i], py[i]],
-                [qx[i], qy[i]],
-                [dx[i], dy[i]],
-                [ix[i], iy[i]],
-                r,
-            );
-        }
+/// The larger of two numbers that are never NaN here (see [`min`]).
+#[inline(always)]
+fn max(a: f64, b: f64) -> f64 {
+    if a > b {
+        a
+    } else {
+        b
     }
 }
 
@@ -231,8 +209,8 @@ fn slab(p: f64, q: f64, d: f64, inv: f64, lo: f64, hi: f64) -> (f64, f64) {
     };
     let moving = d != 0.0;
     (
-        if moving { ta.min(tb) } else { flat_lo },
-        if moving { ta.max(tb) } else { -flat_lo },
+        if moving { min(ta, tb) } else { flat_lo },
+        if moving { max(ta, tb) } else { -flat_lo },
     )
 }
 

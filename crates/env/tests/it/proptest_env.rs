@@ -108,11 +108,12 @@ proptest! {
 
     #[test]
     fn vectorised_equals_single_step_for_step(
-        actions in prop::collection::vec(prop::collection::vec(action(), 5), 1..150),
+        actions in prop::collection::vec(prop::collection::vec(action(), 13), 1..150),
         disk in any::<bool>(),
     ) {
         let map = map1();
-        let n = 5;
+        // One full block of the collision kernel's lanes and a remainder.
+        let n = 13;
         let cfg = EnvConfig {
             action_clip: if disk { ActionClip::Disk } else { ActionClip::Box },
             ..EnvConfig::default()

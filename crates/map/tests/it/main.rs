@@ -6,3 +6,4 @@ mod harness;
 mod fuzz_movingai;
 mod movers;
 mod movingai;
+mod segment_batch;
