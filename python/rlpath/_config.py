@@ -93,9 +93,9 @@ def family_sets(family: Union[None, str, Mapping[str, Any]]) -> List[str]:
 
 
 def parse_toml(text: str) -> Dict[str, Any]:
-    """``text`` read as TOML where the standard library can (Python 3.11+), else ``{}``."""
+    """``text`` read as TOML (``tomllib``; ``tomli``, a dependency there, before 3.11)."""
     try:
         import tomllib  # type: ignore[import-not-found]
     except ImportError:  # Python < 3.11
-        return {}
+        import tomli as tomllib  # type: ignore[no-redef]
     return tomllib.loads(text)
