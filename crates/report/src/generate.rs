@@ -21,7 +21,8 @@ use crate::figures::color;
 use crate::figures::episodes::{render_episode_figure, Cell, EpisodeFigure};
 use crate::figures::paths::{render_paths, GreedyPath, PlannerPath};
 use crate::figures::success::{render_success_figure, SuccessCurve, SuccessFigure};
-use crate::html::{self, FigureFile};
+use crate::html::{self, AnimationFile, FigureFile};
+use crate::render::render_animation;
 use crate::select::{position, select, Selection};
 
 /// The name of the page in a results directory.
@@ -36,6 +37,8 @@ pub struct Report {
     /// Things left out, and why (also in the page).
     pub warnings: Vec<String>,
     pub figures: Vec<FigureFile>,
+    /// The final greedy episodes, step by step (animated SVGs under `animations/`).
+    pub animations: Vec<AnimationFile>,
     /// Every file written, the table and the page included.
     pub files: Vec<PathBuf>,
 }
@@ -91,17 +94,19 @@ pub fn generate(out: &Path) -> Result<Report, ReportError> {
     write_table(out, &rows)?;
     let mut files = vec![out.join("table.md"), out.join("table.csv")];
 
-    let figures = draw_figures(out, &sel, &mut warnings)?;
+    let (figures, animations) = draw_figures(out, &sel, &mut warnings)?;
     for f in &figures {
         files.push(f.png.clone());
         files.push(f.svg.clone());
     }
+    files.extend(animations.iter().map(|a| a.svg.clone()));
     let page = html::page(&html::Page {
         out,
         manifest: manifest.as_ref(),
         selection: &sel,
         rows: &rows,
         figures: &figures,
+        animations: &animations,
         warnings: &warnings,
     })?;
     let p = out.join(REPORT_HTML);
@@ -115,9 +120,13 @@ pub fn generate(out: &Path) -> Result<Report, ReportError> {
         runs: sel.runs.len(),
         warnings,
         figures,
+        animations,
         files,
     })
 }
+
+/// Where the animations go, under the results directory.
+pub const ANIMATIONS_DIR: &str = "animations";
 
 fn both(out: &Path, stem: &str) -> (PathBuf, PathBuf) {
     (
@@ -130,8 +139,9 @@ fn draw_figures(
     out: &Path,
     sel: &Selection<'_>,
     warnings: &mut Vec<String>,
-) -> Result<Vec<FigureFile>, ReportError> {
+) -> Result<(Vec<FigureFile>, Vec<AnimationFile>), ReportError> {
     let mut figures = Vec::new();
+    let mut animations = Vec::new();
     let seeds_of = |algo: &str, map: &str| -> Vec<&LoadedRun> {
         sel.runs
             .iter()
@@ -248,6 +258,15 @@ fn draw_figures(
                 .and_then(|saved| saved_run_rollout(&saved).map(|r| (saved, r)));
             match loaded {
                 Ok((saved, rollout)) => {
+                    animations.push(animate(
+                        out,
+                        m,
+                        a,
+                        run.summary.seed,
+                        &saved,
+                        &rollout,
+                        algo_color(a),
+                    )?);
                     paths.push(GreedyPath {
                         algo: a.clone(),
                         seed: run.summary.seed,
@@ -305,7 +324,43 @@ fn draw_figures(
             svg,
         });
     }
-    Ok(figures)
+    Ok((figures, animations))
+}
+
+/// The greedy episode `rollout` of `algo`'s run (seed `seed`) on `map_name`, step by step,
+/// as `animations/{map}-{algo}.svg`.
+fn animate(
+    out: &Path,
+    map_name: &str,
+    algo: &str,
+    seed: u64,
+    saved: &SavedRun,
+    rollout: &rlpath_train::Rollout,
+    color: plotters::style::RGBColor,
+) -> Result<AnimationFile, ReportError> {
+    let dir = out.join(ANIMATIONS_DIR);
+    std::fs::create_dir_all(&dir).map_err(|source| ReportError::Io {
+        path: dir.clone(),
+        source,
+    })?;
+    let svg = dir.join(format!("{}-{}.svg", file_stem(map_name), file_stem(algo)));
+    let label = format!("{algo} seed {seed}");
+    render_animation(&saved.map, &rollout.trajectory, &label, color, &svg)?;
+    Ok(AnimationFile {
+        title: format!("{algo} on {map_name}"),
+        caption: format!(
+            "{label}, final greedy policy: {} in {} steps ({} blocked moves), path {:.2}",
+            if rollout.success() {
+                "reached the goal"
+            } else {
+                "failed"
+            },
+            rollout.steps,
+            rollout.collisions,
+            rollout.path_length
+        ),
+        svg,
+    })
 }
 
 #[cfg(test)]

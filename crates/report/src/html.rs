@@ -19,6 +19,14 @@ pub struct FigureFile {
     pub svg: PathBuf,
 }
 
+/// One episode drawn step by step, an animated SVG (which browsers play).
+#[derive(Clone, Debug, PartialEq)]
+pub struct AnimationFile {
+    pub title: String,
+    pub caption: String,
+    pub svg: PathBuf,
+}
+
 /// What the page shows.
 pub(crate) struct Page<'a> {
     pub out: &'a Path,
@@ -26,6 +34,7 @@ pub(crate) struct Page<'a> {
     pub selection: &'a Selection<'a>,
     pub rows: &'a [Row],
     pub figures: &'a [FigureFile],
+    pub animations: &'a [AnimationFile],
     pub warnings: &'a [String],
 }
 
@@ -49,6 +58,8 @@ pre { background: #f6f6f6; border: 1px solid #ddd; padding: 0.7em; overflow-x: a
       font-size: 0.85em; white-space: pre-wrap; word-break: break-all; }
 figure { margin: 1.5em 0; }
 figure img { max-width: 100%; border: 1px solid #ddd; }
+.anims { display: flex; flex-wrap: wrap; gap: 1em; }
+.anims figure { margin: 0; max-width: 32em; }
 figcaption { font-size: 0.9em; color: #444; margin-top: 0.3em; }
 .warn { color: #8a4b00; }
 .muted { color: #666; font-size: 0.9em; }
@@ -190,6 +201,18 @@ fn figure_html(f: &FigureFile) -> Result<String, ReportError> {
                 .file_name()
                 .map_or_else(String::new, |n| n.to_string_lossy().into_owned())
         ),
+    ))
+}
+
+fn animation_html(a: &AnimationFile) -> Result<String, ReportError> {
+    let bytes = std::fs::read(&a.svg).map_err(io(&a.svg))?;
+    let data = base64::engine::general_purpose::STANDARD.encode(bytes);
+    Ok(format!(
+        "<figure>\n<img alt=\"{}\" src=\"data:image/svg+xml;base64,{data}\">\n\
+         <figcaption><b>{}.</b> {}.</figcaption>\n</figure>\n",
+        escape(&a.title),
+        escape(&a.title),
+        escape(&a.caption),
     ))
 }
 
@@ -347,7 +370,8 @@ pub(crate) fn page(p: &Page<'_>) -> Result<String, ReportError> {
         escape(&p.out.display().to_string())
     );
     h += "<p class=\"muted\">Contents: <a href=\"#results\">results</a> · \
-          <a href=\"#figures\">figures</a> · <a href=\"#command\">command</a> · \
+          <a href=\"#figures\">figures</a> · <a href=\"#episodes\">episodes</a> · \
+          <a href=\"#command\">command</a> · \
           <a href=\"#runs\">runs</a> · <a href=\"#configuration\">configuration</a> · \
           <a href=\"#machine\">machine and version</a></p>\n";
     if !p.warnings.is_empty() {
@@ -370,6 +394,17 @@ pub(crate) fn page(p: &Page<'_>) -> Result<String, ReportError> {
     h += "<h2 id=\"figures\">Figures</h2>\n";
     for f in p.figures {
         h += &figure_html(f)?;
+    }
+    if !p.animations.is_empty() {
+        h += "<h2 id=\"episodes\">Episodes, step by step</h2>\n<p class=\"muted\">The final \
+              greedy episode of each algorithm on each map (the run of the paths figure), a \
+              frame per step, blocked moves included; moving obstacles, in orange, where they \
+              were at that step. Also in <code>animations/</code>.</p>\n\
+              <div class=\"anims\">\n";
+        for a in p.animations {
+            h += &animation_html(a)?;
+        }
+        h += "</div>\n";
     }
     h += "<h2 id=\"command\">Command</h2>\n";
     h += &command_section(p);

@@ -257,6 +257,18 @@ fn check_report_files(out: &Path, md: &str) {
         "her-sac's configuration"
     );
     assert!(html.contains("apf (planner)") && html.contains("<table>"));
+    // Each algorithm's final greedy episode, step by step, embedded and beside the page.
+    for algo in ["her-sac", "her-td3"] {
+        let anim = out.join(format!("animations/open10-{algo}.svg"));
+        let svg = std::fs::read_to_string(&anim).expect("animation");
+        assert!(svg.contains("<animate"), "{}", anim.display());
+        assert!(
+            html.contains(&format!("alt=\"{algo} on open10\"")),
+            "{algo}'s episode"
+        );
+    }
+    assert!(html.contains("Episodes, step by step"));
+    assert_eq!(html.matches("src=\"data:image/svg+xml;base64,").count(), 2);
 
     // `rlpath report` rebuilds the same table from the directories alone.
     std::fs::remove_file(out.join("table.md")).expect("rm");
@@ -453,4 +465,47 @@ fn compare_without_algorithms_or_with_a_missing_config_is_a_usage_error() {
         .assert()
         .code(2)
         .stderr(predicate::str::contains("her-sac.toml"));
+}
+
+#[test]
+fn the_report_animates_each_episode_with_the_movers_of_its_map() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let map = dir.path().join("crossing.toml");
+    std::fs::write(
+        &map,
+        "name = \"crossing\"\nwidth = 10.0\nheight = 10.0\nstart = [1.0, 5.0]\ngoal = [9.0, 5.0]\n\
+         [[movers]]\nsize = [1.0, 1.0]\npath = [[5.0, 1.5], [5.0, 8.5]]\nspeed = 0.5\n",
+    )
+    .expect("map");
+    let out = dir.path().join("res");
+    let output = her_sac_one_seed(&map, "3", "exact", &out)
+        .output()
+        .expect("runs");
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let svg = std::fs::read_to_string(out.join("animations/crossing-her-sac.svg"))
+        .expect("the episode's animation");
+    // The mover (an orange rectangle) and the robot (a disc) both move, each animated.
+    let mover = svg
+        .split("<rect")
+        .find(|r| r.contains("fill-opacity=\"0.85\""))
+        .expect("the mover's rectangle");
+    assert!(mover.to_ascii_lowercase().contains("#eb7d19"), "{mover}");
+    assert_eq!(
+        mover
+            .split("</rect>")
+            .next()
+            .map(|r| r.matches("<animate").count()),
+        Some(2)
+    );
+    assert!(
+        svg.contains("<circle") && svg.matches("<animate").count() >= 4,
+        "{svg}"
+    );
+    let html = std::fs::read_to_string(out.join("report.html")).expect("report.html");
+    assert!(html.contains("alt=\"her-sac on crossing\""));
+    assert!(html.contains("data:image/svg+xml;base64,"));
 }
