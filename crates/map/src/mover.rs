@@ -196,6 +196,11 @@ impl Mover {
         }
     }
 
+    /// Units it moves along its course per step.
+    pub fn speed(&self) -> f64 {
+        self.speed
+    }
+
     /// Half its width and height.
     pub fn half_size(&self) -> Point {
         self.half

@@ -51,7 +51,9 @@ pub struct Args {
     #[arg(long, default_value_t = Subgoals::DEFAULT_LOOKAHEAD, value_parser = positive_length)]
     pub lookahead: f64,
     /// `also`: also run each policy method with the shield (a move that would be blocked
-    /// is replaced by a free one of the policy's own exploring actions, or shortened);
+    /// is replaced by a free one of the policy's own exploring actions, or shortened;
+    /// among movers, also one that leaves no way of keeping clear of them for three more
+    /// steps);
     /// `only`: with the shield only; `none` (default): without.
     #[arg(long, default_value = "none", value_parser = ["none", "also", "only"])]
     pub shield: String,

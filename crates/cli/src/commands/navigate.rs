@@ -52,8 +52,9 @@ pub struct Args {
     /// Check each move before it is made: a move the policy chooses that would be blocked
     /// is replaced by the first free one among the policy's own exploring actions (or
     /// slid along the obstacle, or shortened to its free part), so the robot never runs
-    /// into an obstacle; a standstill is broken by exploring actions and a new subgoal
-    /// path from where the robot stands.
+    /// into an obstacle; among movers a move must also leave a way of keeping clear of
+    /// them for three more steps; a standstill is broken by exploring actions and a new
+    /// subgoal path from where the robot stands.
     #[arg(long)]
     pub shield: bool,
     /// Draw the map with the path taken and the exact shortest path (.png or .svg).

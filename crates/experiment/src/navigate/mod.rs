@@ -20,7 +20,10 @@
 //! [`SHIELD_SAMPLES`] of them, and the first free one is taken; when none is free, the
 //! chosen move slides along the obstacle (its x or its y part alone), or else is
 //! shortened to the free part of it; among movers, before that, the free move of 16
-//! directions (full or half length, or staying) nearest the chosen one's end. The map is known (the readings come from it), so
+//! directions (full or half length, or staying) nearest the chosen one's end. Among
+//! movers "free" also means safe for the steps after: every move above is kept only if
+//! the robot can still keep clear of every mover for [`SHIELD_HORIZON`] (3) more steps
+//! ([`lookahead`]); only when no move is safe is the nearest merely free one taken. The map is known (the readings come from it), so
 //! this is a check of the move, a safety layer under a learned controller (Alshiekh et
 //! al. 2018, "Safe reinforcement learning via shielding"); without it, a deterministic
 //! policy whose move is blocked sees the same inputs again and repeats the blocked move
@@ -41,8 +44,11 @@ use rlpath_train::{RunConfig, SavedRun, Streams};
 
 use crate::error::ExperimentError;
 
+mod lookahead;
 mod subgoals;
 
+pub use lookahead::SHIELD_HORIZON;
+use lookahead::{escapable, moves, step_free};
 use subgoals::{replan_carrot, subgoal_path, Carrot};
 pub use subgoals::{Subgoals, SUBGOAL_MARGIN};
 
@@ -307,16 +313,21 @@ impl Navigator {
         let map = env.map();
         let p = env.position();
         let t = f64::from(env.steps());
-        let free = |env: &PathWorld, action: &[f64]| -> Result<bool, ExperimentError> {
-            let q = env
-                .proposed(action)
-                .map_err(rlpath_train::TrainError::from)?;
-            Ok(map.segment_free(p, q) && !map.struck_by_mover(p, q, t))
-        };
-        if free(env, action)? {
+        let m = env.max_action();
+        let movers = !map.movers().is_empty();
+        // Free: the step itself meets nothing. Safe: free, and among movers the robot can
+        // keep clear of them for SHIELD_HORIZON steps after it.
+        let check =
+            |env: &PathWorld, action: &[f64], safe: bool| -> Result<bool, ExperimentError> {
+                let q = env
+                    .proposed(action)
+                    .map_err(rlpath_train::TrainError::from)?;
+                Ok(step_free(map, p, q, t)
+                    && (!safe || !movers || escapable(map, q, t + 1.0, SHIELD_HORIZON, m)))
+            };
+        if check(env, action, true)? {
             return Ok(true);
         }
-        let m = env.max_action();
         // PathWorld's actions are 2-D (`Env::action_dim`): no allocation per step.
         let mut a = [0.0f32; 2];
         let mut tried = [0.0f64; 2];
@@ -325,7 +336,7 @@ impl Navigator {
             for (o, &v) in tried.iter_mut().zip(&a) {
                 *o = f64::from(v) * m;
             }
-            if free(env, &tried)? {
+            if check(env, &tried, true)? {
                 action.copy_from_slice(&tried);
                 return Ok(false);
             }
@@ -337,34 +348,31 @@ impl Navigator {
             axes.swap(0, 1);
         }
         for slide in axes {
-            if slide != [0.0, 0.0] && free(env, &slide)? {
+            if slide != [0.0, 0.0] && check(env, &slide, true)? {
                 action.copy_from_slice(&slide);
                 return Ok(false);
             }
         }
-        // Among movers: the free move (SHIELD_DIRECTIONS directions at full and half
-        // length, or staying) that ends nearest where the chosen one would have.
-        if !map.movers().is_empty() {
+        // Among movers: the safe move (staying, or SHIELD_DIRECTIONS directions at full
+        // and half length) that ends nearest where the chosen one would have; when none is
+        // safe, the nearest free one.
+        if movers {
             let want = Point::new(p.x + action[0], p.y + action[1]);
-            let mut best: Option<(f64, [f64; 2])> = None;
-            for k in 0..=2 * SHIELD_DIRECTIONS {
-                let cand = if k == 2 * SHIELD_DIRECTIONS {
-                    [0.0, 0.0]
-                } else {
-                    let angle = std::f64::consts::TAU * (k / 2) as f64 / SHIELD_DIRECTIONS as f64;
-                    let length = if k % 2 == 0 { m } else { 0.5 * m };
-                    [angle.cos() * length, angle.sin() * length]
-                };
-                let d = Point::new(p.x + cand[0], p.y + cand[1]).dist(want);
-                if best.is_none_or(|(b, _)| d < b) && free(env, &cand)? {
-                    best = Some((d, cand));
+            for safe in [true, false] {
+                let mut best: Option<(f64, [f64; 2])> = None;
+                for cand in moves(m) {
+                    let d = Point::new(p.x + cand[0], p.y + cand[1]).dist(want);
+                    if best.is_none_or(|(b, _)| d < b) && check(env, &cand, safe)? {
+                        best = Some((d, cand));
+                    }
+                }
+                if let Some((_, cand)) = best {
+                    action.copy_from_slice(&cand);
+                    return Ok(false);
                 }
             }
-            if let Some((_, cand)) = best {
-                action.copy_from_slice(&cand);
-                return Ok(false);
-            }
         }
+        let free = |env: &PathWorld, action: &[f64]| check(env, action, false);
         // The free part of the chosen move: the move is free up to some fraction of it
         // and blocked beyond, so halve the interval between the two.
         let (mut lo, mut hi) = (0.0f64, 1.0f64);
