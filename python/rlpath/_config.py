@@ -87,7 +87,7 @@ def family_sets(family: Union[None, str, Mapping[str, Any]]) -> List[str]:
         return [f"maps.family={json.dumps(family)}"]
     if isinstance(family, Mapping):
         if "family" not in family:
-            raise ValueError("family: a dict needs its 'family' key (sparse, clutter, rooms, maze, doors)")
+            raise ValueError("family: a dict needs its 'family' key (sparse, clutter, rooms, maze, doors, crossing)")
         return [f"maps.{k}={toml_value(v, f'maps.{k}')}" for k, v in family.items()]
     raise TypeError(f"family: expected a name or a dict, found {type(family).__name__}")
 

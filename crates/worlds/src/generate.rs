@@ -120,23 +120,41 @@ impl FamilySpec {
             };
             if let Some((mut map, plan)) = found {
                 if let Some(ranges) = &spec.movers {
-                    let movers = draw_movers(
-                        ranges,
-                        (spec.width, spec.height),
-                        spec.robot_radius,
-                        map.start(),
-                        map.goal(),
-                        &plan.waypoints,
-                        &mut rng,
-                    )
+                    let movers = if spec.family == Family::Crossing {
+                        families::crossing::draw_movers(
+                            &spec,
+                            ranges,
+                            map.start(),
+                            map.goal(),
+                            &mut rng,
+                        )
+                    } else {
+                        draw_movers(
+                            ranges,
+                            (spec.width, spec.height),
+                            spec.robot_radius,
+                            map.start(),
+                            map.goal(),
+                            &plan.waypoints,
+                            &mut rng,
+                        )
+                    }
                     .ok_or_else(|| WorldsError::Exhausted {
                         name: name.clone(),
                         field: "maps.movers",
                         layouts: 1,
-                        detail: format!(
-                            "no mover crossing the shortest path clear of the start and the \
-                             goal in {MOVER_TRIES} draws"
-                        ),
+                        detail: if spec.family == Family::Crossing {
+                            format!(
+                                "no set of movers clear of the start, the goal and one \
+                                 another in {} draws",
+                                families::crossing::SET_TRIES
+                            )
+                        } else {
+                            format!(
+                                "no mover crossing the shortest path clear of the start \
+                                 and the goal in {MOVER_TRIES} draws"
+                            )
+                        },
                         hint: "fewer, smaller or slower movers (maps.movers.count, \
                                maps.movers.size, maps.movers.speed)"
                             .into(),

@@ -42,6 +42,12 @@ pub const MAZE_LOOPS: f64 = 0.0;
 pub const DOORS_WALLS: [u32; 2] = [1, 3];
 pub const DOORS_DOORS: [u32; 2] = [1, 2];
 pub const DOORS_DOOR_OFFSET: f64 = 1.5;
+/// `crossing`: the circle's radius as a share of the world's smaller side.
+pub const CROSSING_CIRCLE_SHARE: f64 = 0.4;
+/// `crossing`: the movers of a map (CrowdNav's circle crossing has five humans).
+pub const CROSSING_MOVERS: [u32; 2] = [5, 5];
+/// `crossing`: a mover's side (a disc of the robot's clearance doubled, as a square).
+pub const CROSSING_MOVER_SIZE: [f64; 2] = [0.5, 0.5];
 
 /// A family of maps.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
@@ -57,16 +63,21 @@ pub enum Family {
     Maze,
     /// Long walls across the world with narrow doors off the start-goal line.
     Doors,
+    /// CrowdNav's circle crossing: an open world, the robot crossing a circle along a
+    /// diameter while movers cross it between antipodal points, on paths ORCA gives them
+    /// among themselves.
+    Crossing,
 }
 
 impl Family {
     /// Every family, in documentation order.
-    pub const ALL: [Family; 5] = [
+    pub const ALL: [Family; 6] = [
         Family::Sparse,
         Family::Clutter,
         Family::Rooms,
         Family::Maze,
         Family::Doors,
+        Family::Crossing,
     ];
 
     /// The name used in spec files, map names and on the command line.
@@ -77,6 +88,7 @@ impl Family {
             Family::Rooms => "rooms",
             Family::Maze => "maze",
             Family::Doors => "doors",
+            Family::Crossing => "crossing",
         }
     }
 
@@ -102,6 +114,7 @@ impl Family {
                 "door_offset",
                 "orientation",
             ],
+            Family::Crossing => &["circle_radius"],
         }
     }
 }
@@ -122,7 +135,7 @@ impl FromStr for Family {
             .ok_or_else(|| WorldsError::UnknownName {
                 what: "map family",
                 found: s.to_string(),
-                expected: "sparse, clutter, rooms, maze, doors",
+                expected: "sparse, clutter, rooms, maze, doors, crossing",
             })
     }
 }
@@ -147,6 +160,17 @@ pub enum Orientation {
     Horizontal,
     /// Either, drawn per map with equal probability.
     Any,
+}
+
+/// The movers of a `crossing` map without `[maps.movers]`: [`CROSSING_MOVERS`] of them,
+/// [`CROSSING_MOVER_SIZE`], at the default speeds (the course length does not apply: a
+/// mover crosses the circle).
+pub fn crossing_movers() -> MoverRanges {
+    MoverRanges {
+        count: CROSSING_MOVERS,
+        size: CROSSING_MOVER_SIZE,
+        ..MoverRanges::default()
+    }
 }
 
 /// Reads an optional fixed-length array with exactly its length (`rlpath_core::exact`).
@@ -278,6 +302,10 @@ pub struct FamilySpec {
     /// `doors`: which way the walls run.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub orientation: Option<Orientation>,
+    /// `crossing`: the radius of the circle the robot and the movers cross (centred in
+    /// the world).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub circle_radius: Option<f64>,
     /// Any family: movers added to every map (`[maps.movers]`, [`crate::movers`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub movers: Option<MoverRanges>,
@@ -312,7 +340,8 @@ impl FamilySpec {
             doors: None,
             door_offset: None,
             orientation: None,
-            movers: None,
+            circle_radius: None,
+            movers: (family == Family::Crossing).then(crossing_movers),
         }
     }
 
@@ -355,8 +384,18 @@ impl FamilySpec {
                 s.door_offset.get_or_insert(DOORS_DOOR_OFFSET);
                 s.orientation.get_or_insert(Orientation::Any);
             }
+            Family::Crossing => {
+                s.circle_radius.get_or_insert(self.default_circle_radius());
+                s.movers.get_or_insert_with(crossing_movers);
+            }
         }
         s
+    }
+
+    /// The default `circle_radius` of `crossing`: [`CROSSING_CIRCLE_SHARE`] of the world's
+    /// smaller side.
+    pub fn default_circle_radius(&self) -> f64 {
+        (CROSSING_CIRCLE_SHARE * self.width.min(self.height) * 100.0).round() / 100.0
     }
 
     /// The family parameters given (`Some`), by key.
@@ -378,6 +417,7 @@ impl FamilySpec {
             ("doors", self.doors.is_some()),
             ("door_offset", self.door_offset.is_some()),
             ("orientation", self.orientation.is_some()),
+            ("circle_radius", self.circle_radius.is_some()),
         ];
         given
             .into_iter()

@@ -32,6 +32,7 @@ fn key(name: &str) -> &'static str {
         "doors" => "maps.doors",
         "door_offset" => "maps.door_offset",
         "orientation" => "maps.orientation",
+        "circle_radius" => "maps.circle_radius",
         _ => "maps",
     }
 }

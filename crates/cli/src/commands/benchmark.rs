@@ -29,7 +29,7 @@ use super::UsageError;
     rlpath benchmark --suite sparse --count 100 --mover-speeds 0.25,0.5,0.75,1.0 \\\n      \
     --planners apf-live,astar-replan,orca,exact-follow --out bench-movers")]
 pub struct Args {
-    /// What to run on (repeatable): a family name (sparse, clutter, rooms, maze, doors:
+    /// What to run on (repeatable): a family name (sparse, clutter, rooms, maze, doors, crossing:
     /// its defaults), a family spec file (TOML), a MovingAI `.scen` file (its `.map`
     /// beside it), a directory of map files (each with its start and goal), or one map
     /// file (TOML or `.map`: its own start and goal, then random pairs up to --count).

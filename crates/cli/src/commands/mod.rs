@@ -73,7 +73,7 @@ pub enum Command {
     /// Exit status 1 when the directory holds no complete run; incomplete runs are skipped
     /// with a warning naming them.
     Report(report::Args),
-    /// Generate a set of maps of one family (sparse, clutter, rooms, maze, doors) into a
+    /// Generate a set of maps of one family (sparse, clutter, rooms, maze, doors, crossing) into a
     /// directory: one map file each (start, goal, obstacles), family.toml, index.csv.
     ///
     /// Map `i` of a split under a seed is always the same map; train, test and validation

@@ -158,7 +158,12 @@ impl SuiteSpec {
             return None;
         };
         let mut spec = spec.clone();
-        let mut movers = spec.movers.unwrap_or_default();
+        // A family's own movers (crossing's) unless the spec gives its own.
+        let mut movers = spec
+            .movers
+            .clone()
+            .or_else(|| spec.resolved().movers)
+            .unwrap_or_default();
         if let Some(s) = speed {
             movers.speed = [s, s];
         }

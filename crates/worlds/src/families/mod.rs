@@ -2,6 +2,7 @@
 //! its start and goal) drawn from one random stream, and each family's parameter checks.
 
 pub mod blocks;
+pub mod crossing;
 pub mod doors;
 pub mod maze;
 pub mod rooms;
@@ -19,6 +20,7 @@ pub(crate) fn validate(spec: &FamilySpec) -> Result<(), FieldError> {
         Family::Rooms => rooms::validate(spec),
         Family::Maze => maze::validate(spec),
         Family::Doors => doors::validate(spec),
+        Family::Crossing => crossing::validate(spec),
     }
 }
 
@@ -29,5 +31,6 @@ pub(crate) fn layout<R: Rng + ?Sized>(spec: &FamilySpec, rng: &mut R) -> Result<
         Family::Rooms => rooms::layout(spec, rng),
         Family::Maze => maze::layout(spec, rng),
         Family::Doors => doors::layout(spec, rng),
+        Family::Crossing => crossing::layout(spec, rng),
     }
 }

@@ -38,12 +38,13 @@ fn the_same_inputs_give_the_same_map() {
 /// generator changes these hashes (and every map set generated before): update them then.
 #[test]
 fn maps_are_the_same_on_every_run() {
-    let want: [(Family, u64); 5] = [
+    let want: [(Family, u64); 6] = [
         (Family::Sparse, 0x871d3769577bee40),
         (Family::Clutter, 0x2b313266082e6505),
         (Family::Rooms, 0x4f5a6874d0df07dc),
         (Family::Maze, 0x3e8b7a2fee97e516),
         (Family::Doors, 0x7c686908d7e15dc0),
+        (Family::Crossing, 0xe5d03517b5bc46b1),
     ];
     let got: Vec<(Family, u64)> = want
         .iter()

@@ -91,6 +91,18 @@ fn schema_errors_name_file_line_and_key() {
 fn impossible_parameters_are_named_with_their_line() {
     let cases = [
         (
+            "family = \"crossing\"\ncircle_radius = 12\n",
+            "maps.circle_radius",
+            2,
+            "at most 9.75",
+        ),
+        (
+            "family = \"crossing\"\nwidth = 10\nheight = 10\nmin_distance = 9\n",
+            "maps.min_distance",
+            4,
+            "the circle's diameter 8",
+        ),
+        (
             "family = \"rooms\"\ndoor_width = [0.4, 1.0]\n",
             "maps.door_width",
             2,

@@ -120,3 +120,58 @@ fn rooms_obstacles_are_few_and_doors_are_wide_enough() {
         }
     }
 }
+
+#[test]
+fn crossing_maps_cross_a_circle_with_five_movers_between_antipodes() {
+    for (w, h) in [(20.0, 20.0), (30.0, 14.0)] {
+        let s = spec(Family::Crossing, w, h);
+        let r = s.default_circle_radius();
+        let c = rlpath_map::Point::new(0.5 * w, 0.5 * h);
+        for g in maps(&s, 20) {
+            let m = &g.map;
+            assert!(m.obstacles().is_empty());
+            // The robot's start and goal: the ends of a diameter (rounded to 0.01).
+            assert!((m.start().dist(c) - r).abs() < 0.01, "{}", m.name());
+            assert!((m.goal().dist(c) - r).abs() < 0.01, "{}", m.name());
+            assert!((g.optimal_length - 2.0 * r).abs() < 0.02, "{}", m.name());
+            assert_eq!(m.movers().len(), 5, "{}", m.name());
+            for mover in m.movers() {
+                let course = mover.course();
+                let (first, last) = (course[0], course[course.len() - 1]);
+                assert!((first.dist(c) - r).abs() < 0.01, "{}: {first:?}", m.name());
+                // It ends at the antipode of where it began.
+                let anti = rlpath_map::Point::new(2.0 * c.x - first.x, 2.0 * c.y - first.y);
+                assert!(last.dist(anti) < 0.02, "{}: {last:?} vs {anti:?}", m.name());
+                // Clear of the robot's start at step 0.
+                assert!(!mover.rect_at(0.0, s.robot_radius).contains_open(m.start()));
+            }
+        }
+    }
+}
+
+#[test]
+fn crossing_movers_avoid_one_another_on_their_paths() {
+    // Two movers meeting head on: ORCA bends their paths apart, so the courses are not
+    // straight (a straight course would pass through the centre).
+    let s = FamilySpec {
+        movers: Some(rlpath_worlds::MoverRanges {
+            count: [5, 5],
+            speed: [1.0, 1.0],
+            size: [1.0, 1.0],
+            length: [4.0, 10.0],
+        }),
+        ..spec(Family::Crossing, 20.0, 20.0)
+    };
+    let bent = maps(&s, 10)
+        .iter()
+        .flat_map(|g| {
+            g.map
+                .movers()
+                .iter()
+                .map(|m| m.course().len())
+                .collect::<Vec<_>>()
+        })
+        .filter(|&n| n > 2)
+        .count();
+    assert!(bent >= 25, "only {bent} of 50 courses bent");
+}
