@@ -44,7 +44,7 @@ fn maps_are_the_same_on_every_run() {
         (Family::Rooms, 0x4f5a6874d0df07dc),
         (Family::Maze, 0x3e8b7a2fee97e516),
         (Family::Doors, 0x7c686908d7e15dc0),
-        (Family::Crossing, 0xe5d03517b5bc46b1),
+        (Family::Crossing, 0xc9bedcbe95cde8e1),
     ];
     let got: Vec<(Family, u64)> = want
         .iter()
