@@ -277,33 +277,11 @@ impl VecPathWorld {
             let blocked = &mut self.blocked[..n];
             let actions = &actions[..2 * n];
             // One loop per clipping rule, so that neither tests the rule per instance.
+            let mut fill =
+                |clip| move_targets(clip, m, bounds, actions, x, y, ax, ay, qx, qy, blocked);
             match self.config.action_clip {
-                ActionClip::Box => move_targets(
-                    ActionClip::Box,
-                    m,
-                    bounds,
-                    actions,
-                    x,
-                    y,
-                    ax,
-                    ay,
-                    qx,
-                    qy,
-                    blocked,
-                ),
-                ActionClip::Disk => move_targets(
-                    ActionClip::Disk,
-                    m,
-                    bounds,
-                    actions,
-                    x,
-                    y,
-                    ax,
-                    ay,
-                    qx,
-                    qy,
-                    blocked,
-                ),
+                ActionClip::Box => fill(ActionClip::Box),
+                ActionClip::Disk => fill(ActionClip::Disk),
             }
         }
         or_hits_any(

@@ -26,7 +26,7 @@ use rand_chacha::ChaCha8Rng;
 use rlpath_core::FieldError;
 use rlpath_map::{Mover, MoverMode, MoverSpec, Point};
 
-use crate::layout::{q, Failure, Layout};
+use crate::layout::{count, q, uniform, Failure, Layout};
 use crate::movers::{MoverRanges, MOVER_TRIES};
 use crate::spec::FamilySpec;
 
@@ -109,18 +109,8 @@ fn draw_set(
     rng: &mut ChaCha8Rng,
 ) -> Option<Vec<MoverSpec>> {
     let (c, r) = (centre(spec), radius(spec));
-    let draw = |rng: &mut ChaCha8Rng, v: [f64; 2]| {
-        if v[1] > v[0] {
-            rng.random_range(v[0]..=v[1])
-        } else {
-            v[0]
-        }
-    };
-    let count = if ranges.count[1] > ranges.count[0] {
-        rng.random_range(ranges.count[0]..=ranges.count[1])
-    } else {
-        ranges.count[0]
-    };
+    let draw = |rng: &mut ChaCha8Rng, v: [f64; 2]| uniform(rng, v[0], v[1]);
+    let count = count(rng, ranges.count);
     // (start, side, speed) of each mover.
     let mut placed: Vec<(Point, f64, f64)> = Vec::with_capacity(count as usize);
     for _ in 0..count {
