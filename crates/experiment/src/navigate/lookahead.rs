@@ -49,14 +49,33 @@ fn out_of_reach(map: &Map, p: Point, t: f64, steps: u32) -> bool {
     })
 }
 
-/// From `p` at time `t`, some `steps` moves in a row meet no obstacle and no mover.
-pub(crate) fn escapable(map: &Map, p: Point, t: f64, steps: u32, max_action: f64) -> bool {
+/// Steps the look ahead may check for one decision (all its candidate moves together):
+/// where the robot is cornered and no sequence is safe, the search would otherwise try
+/// every one of `33^3` sequences for each candidate. Past it, a move counts as unsafe (the
+/// shield then takes the nearest free move), so a decision costs at most a few
+/// milliseconds.
+pub const SHIELD_BUDGET: u32 = 20_000;
+
+/// From `p` at time `t`, some `steps` moves in a row meet no obstacle and no mover, found
+/// within `budget` step checks (each check spends one; an exhausted budget answers no).
+pub(crate) fn escapable(
+    map: &Map,
+    p: Point,
+    t: f64,
+    steps: u32,
+    max_action: f64,
+    budget: &mut u32,
+) -> bool {
     if steps == 0 || out_of_reach(map, p, t, steps) {
         return true;
     }
     moves(max_action).any(|[dx, dy]| {
+        if *budget == 0 {
+            return false;
+        }
+        *budget -= 1;
         let q = Point::new(p.x + dx, p.y + dy);
-        step_free(map, p, q, t) && escapable(map, q, t + 1.0, steps - 1, max_action)
+        step_free(map, p, q, t) && escapable(map, q, t + 1.0, steps - 1, max_action, budget)
     })
 }
 
@@ -91,12 +110,14 @@ mod tests {
             0.0,
             SHIELD_HORIZON
         ));
+        // Out of reach: no step needs checking at all.
         assert!(escapable(
             &map,
             Point::new(2.0, 5.0),
             0.0,
             SHIELD_HORIZON,
-            1.0
+            1.0,
+            &mut 0
         ));
     }
 
@@ -107,16 +128,38 @@ mod tests {
         let t = 10.0;
         // 1.25 in front of it: running away at full speed keeps the gap.
         let near = Point::new(7.0, 5.0);
+        let mut budget = SHIELD_BUDGET;
         assert!(
-            escapable(&map, near, t, 2, 1.0),
+            escapable(&map, near, t, 2, 1.0, &mut budget),
             "running ahead of it keeps the gap"
         );
         // From a mover twice as fast there is no way out: it catches up in the second step.
         let fast = corridor(2.0);
         let t_fast = 5.0; // centre at x = 9 again
-        assert!(!escapable(&fast, near, t_fast, 2, 1.0));
+        budget = SHIELD_BUDGET;
+        assert!(!escapable(&fast, near, t_fast, 2, 1.0, &mut budget));
+        // The whole tree of two steps was searched: 33 moves, then 33 after each free one.
+        assert!(SHIELD_BUDGET - budget > 33, "{budget}");
         // Far enough ahead of the fast one, two steps are still safe.
-        assert!(escapable(&fast, Point::new(2.0, 5.0), t_fast, 2, 1.0));
+        assert!(escapable(
+            &fast,
+            Point::new(2.0, 5.0),
+            t_fast,
+            2,
+            1.0,
+            &mut budget
+        ));
+    }
+
+    #[test]
+    fn an_exhausted_budget_answers_no() {
+        let fast = corridor(2.0);
+        let near = Point::new(7.0, 5.0);
+        // Running ahead of the slow one is safe, but not found in 0 or 1 checks.
+        let slow = corridor(1.0);
+        assert!(escapable(&slow, near, 10.0, 2, 1.0, &mut 1000));
+        assert!(!escapable(&slow, near, 10.0, 2, 1.0, &mut 0));
+        assert!(!escapable(&fast, near, 5.0, 2, 1.0, &mut 1000));
     }
 
     #[test]

@@ -47,8 +47,8 @@ use crate::error::ExperimentError;
 mod lookahead;
 mod subgoals;
 
-pub use lookahead::SHIELD_HORIZON;
 use lookahead::{escapable, moves, step_free};
+pub use lookahead::{SHIELD_BUDGET, SHIELD_HORIZON};
 use subgoals::{replan_carrot, subgoal_path, Carrot};
 pub use subgoals::{Subgoals, SUBGOAL_MARGIN};
 
@@ -317,13 +317,23 @@ impl Navigator {
         let movers = !map.movers().is_empty();
         // Free: the step itself meets nothing. Safe: free, and among movers the robot can
         // keep clear of them for SHIELD_HORIZON steps after it.
+        // One look-ahead budget for the whole decision (see `lookahead::SHIELD_BUDGET`).
+        let budget = std::cell::Cell::new(SHIELD_BUDGET);
         let check =
             |env: &PathWorld, action: &[f64], safe: bool| -> Result<bool, ExperimentError> {
                 let q = env
                     .proposed(action)
                     .map_err(rlpath_train::TrainError::from)?;
-                Ok(step_free(map, p, q, t)
-                    && (!safe || !movers || escapable(map, q, t + 1.0, SHIELD_HORIZON, m)))
+                if !step_free(map, p, q, t) {
+                    return Ok(false);
+                }
+                if !safe || !movers {
+                    return Ok(true);
+                }
+                let mut left = budget.get();
+                let ok = escapable(map, q, t + 1.0, SHIELD_HORIZON, m, &mut left);
+                budget.set(left);
+                Ok(ok)
             };
         if check(env, action, true)? {
             return Ok(true);
