@@ -369,9 +369,16 @@ pub(crate) fn page(p: &Page<'_>) -> Result<String, ReportError> {
         },
         escape(&p.out.display().to_string())
     );
+    // The episodes' section is there only when some episode was animated.
+    let episodes = if p.animations.is_empty() {
+        ""
+    } else {
+        "<a href=\"#episodes\">episodes</a> · "
+    };
     h += "<p class=\"muted\">Contents: <a href=\"#results\">results</a> · \
-          <a href=\"#figures\">figures</a> · <a href=\"#episodes\">episodes</a> · \
-          <a href=\"#command\">command</a> · \
+          <a href=\"#figures\">figures</a> · ";
+    h += episodes;
+    h += "<a href=\"#command\">command</a> · \
           <a href=\"#runs\">runs</a> · <a href=\"#configuration\">configuration</a> · \
           <a href=\"#machine\">machine and version</a></p>\n";
     if !p.warnings.is_empty() {

@@ -120,7 +120,8 @@ impl FamilySpec {
             };
             if let Some((mut map, plan)) = found {
                 if let Some(ranges) = &spec.movers {
-                    let movers = if spec.family == Family::Crossing {
+                    let crossing = spec.family == Family::Crossing;
+                    let movers = if crossing {
                         families::crossing::draw_movers(
                             &spec,
                             ranges,
@@ -143,7 +144,7 @@ impl FamilySpec {
                         name: name.clone(),
                         field: "maps.movers",
                         layouts: 1,
-                        detail: if spec.family == Family::Crossing {
+                        detail: if crossing {
                             format!(
                                 "no set of movers clear of the start, the goal and one \
                                  another in {} draws",

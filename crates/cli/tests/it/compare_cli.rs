@@ -9,7 +9,7 @@ use serde_json::Value;
 use crate::common::{open_map, rlpath, root, TINY};
 
 fn compare(out: &Path) -> (String, Value) {
-    let output = rlpath()
+    let v: Value = rlpath()
         .args([
             "compare",
             "--algos",
@@ -27,14 +27,7 @@ fn compare(out: &Path) -> (String, Value) {
         .arg("--out")
         .arg(out)
         .args(TINY)
-        .output()
-        .expect("runs");
-    assert!(
-        output.status.success(),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
-    let v: Value = serde_json::from_slice(&output.stdout).expect("JSON");
+        .json();
     (
         std::fs::read_to_string(out.join("table.md")).expect("table.md"),
         v,
@@ -267,7 +260,7 @@ fn check_report_files(out: &Path, md: &str) {
             "{algo}'s episode"
         );
     }
-    assert!(html.contains("Episodes, step by step"));
+    assert!(html.contains("Episodes, step by step") && html.contains("href=\"#episodes\""));
     assert_eq!(html.matches("src=\"data:image/svg+xml;base64,").count(), 2);
 
     // `rlpath report` rebuilds the same table from the directories alone.
@@ -304,14 +297,9 @@ fn apf_caught_in_a_cup_is_a_failure_in_the_table() {
     let dir = tempfile::tempdir().expect("tempdir");
     let out = dir.path().join("cup");
     let cup: PathBuf = root().join("tests/maps/cup10.toml");
-    let output = her_sac_one_seed(&cup, "3", "apf,exact", &out)
-        .output()
-        .expect("runs");
-    assert!(
-        output.status.success(),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
+    her_sac_one_seed(&cup, "3", "apf,exact", &out)
+        .assert()
+        .success();
     let md = std::fs::read_to_string(out.join("table.md")).expect("table.md");
     let apf = md
         .lines()
@@ -478,14 +466,9 @@ fn the_report_animates_each_episode_with_the_movers_of_its_map() {
     )
     .expect("map");
     let out = dir.path().join("res");
-    let output = her_sac_one_seed(&map, "3", "exact", &out)
-        .output()
-        .expect("runs");
-    assert!(
-        output.status.success(),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
+    her_sac_one_seed(&map, "3", "exact", &out)
+        .assert()
+        .success();
     let svg = std::fs::read_to_string(out.join("animations/crossing-her-sac.svg"))
         .expect("the episode's animation");
     // The mover (an orange rectangle) and the robot (a disc) both move, each animated.

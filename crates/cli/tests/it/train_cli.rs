@@ -14,7 +14,7 @@ fn train(out: &Path, seed: u64) -> Value {
 
 /// [`train`] with `--threads`.
 fn train_threads(out: &Path, seed: u64, threads: u32) -> Value {
-    let output = rlpath()
+    rlpath()
         .args([
             "train",
             "--algo",
@@ -31,14 +31,7 @@ fn train_threads(out: &Path, seed: u64, threads: u32) -> Value {
         .arg(out)
         .args(TINY)
         .args(["--threads", &threads.to_string()])
-        .output()
-        .expect("runs");
-    assert!(
-        output.status.success(),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
-    serde_json::from_slice(&output.stdout).expect("summary JSON on stdout")
+        .json()
 }
 
 #[test]
