@@ -29,7 +29,7 @@ class PathWorldVecEnv(VectorEnv):
     ended episodes. Every step's ``infos`` has ``collided`` and ``struck``.
 
     The arguments are those of ``rlpath.PathWorldEnv``. On one map with the paper's
-    position observation, a fixed step limit and no movers, the instances are stepped by
+    position observation and no movers, the instances are stepped by
     rlpath's struct-of-arrays engine (SIMD collision tests); otherwise one native world
     per instance, in a native loop. ``engine`` says which. No Python runs per instance.
     """

@@ -1,8 +1,8 @@
 //! [`VecWorld`]: `n` PathWorld instances stepped in one call, each reset in the same step
 //! its episode ends (the final observation kept beside the new first one).
 //!
-//! Two engines, the same rules: on one map, with the paper's position observation, a
-//! fixed step limit and no movers, the struct-of-arrays [`VecPathWorld`] (SIMD collision
+//! Two engines, the same rules: on one map, with the paper's position observation
+//! and no movers, the struct-of-arrays [`VecPathWorld`] (SIMD collision
 //! tests over all instances); otherwise one [`PathWorld`] per instance, in a loop. Either
 //! way no Python runs per instance.
 
@@ -13,7 +13,7 @@ use numpy::{PyArray1, PyArray2, PyArrayMethods};
 use pyo3::prelude::*;
 use rand_chacha::ChaCha8Rng;
 
-use rlpath_env::{Env, MaxSteps, ObservationConfig, PathWorld, VecPathWorld, VecStep};
+use rlpath_env::{Env, ObservationConfig, PathWorld, VecPathWorld, VecStep};
 use rlpath_map::Point;
 use rlpath_train::RunConfig;
 
@@ -86,7 +86,6 @@ impl VecWorld {
         high.resize(obs_dim, 1.0);
         let simd = matches!(source, Source::Map { .. })
             && config.observation == ObservationConfig::Position
-            && matches!(config.env.max_steps, MaxSteps::Fixed(_))
             && first.movers().is_empty();
         let engine = if simd {
             let v = VecPathWorld::new(first, config.env.clone(), n).map_err(errors::config)?;
@@ -218,7 +217,7 @@ impl VecWorld {
         self.bounds.clone()
     }
 
-    /// "simd" (one map, position observation, fixed step limit, no movers) or "loop".
+    /// "simd" (one map, position observation, no movers) or "loop".
     #[getter]
     fn engine(&self) -> &'static str {
         match self.engine {
@@ -270,7 +269,10 @@ impl VecWorld {
     fn reset_one(&mut self, i: usize) -> PyResult<()> {
         let ep = self.source.draw(self.starts, &self.config, &mut self.rng)?;
         match &mut self.engine {
-            Engine::Simd(v, _) => v.reset_instance_to(i, ep.start, ep.goal),
+            Engine::Simd(v, _) => {
+                v.set_step_limit(i, setup::step_limit(&self.config, ep.optimal));
+                v.reset_instance_to(i, ep.start, ep.goal)
+            }
             Engine::Loop(ws) => {
                 let w = &mut ws[i];
                 let r = if Arc::ptr_eq(&ep.map, w.map()) {

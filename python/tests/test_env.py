@@ -54,8 +54,12 @@ def test_the_same_seed_gives_the_same_episode(map1):
     assert not np.array_equal(a[0][0]["desired_goal"], c[0][0]["desired_goal"])
 
 
+# PATHWORLD.md's rewards (rlpath's defaults charge a blocked move -1, as any step).
+PAPER_REWARDS = {"env.r_collision": -10.0}
+
+
 def test_a_step_follows_pathworld_rules(map1):
-    env = PathWorldEnv(map1, config={"observation.kind": "position"})
+    env = PathWorldEnv(map1, config={"observation.kind": "position", **PAPER_REWARDS})
     obs, _ = env.reset(seed=0)
     # Clipped to max_action = 1 per component.
     obs, r, te, tr, info = env.step(np.array([5.0, 0.0], np.float32))
@@ -66,6 +70,12 @@ def test_a_step_follows_pathworld_rules(map1):
     assert info["collided"] and r == -10.0
     np.testing.assert_allclose(info["position"], [2.0, 1.0])
     np.testing.assert_allclose(obs["achieved_goal"], info["position"])
+    # rlpath's defaults: the same step costs what any step costs.
+    env = PathWorldEnv(map1)
+    env.reset(seed=0)
+    env.step(np.array([1.0, 0.0], np.float32))
+    _, r, _, _, info = env.step(np.array([0.0, -1.0], np.float32))
+    assert info["collided"] and r == -1.0
 
 
 def test_reaching_the_goal_terminates_with_success(open10):
@@ -78,7 +88,7 @@ def test_reaching_the_goal_terminates_with_success(open10):
 
 
 def test_compute_reward_equals_the_step_reward_on_random_batches(map2):
-    env = PathWorldEnv(map2, starts="random")
+    env = PathWorldEnv(map2, starts="random", config=PAPER_REWARDS)
     rng = np.random.default_rng(0)
     ach, des, infos, rewards = [], [], [], []
     env.reset(seed=0)
@@ -104,7 +114,7 @@ def test_compute_reward_equals_the_step_reward_on_random_batches(map2):
 
 
 def test_movers_strike_and_end_the_episode_as_a_failure(movers_map):
-    env = PathWorldEnv(movers_map, config={"observation.kind": "ego", "observation.changes": True})
+    env = PathWorldEnv(movers_map, config={"observation.kind": "ego", "observation.changes": True, **PAPER_REWARDS})
     obs, _ = env.reset(seed=0)
     struck = None
     for _ in range(100):

@@ -25,7 +25,7 @@ fn random_actions(n: usize, seed: u64) -> Vec<f64> {
 }
 
 fn single(c: &mut Criterion) {
-    let mut env = PathWorld::new(map1(), EnvConfig::default()).expect("env");
+    let mut env = PathWorld::new(map1(), EnvConfig::paper()).expect("env");
     let table = random_actions(2 * 65_536, 0);
     let steps = 65_536u64;
     let mut g = c.benchmark_group("env_step");
@@ -49,7 +49,7 @@ fn single(c: &mut Criterion) {
 fn vectorised(c: &mut Criterion) {
     let n = 1024;
     let batches = 64;
-    let mut venv = VecPathWorld::new(map1(), EnvConfig::default(), n).expect("env");
+    let mut venv = VecPathWorld::new(map1(), EnvConfig::paper(), n).expect("env");
     let table = random_actions(2 * n * batches, 1);
     let mut out = VecStep::new(n);
     let mut g = c.benchmark_group("env_step");

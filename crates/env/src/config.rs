@@ -128,7 +128,10 @@ impl<'de> Deserialize<'de> for MaxSteps {
     }
 }
 
-/// Settings of one PathWorld episode. Defaults are those of PATHWORLD.md.
+/// Settings of one PathWorld episode. [`EnvConfig::paper`] is PATHWORLD.md's world exactly;
+/// the defaults are rlpath's (`configs/default.toml`): the same but for episodes that
+/// follow the map (`max_steps = "auto"`) and a blocked move that costs a step's reward
+/// (`r_collision = -1`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct EnvConfig {
@@ -148,7 +151,25 @@ pub struct EnvConfig {
 }
 
 impl Default for EnvConfig {
+    /// rlpath's defaults: [`EnvConfig::paper`] with `max_steps = "auto"` (3 x the optimal
+    /// number of steps, at least the paper's 100: on map1 and map2 the paper's 100) and
+    /// `r_collision = -1` (a blocked move stays put and costs what any step costs; in this
+    /// deterministic world a blocked move never helps, so the optimal policies are the
+    /// same, but an exploring policy loses less by probing a narrow door). Measured on
+    /// `bench/hard/`, BENCHMARKS.md "Candidate G".
     fn default() -> Self {
+        Self {
+            max_steps: MaxSteps::Auto,
+            r_collision: -1.0,
+            ..Self::paper()
+        }
+    }
+}
+
+impl EnvConfig {
+    /// PATHWORLD.md's world: 100 steps, rewards +10 at the goal, -10 for a blocked move, -1
+    /// for any other step, each action component clipped to [-1, 1].
+    pub fn paper() -> Self {
         Self {
             max_steps: MaxSteps::Fixed(100),
             r_goal: 10.0,
@@ -158,9 +179,7 @@ impl Default for EnvConfig {
             action_clip: ActionClip::Box,
         }
     }
-}
 
-impl EnvConfig {
     /// Checks every field; the first bad one is named in the error.
     pub fn validate(&self) -> Result<(), FieldError> {
         if self.max_steps == MaxSteps::Fixed(0) {
@@ -193,13 +212,24 @@ mod tests {
     use super::*;
 
     #[test]
-    fn defaults_are_valid_and_match_the_spec() {
-        let c = EnvConfig::default();
+    fn the_paper_matches_the_spec_and_the_defaults_differ_in_two_fields() {
+        let c = EnvConfig::paper();
         c.validate().unwrap();
         assert_eq!(
             (c.max_steps, c.r_goal, c.r_collision, c.r_step),
             (MaxSteps::Fixed(100), 10.0, -10.0, -1.0)
         );
+        let d = EnvConfig::default();
+        d.validate().unwrap();
+        assert_eq!(
+            EnvConfig {
+                max_steps: MaxSteps::Fixed(100),
+                r_collision: -10.0,
+                ..d
+            },
+            c
+        );
+        assert_eq!((d.max_steps, d.r_collision), (MaxSteps::Auto, -1.0));
     }
 
     #[test]

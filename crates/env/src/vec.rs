@@ -62,6 +62,8 @@ pub struct VecPathWorld {
     x: Vec<f64>,
     y: Vec<f64>,
     steps: Vec<u32>,
+    /// Each instance's step limit ([`VecPathWorld::set_step_limit`]).
+    limits: Vec<u32>,
     path_length: Vec<f64>,
     // scratch
     ax: Vec<f64>,
@@ -85,6 +87,7 @@ impl VecPathWorld {
             }));
         }
         let (s, g) = (map.start(), map.goal());
+        let limit = config.max_steps.initial();
         Ok(Self {
             reward: reward_fn(&config, &map),
             map,
@@ -96,6 +99,7 @@ impl VecPathWorld {
             x: vec![s.x; n],
             y: vec![s.y; n],
             steps: vec![0; n],
+            limits: vec![limit; n],
             path_length: vec![0.0; n],
             ax: vec![0.0; n],
             ay: vec![0.0; n],
@@ -117,6 +121,21 @@ impl VecPathWorld {
 
     pub fn map(&self) -> &Arc<Map> {
         &self.map
+    }
+
+    /// Sets instance `i`'s step limit from its next episode on (what `max_steps = "auto"`
+    /// gives for its start and goal; at first every instance has the configured number,
+    /// or `auto`'s minimum), as [`PathWorld::set_step_limit`](crate::PathWorld::set_step_limit).
+    ///
+    /// # Panics
+    /// If `i >= self.len()`.
+    pub fn set_step_limit(&mut self, i: usize, limit: u32) {
+        self.limits[i] = limit.max(1);
+    }
+
+    /// Instance `i`'s step limit.
+    pub fn step_limit(&self, i: usize) -> u32 {
+        self.limits[i]
     }
 
     /// Position of instance `i`.
@@ -292,7 +311,6 @@ impl VecPathWorld {
             self.map.grown_obstacles(),
             &mut self.blocked[..n],
         );
-        let max_steps = self.config.max_steps.initial();
         let reward = self.reward;
         // Local slices of one length, so the compiler sees no aliasing and no bounds checks;
         // loops of one element type each, selects instead of branches, so each vectorises.
@@ -302,6 +320,7 @@ impl VecPathWorld {
         let (ax, ay) = (&self.ax[..n], &self.ay[..n]);
         let (gx, gy) = (&self.goal_x[..n], &self.goal_y[..n]);
         let (steps, path) = (&mut self.steps[..n], &mut self.path_length[..n]);
+        let limits = &self.limits[..n];
         let blocked = &self.blocked[..n];
         let o_reward = &mut out.reward[..n];
         let o_term = &mut out.terminated[..n];
@@ -325,7 +344,7 @@ impl VecPathWorld {
         }
         for i in 0..n {
             let s = steps[i] + 1;
-            let truncated = !o_term[i] & (s >= max_steps);
+            let truncated = !o_term[i] & (s >= limits[i]);
             let done = o_term[i] | truncated;
             o_trunc[i] = truncated;
             o_steps[i] = if done { s } else { 0 };

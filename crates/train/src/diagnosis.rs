@@ -162,6 +162,15 @@ impl Diagnosis {
                      the policy must aim its steps through it, which takes many episodes",
                     p.width, p.at[0], p.at[1], config.env.max_action
                 ));
+                if config.env.r_collision < config.env.r_step {
+                    hints.push(format!(
+                        "env.r_collision = {} (what any step costs): a move blocked by the \
+                         passage's walls then costs no more than a step, so exploring it costs \
+                         less (in this world a blocked move never helps: the optimal policy \
+                         stays the same)",
+                        config.env.r_step
+                    ));
+                }
             }
         }
         hints.push(format!(

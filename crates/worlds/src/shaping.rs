@@ -46,6 +46,16 @@ fn default_weight() -> f64 {
     1.0
 }
 
+/// The geodesic potential at weight 1 (rlpath's default for `train.shaping`).
+impl Default for Shaping {
+    fn default() -> Self {
+        Self {
+            potential: Potential::Geodesic,
+            weight: default_weight(),
+        }
+    }
+}
+
 impl Shaping {
     /// Checks every field; the error names the first bad one.
     pub fn validate(&self) -> Result<(), FieldError> {

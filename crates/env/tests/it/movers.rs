@@ -19,7 +19,7 @@ fn crossing(speed: f64) -> Arc<Map> {
 
 #[test]
 fn a_strike_ends_the_episode_as_a_failure_where_the_step_began() {
-    let mut env = PathWorld::new(crossing(1.0), EnvConfig::default()).expect("env");
+    let mut env = PathWorld::new(crossing(1.0), EnvConfig::paper()).expect("env");
     for k in 0..3 {
         let s = env.step(&[1.0, 0.0]).expect("step");
         assert!(!s.struck && !s.done(), "step {k}: {s:?}");
@@ -53,7 +53,7 @@ fn a_strike_ends_the_episode_as_a_failure_where_the_step_began() {
 fn a_mover_fast_enough_to_jump_over_the_robot_still_strikes_it() {
     // 40 units a step: from (5, 1) to (5, 9) and back four times a step, never at the
     // robot's height at a whole step; the continuous test catches it on the first step.
-    let mut env = PathWorld::new(crossing(40.0), EnvConfig::default()).expect("env");
+    let mut env = PathWorld::new(crossing(40.0), EnvConfig::paper()).expect("env");
     env.reset_to(Point::new(5.0, 5.0), Point::new(9.0, 5.0))
         .expect("free");
     assert!(env.step(&[0.0, 0.0]).expect("step").struck);
@@ -68,8 +68,8 @@ fn range_readings_see_movers_where_they_are() {
         frequencies: 0,
         actor_features: false,
     };
-    let mut env = PathWorld::with_observation(map.clone(), EnvConfig::default(), rays)
-        .expect("env with rays");
+    let mut env =
+        PathWorld::with_observation(map.clone(), EnvConfig::paper(), rays).expect("env with rays");
     let mut o = vec![0.0f32; env.observation_dim()];
     env.write_observation(&mut o);
     // Ray 0 points along +x: at time 0 the mover is far below it; the border is 8.75 away.
@@ -94,7 +94,7 @@ fn range_readings_see_movers_where_they_are() {
 
 #[test]
 fn the_vectorised_world_refuses_movers() {
-    let e = VecPathWorld::new(crossing(1.0), EnvConfig::default(), 2).expect_err("refused");
+    let e = VecPathWorld::new(crossing(1.0), EnvConfig::paper(), 2).expect_err("refused");
     assert!(
         matches!(e.kind(), ErrorKind::MoversUnsupported { count: 1, .. }),
         "{e}"
@@ -113,9 +113,8 @@ fn ego_changes_are_each_readings_change_since_the_last_step() {
     };
     let map = crossing(1.0);
     let mut with =
-        PathWorld::with_observation(map.clone(), EnvConfig::default(), ego(true)).expect("env");
-    let mut plain =
-        PathWorld::with_observation(map, EnvConfig::default(), ego(false)).expect("env");
+        PathWorld::with_observation(map.clone(), EnvConfig::paper(), ego(true)).expect("env");
+    let mut plain = PathWorld::with_observation(map, EnvConfig::paper(), ego(false)).expect("env");
     assert_eq!(with.observation_dim(), plain.observation_dim() + 8);
     let (mut o, mut p) = (vec![0.0f32; 18], vec![0.0f32; 10]);
     with.write_observation(&mut o);

@@ -47,7 +47,7 @@ proptest! {
         actions in prop::collection::vec(action(), 1..100)
     ) {
         let map = map1();
-        let mut env = PathWorld::new(map.clone(), EnvConfig::default()).unwrap();
+        let mut env = PathWorld::new(map.clone(), EnvConfig::paper()).unwrap();
         let mut sum = 0.0;
         for a in actions {
             let before = env.position();
@@ -80,7 +80,7 @@ proptest! {
         let map = walled(thickness);
         let p = Point::new(x0, y0);
         let q = p + Point::new(ax, ay);
-        let mut env = PathWorld::new(map.clone(), EnvConfig::default()).unwrap();
+        let mut env = PathWorld::new(map.clone(), EnvConfig::paper()).unwrap();
         env.reset_to(p, map.goal()).unwrap();
         let s = env.step(&[ax, ay]).unwrap();
         if q.x > 5.0 {
@@ -116,7 +116,7 @@ proptest! {
         let n = 13;
         let cfg = EnvConfig {
             action_clip: if disk { ActionClip::Disk } else { ActionClip::Box },
-            ..EnvConfig::default()
+            ..EnvConfig::paper()
         };
         let mut singles: Vec<PathWorld> =
             (0..n).map(|_| PathWorld::new(map.clone(), cfg.clone()).unwrap()).collect();
@@ -148,7 +148,7 @@ proptest! {
     fn disk_clipped_moves_are_never_longer_than_max_action(
         actions in prop::collection::vec(action(), 1..60)
     ) {
-        let cfg = EnvConfig { action_clip: ActionClip::Disk, ..EnvConfig::default() };
+        let cfg = EnvConfig { action_clip: ActionClip::Disk, ..EnvConfig::paper() };
         let mut env = PathWorld::new(map1(), cfg).unwrap();
         for a in actions {
             let s = env.step(&a).unwrap();
@@ -160,7 +160,7 @@ proptest! {
 
 #[test]
 fn observation_is_scaled_position_and_goal() {
-    let env = PathWorld::new(map1(), EnvConfig::default()).unwrap();
+    let env = PathWorld::new(map1(), EnvConfig::paper()).unwrap();
     let mut obs = [0.0f32; 4];
     env.write_obs(&mut obs);
     assert_eq!(obs, [-0.9, -0.9, 0.1, 0.7]);
@@ -171,7 +171,7 @@ fn observation_is_scaled_position_and_goal() {
 #[test]
 fn reaching_the_goal_terminates_with_the_goal_reward() {
     let map = map1();
-    let mut env = PathWorld::new(map.clone(), EnvConfig::default()).unwrap();
+    let mut env = PathWorld::new(map.clone(), EnvConfig::paper()).unwrap();
     // Start next to the goal.
     env.reset_to(Point::new(11.0, 16.0), map.goal()).unwrap();
     let s = env.step(&[0.0, 0.6]).unwrap();
@@ -187,7 +187,7 @@ fn reaching_the_goal_terminates_with_the_goal_reward() {
 fn time_out_truncates_and_is_not_terminated() {
     let cfg = EnvConfig {
         max_steps: rlpath_env::MaxSteps::Fixed(3),
-        ..EnvConfig::default()
+        ..EnvConfig::paper()
     };
     let mut env = PathWorld::new(map1(), cfg).unwrap();
     let a = [0.1, 0.0];
@@ -200,7 +200,7 @@ fn time_out_truncates_and_is_not_terminated() {
 
 #[test]
 fn collision_costs_the_collision_reward() {
-    let mut env = PathWorld::new(map1(), EnvConfig::default()).unwrap();
+    let mut env = PathWorld::new(map1(), EnvConfig::paper()).unwrap();
     // (1, 1) moving left leaves the shrunk world (x < 0.25).
     let s = env.step(&[-1.0, 0.0]).unwrap();
     assert!(s.collided);
@@ -211,7 +211,7 @@ fn collision_costs_the_collision_reward() {
 
 #[test]
 fn non_finite_actions_are_errors_not_clips() {
-    let mut env = PathWorld::new(map1(), EnvConfig::default()).unwrap();
+    let mut env = PathWorld::new(map1(), EnvConfig::paper()).unwrap();
     for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
         let e = env.step(&[0.5, bad]).unwrap_err();
         assert!(matches!(
@@ -220,7 +220,7 @@ fn non_finite_actions_are_errors_not_clips() {
         ));
     }
     assert_eq!(env.steps(), 0, "a rejected action does not count as a step");
-    let mut venv = VecPathWorld::new(map1(), EnvConfig::default(), 2).unwrap();
+    let mut venv = VecPathWorld::new(map1(), EnvConfig::paper(), 2).unwrap();
     let mut out = VecStep::new(2);
     let e = venv.step(&[0.1, 0.1, f64::NAN, 0.0], &mut out).unwrap_err();
     assert!(matches!(
@@ -240,7 +240,7 @@ fn non_finite_actions_are_errors_not_clips() {
 
 #[test]
 fn wrong_action_length_is_an_error() {
-    let mut env = PathWorld::new(map1(), EnvConfig::default()).unwrap();
+    let mut env = PathWorld::new(map1(), EnvConfig::paper()).unwrap();
     assert!(matches!(
         env.step(&[0.5]).unwrap_err().kind(),
         ErrorKind::ActionShape {
@@ -252,7 +252,7 @@ fn wrong_action_length_is_an_error() {
 
 #[test]
 fn reset_to_rejects_positions_inside_obstacles() {
-    let mut env = PathWorld::new(map1(), EnvConfig::default()).unwrap();
+    let mut env = PathWorld::new(map1(), EnvConfig::paper()).unwrap();
     let e = env
         .reset_to(Point::new(2.0, 10.0), Point::new(11.0, 17.0))
         .unwrap_err();
@@ -268,7 +268,7 @@ fn range_sensors_see_the_border() {
         frequencies: 0,
         actor_features: false,
     };
-    let env = PathWorld::with_observation(map1(), EnvConfig::default(), cfg).unwrap();
+    let env = PathWorld::with_observation(map1(), EnvConfig::paper(), cfg).unwrap();
     assert_eq!(env.obs_dim(), 8);
     let mut obs = [0.0f32; 8];
     env.write_obs(&mut obs);
@@ -276,4 +276,38 @@ fn range_sensors_see_the_border() {
     assert_eq!(obs[2], 1.0);
     assert!((obs[4] - (2.0 * 0.75 / 5.0 - 1.0) as f32).abs() < 1e-6);
     assert_eq!(&obs[6..], &[0.1, 0.7]);
+}
+
+#[test]
+fn each_vector_instance_truncates_at_its_own_step_limit() {
+    // `auto` starts every instance at its minimum (100); the limits set per instance then
+    // truncate each at its own count, as the single world's `set_step_limit` does.
+    let config = EnvConfig {
+        max_steps: rlpath_env::MaxSteps::Auto,
+        ..EnvConfig::paper()
+    };
+    let mut venv = VecPathWorld::new(map1(), config, 3).unwrap();
+    assert_eq!(venv.step_limit(2), 100);
+    venv.set_step_limit(0, 3);
+    venv.set_step_limit(1, 5);
+    venv.set_step_limit(2, 0); // at least one step
+    assert_eq!(
+        (venv.step_limit(0), venv.step_limit(1), venv.step_limit(2)),
+        (3, 5, 1)
+    );
+    let mut out = VecStep::new(3);
+    let mut ended = [Vec::new(), Vec::new(), Vec::new()];
+    for t in 1..=10u32 {
+        // Standing still: no instance reaches its goal.
+        venv.step(&[0.0; 6], &mut out).unwrap();
+        for (i, e) in ended.iter_mut().enumerate() {
+            if out.truncated[i] {
+                assert_eq!(out.episode_steps[i], *[3, 5, 1].get(i).unwrap());
+                e.push(t);
+            }
+        }
+    }
+    assert_eq!(ended[0], [3, 6, 9]);
+    assert_eq!(ended[1], [5, 10]);
+    assert_eq!(ended[2], (1..=10).collect::<Vec<_>>());
 }

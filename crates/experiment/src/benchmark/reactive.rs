@@ -17,7 +17,7 @@ use crate::error::ExperimentError;
 pub fn default_env() -> EnvConfig {
     EnvConfig {
         max_steps: MaxSteps::Auto,
-        ..EnvConfig::default()
+        ..EnvConfig::paper()
     }
 }
 

@@ -40,7 +40,7 @@ fn record(env: &mut PathWorld, actions: &[[f64; 2]]) -> (Episode, Vec<Step>) {
 #[test]
 fn real_goal_rewards_and_terminations_match_the_env_bit_for_bit() {
     let map = Arc::new(map1());
-    let mut env = PathWorld::new(map.clone(), EnvConfig::default()).expect("env");
+    let mut env = PathWorld::new(map.clone(), EnvConfig::paper()).expect("env");
     let goal = map.goal();
     let mut rng = ChaCha8Rng::seed_from_u64(42);
     let mut episodes = Vec::new();

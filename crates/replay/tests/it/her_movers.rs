@@ -15,7 +15,7 @@ fn a_strike_is_terminal_with_the_collision_reward_for_every_goal() {
     let src = "start = [1, 5]\ngoal = [9, 5]\nwidth = 10\nheight = 10\n\
                [[movers]]\nsize = [1, 1]\npath = [[5, 1], [5, 9]]\nspeed = 1\n";
     let map = Arc::new(parse_map(src, None).expect("valid map"));
-    let mut env = PathWorld::new(map, EnvConfig::default()).expect("env");
+    let mut env = PathWorld::new(map, EnvConfig::paper()).expect("env");
     let od = env.observation_dim();
     let mut o = vec![0.0f32; od];
     env.write_observation(&mut o);

@@ -13,6 +13,7 @@
 pub mod error;
 pub mod overrides;
 mod resolve;
+mod shaping_field;
 pub mod validate;
 
 use serde::{Deserialize, Serialize};
@@ -93,9 +94,10 @@ pub struct TrainConfig {
     /// noise both take it; evaluations are greedy and unaffected.
     pub noise_beta: f64,
     /// Potential-based reward shaping of the replayed rewards with the exact geodesic
-    /// distance to the goal ([`Shaping`]; absent, as in the paper: none). It keeps every
-    /// goal's optimal policy; the episodes' returns in `episodes.csv` stay the task's.
-    #[serde(skip_serializing_if = "Option::is_none")]
+    /// distance to the goal ([`Shaping`]; `None`, written `"none"`, as in the paper: no
+    /// shaping). It keeps every goal's optimal policy; the episodes' returns in
+    /// `episodes.csv` stay the task's. rlpath's default: geodesic, weight 1.
+    #[serde(with = "shaping_field")]
     pub shaping: Option<Shaping>,
     /// A reverse curriculum of training starts by shortest-path distance to the goal
     /// ([`CurriculumConfig`]; absent, as in the paper: none). Runs on one map only.
@@ -122,7 +124,7 @@ impl Default for TrainConfig {
             goal_start_fraction: 0.1,
             goal_start_radius: 3.0,
             noise_beta: 0.0,
-            shaping: None,
+            shaping: Some(Shaping::default()),
             curriculum: None,
         }
     }
@@ -252,8 +254,14 @@ impl RunConfig {
 
     /// A short stable hash of the resolved configuration (FNV-1a over its TOML): what run
     /// files are checked against.
+    ///
+    /// The TOML hashed leaves out `shaping = "none"`, which runs written before shaping
+    /// became the default did not write (the key was absent for off), so that their
+    /// hashes stay what their run files hold.
     pub fn hash(&self) -> String {
-        fnv1a64_hex(self.to_toml().as_bytes())
+        let text = self.to_toml();
+        let off = format!("\nshaping = \"{}\"\n", shaping_field::OFF);
+        fnv1a64_hex(text.replacen(&off, "\n", 1).as_bytes())
     }
 
     /// The replay settings the run uses: the configured ones, with `k = 0` (real goals

@@ -8,8 +8,9 @@ use super::overrides::set_key;
 use super::RunConfig;
 use crate::algo::Algo;
 
-/// What a file's text says about the algorithm, and the text read as a configuration.
-fn parse(src: &str, origin: Option<&Path>) -> Result<(RunConfig, bool), ConfigError> {
+/// What a file's text says about the algorithm, and the text read as a configuration
+/// (with [`Parsed`]'s facts about it).
+fn parse(src: &str, origin: Option<&Path>) -> Result<(RunConfig, Parsed), ConfigError> {
     let located = |e: toml::de::Error| ConfigError {
         file: origin.map(Path::to_path_buf),
         line: e.span().map(|s| line_of(src, s.start)),
@@ -21,15 +22,37 @@ fn parse(src: &str, origin: Option<&Path>) -> Result<(RunConfig, bool), ConfigEr
     // Read from the text itself (not from `table`), so that schema errors keep their line;
     // `algo` defaults to a placeholder there, and whether the file gave one is returned.
     let config = toml::from_str(src).map_err(located)?;
-    Ok((config, table.contains_key("algo")))
+    let shaping = table
+        .get("train")
+        .and_then(toml::Value::as_table)
+        .is_some_and(|t| t.contains_key("shaping"));
+    Ok((
+        config,
+        Parsed {
+            algo: table.contains_key("algo"),
+            shaping,
+        },
+    ))
+}
+
+/// Which keys a configuration's text gives.
+struct Parsed {
+    /// `algo`.
+    algo: bool,
+    /// `train.shaping`.
+    shaping: bool,
 }
 
 impl RunConfig {
     /// Parses a run's configuration file (`config.toml`, which always names its algorithm;
-    /// `origin` names the file in errors).
+    /// `origin` names the file in errors). Such a file without `train.shaping` was written
+    /// before shaping became rlpath's default, when an absent key meant none: it reads so.
     pub fn from_toml(src: &str, origin: Option<&Path>) -> Result<Self, ConfigError> {
-        let (config, has_algo) = parse(src, origin)?;
-        if has_algo {
+        let (mut config, given) = parse(src, origin)?;
+        if !given.shaping {
+            config.train.shaping = None;
+        }
+        if given.algo {
             Ok(config)
         } else {
             Err(ConfigError {
@@ -61,8 +84,8 @@ impl RunConfig {
                     set: None,
                     message: format!("cannot read the config file: {e}"),
                 })?;
-                let (config, has_algo) = parse(&src, Some(path))?;
-                (config, Some(src), has_algo)
+                let (config, given) = parse(&src, Some(path))?;
+                (config, Some(src), given.algo)
             }
         };
         let set_algo = sets.iter().any(|s| set_key(s) == Some("algo"));

@@ -330,14 +330,11 @@ fn shaping_and_curriculum_are_checked_and_named_in_full() {
     assert_eq!(c.train.shaping.as_ref().map(|s| s.weight), Some(1.0));
     let cur = c.train.curriculum.as_ref().unwrap();
     assert_eq!((cur.fraction, cur.jitter), (0.2, 0.1));
-    // Written out and read back the same; absent, nothing is written (older runs' files
-    // and hashes unchanged).
+    // Written out and read back the same; no curriculum, nothing is written (older runs'
+    // files and hashes unchanged).
     assert_eq!(RunConfig::from_toml(&c.to_toml(), None).unwrap(), c);
     let plain = RunConfig::new(Algo::HerSac).to_toml();
-    assert!(
-        !plain.contains("shaping") && !plain.contains("curriculum"),
-        "{plain}"
-    );
+    assert!(!plain.contains("curriculum"), "{plain}");
     for (bad, key) in [
         (
             "train.shaping={ potential = \"geodesic\", weight = -1 }",
@@ -363,4 +360,50 @@ fn shaping_and_curriculum_are_checked_and_named_in_full() {
     let e = set(&["train.curriculum={}", "maps={ family = \"sparse\" }"]).unwrap_err();
     assert_eq!(e.key.as_deref(), Some("train.curriculum"), "{e}");
     assert!(e.to_string().contains("one map"), "{e}");
+}
+
+#[test]
+fn shaping_is_on_by_default_and_none_turns_it_off_in_files_and_sets() {
+    let resolve = |file: Option<&Path>, sets: &[&str]| {
+        RunConfig::resolve(
+            Some(Algo::HerSac),
+            file,
+            &sets.iter().map(|s| s.to_string()).collect::<Vec<_>>(),
+        )
+        .unwrap()
+    };
+    let on = Some(rlpath_worlds::Shaping::default());
+    assert_eq!(RunConfig::new(Algo::HerSac).train.shaping, on);
+    assert_eq!(resolve(None, &[]).train.shaping, on);
+    let off = resolve(None, &["train.shaping=none"]);
+    assert_eq!(off.train.shaping, None);
+    // Off is written out, so that the file given back as --config reruns it exactly ...
+    let text = off.to_toml();
+    assert!(text.contains("shaping = \"none\""), "{text}");
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("config.toml");
+    std::fs::write(&file, &text).unwrap();
+    assert_eq!(resolve(Some(&file), &[]), off);
+    assert_eq!(RunConfig::from_toml(&text, None).unwrap(), off);
+    // ... a user's file that leaves it out gets the default, as for any key ...
+    std::fs::write(&file, "[train]\nn_train = 10\n").unwrap();
+    assert_eq!(resolve(Some(&file), &[]).train.shaping, on);
+    // ... while a run's config.toml without it was written when absent meant none.
+    let legacy = text.replace("shaping = \"none\"\n", "");
+    assert_ne!(legacy, text);
+    assert_eq!(RunConfig::from_toml(&legacy, None).unwrap(), off);
+    // The hash leaves the word out: a paper run's hash is what it was before (a pin taken
+    // with the binary of commit 08eff34, `rlpath train --config configs/paper/her-sac.toml
+    // --episodes 220 --seed 1`).
+    let paper = resolve(
+        Some(&configs().join("paper/her-sac.toml")),
+        &["episodes=220", "seed=1"],
+    );
+    assert_eq!(paper.train.shaping, None);
+    assert_eq!(paper.hash(), "91b9ba71f97261a7");
+    // Anything else is named.
+    let e =
+        RunConfig::resolve(Some(Algo::HerSac), None, &["train.shaping=off".into()]).unwrap_err();
+    assert_eq!(e.key.as_deref(), Some("train.shaping"), "{e}");
+    assert!(e.to_string().contains("\"none\""), "{e}");
 }

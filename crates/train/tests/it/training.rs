@@ -117,9 +117,14 @@ fn learns_to_reach_the_goal_on_an_open_map(algo: Algo) {
     let mut successes = 0;
     let mut report = Vec::new();
     for seed in 0..4 {
-        // The paper's observation: this tests the algorithms, not the encoding.
+        // The paper's observation and blocked-move cost: this tests the algorithms, not
+        // the encoding. (With rlpath's -1 for a blocked move and these 30-step episodes,
+        // TD3 and DDPG end more of these short runs pushing against the border: her-td3
+        // 1 of 4 here against 4 of 4; on map1 and map2 with all of rlpath's defaults they
+        // do as well as with -10 or better, BENCHMARKS.md "The defaults become G".)
         let config = tiny(100, seed)
             .with_set("observation.kind=position")
+            .and_then(|c| c.with_set("env.r_collision=-10"))
             .and_then(|c| c.with_set("train.n_train=20"))
             .and_then(|c| c.with_set("train.batch_size=64"))
             .and_then(|c| c.with_set("sac.hidden=[64, 64]"))
@@ -459,8 +464,8 @@ fn curriculum_starts_reach_the_goal_round_a_wall_before_any_learning() {
 
 /// rlpath's defaults learn a detour round two walls that alternate from the borders (the
 /// straight line crosses both; the shortest path is twice as long), within 150 episodes
-/// (they solve it at episode 110 on seeds 0 and 1; BENCHMARKS.md, "Per-map learning on
-/// hard maps").
+/// (they solve it at episode 140 and 110 on seeds 0 and 1; BENCHMARKS.md, "Per-map
+/// learning on hard maps").
 #[test]
 fn the_defaults_learn_a_detour_round_alternating_walls() {
     let map = Arc::new(
@@ -510,6 +515,42 @@ fn the_defaults_learn_a_detour_round_alternating_walls() {
     assert!(cut <= s.final_path_length + 1e-9 && cut >= s.optimal_path_length - 1e-6);
 }
 
+/// rlpath's defaults learn a wall with one door at its far end, 0.5 free for the robot's
+/// centre (the shortest path 19.3 long against 8 for the straight line), within 120
+/// episodes: seeds 0, 1 and 2 solve it at episode 80, 60 and 80 (BENCHMARKS.md, "Per-map
+/// learning on hard maps"; the defaults before the shaping and the cheap blocked move had
+/// not by episode 200).
+#[test]
+fn the_defaults_learn_a_narrow_door_far_off_the_straight_line() {
+    let map = open_map(
+        10.0,
+        [9.0, 1.0],
+        vec![ObstacleSpec {
+            min: [4.0, 0.0],
+            max: [5.0, 9.0],
+        }],
+    );
+    let config = RunConfig::new(Algo::HerSac)
+        .with_sets(&["episodes=120".to_string()])
+        .expect("sets");
+    let optimal = validate_reachable(&map).expect("reachable").length;
+    let trainer = Trainer::new(config, map, optimal)
+        .expect("trainer")
+        .with_threads(2);
+    let mut rec = Recorder::default();
+    trainer
+        .run(&mut [&mut rec as &mut dyn Callback])
+        .expect("training runs");
+    let s = rec.summary.expect("summary");
+    assert!(s.final_success, "not solved in 120 episodes: {s:?}");
+    assert!(
+        s.final_path_length < 1.15 * s.optimal_path_length,
+        "path {} against the optimum {}",
+        s.final_path_length,
+        s.optimal_path_length
+    );
+}
+
 /// A run that ends unsolved says why and what to try: here a wall with a door of 0.5 free
 /// (for the robot's centre) at its top, a shortest path longer than half the step limit,
 /// and a budget too small to find it.
@@ -523,7 +564,15 @@ fn an_unsolved_run_says_why_and_what_to_try() {
             max: [5.0, 9.0],
         }],
     );
-    let s = train(Algo::HerSac, tiny(6, 0), map.clone())
+    // The paper's task: no shaping, and a blocked move costs 10 (rlpath's defaults shape and
+    // charge 1, so those two hints would not be given).
+    let config = tiny(6, 0)
+        .with_sets(&[
+            "train.shaping=none".to_string(),
+            "env.r_collision=-10".to_string(),
+        ])
+        .expect("sets");
+    let s = train(Algo::HerSac, config, map.clone())
         .summary
         .expect("summary");
     assert!(!s.final_success);
@@ -541,6 +590,7 @@ fn an_unsolved_run_says_why_and_what_to_try() {
     assert!(hints.contains("env.max_steps = \"auto\""), "{hints}");
     assert!(hints.contains("passage 0.50 wide"), "{hints}");
     assert!(hints.contains("train.shaping"), "{hints}");
+    assert!(hints.contains("env.r_collision = -1 "), "{hints}");
     assert_eq!(
         hints.contains("train.curriculum"),
         d.training_reached == 0,
