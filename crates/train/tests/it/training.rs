@@ -491,26 +491,7 @@ fn the_defaults_learn_a_detour_round_alternating_walls() {
         })
         .expect("valid test map"),
     );
-    let config = RunConfig::new(Algo::HerSac)
-        .with_sets(&["episodes=150".to_string()])
-        .expect("sets");
-    // Two threads per update (the same results bit for bit as one): the suite's longest test.
-    let optimal = validate_reachable(&map).expect("reachable").length;
-    let trainer = Trainer::new(config, map, optimal)
-        .expect("trainer")
-        .with_threads(2);
-    let mut rec = Recorder::default();
-    trainer
-        .run(&mut [&mut rec as &mut dyn Callback])
-        .expect("training runs");
-    let s = rec.summary.expect("summary");
-    assert!(s.final_success, "not solved in 150 episodes: {s:?}");
-    assert!(
-        s.final_path_length < 1.25 * s.optimal_path_length,
-        "path {} against the optimum {}",
-        s.final_path_length,
-        s.optimal_path_length
-    );
+    let s = solved_by_the_defaults(map, 150, 1.25);
     let cut = s.final_shortcut_length.expect("a shortcut path on success");
     assert!(cut <= s.final_path_length + 1e-9 && cut >= s.optimal_path_length - 1e-6);
 }
@@ -530,8 +511,15 @@ fn the_defaults_learn_a_narrow_door_far_off_the_straight_line() {
             max: [5.0, 9.0],
         }],
     );
+    solved_by_the_defaults(map, 120, 1.15);
+}
+
+/// Trains her-sac with rlpath's defaults for `episodes` on `map` and checks that the run
+/// ends solved with a final path under `max_ratio` x the optimum. Two threads per update
+/// (the same results bit for bit as one): these are the suite's longest tests.
+fn solved_by_the_defaults(map: Arc<Map>, episodes: usize, max_ratio: f64) -> rlpath_train::Summary {
     let config = RunConfig::new(Algo::HerSac)
-        .with_sets(&["episodes=120".to_string()])
+        .with_sets(&[format!("episodes={episodes}")])
         .expect("sets");
     let optimal = validate_reachable(&map).expect("reachable").length;
     let trainer = Trainer::new(config, map, optimal)
@@ -542,13 +530,14 @@ fn the_defaults_learn_a_narrow_door_far_off_the_straight_line() {
         .run(&mut [&mut rec as &mut dyn Callback])
         .expect("training runs");
     let s = rec.summary.expect("summary");
-    assert!(s.final_success, "not solved in 120 episodes: {s:?}");
+    assert!(s.final_success, "not solved in {episodes} episodes: {s:?}");
     assert!(
-        s.final_path_length < 1.15 * s.optimal_path_length,
+        s.final_path_length < max_ratio * s.optimal_path_length,
         "path {} against the optimum {}",
         s.final_path_length,
         s.optimal_path_length
     );
+    s
 }
 
 /// A run that ends unsolved says why and what to try: here a wall with a door of 0.5 free
