@@ -120,8 +120,10 @@ fn learns_to_reach_the_goal_on_an_open_map(algo: Algo) {
         // The paper's observation and blocked-move cost: this tests the algorithms, not
         // the encoding. (With rlpath's -1 for a blocked move and these 30-step episodes,
         // TD3 and DDPG end more of these short runs pushing against the border: her-td3
-        // 1 of 4 here against 4 of 4; on map1 and map2 with all of rlpath's defaults they
-        // do as well as with -10 or better, BENCHMARKS.md "The defaults become G".)
+        // 1 of 4 here against 4 of 4; on map1 and map2, seeds 0-1, with all of rlpath's
+        // defaults they solve as many runs as with the defaults before or more, her-td3 2
+        // of 4 against 1 and her-ddpg 2 of 4 against 2: BENCHMARKS.md "The defaults
+        // become G".)
         let config = tiny(100, seed)
             .with_set("observation.kind=position")
             .and_then(|c| c.with_set("env.r_collision=-10"))
@@ -464,8 +466,8 @@ fn curriculum_starts_reach_the_goal_round_a_wall_before_any_learning() {
 
 /// rlpath's defaults learn a detour round two walls that alternate from the borders (the
 /// straight line crosses both; the shortest path is twice as long), within 150 episodes
-/// (they solve it at episode 140 and 110 on seeds 0 and 1; BENCHMARKS.md, "Per-map
-/// learning on hard maps").
+/// (they solve it at episode 140 and 110 on seeds 0 and 1; BENCHMARKS.md, "The defaults
+/// become G").
 #[test]
 fn the_defaults_learn_a_detour_round_alternating_walls() {
     let map = Arc::new(
@@ -498,9 +500,9 @@ fn the_defaults_learn_a_detour_round_alternating_walls() {
 
 /// rlpath's defaults learn a wall with one door at its far end, 0.5 free for the robot's
 /// centre (the shortest path 19.3 long against 8 for the straight line), within 120
-/// episodes: seeds 0, 1 and 2 solve it at episode 80, 60 and 80 (BENCHMARKS.md, "Per-map
-/// learning on hard maps"; the defaults before the shaping and the cheap blocked move had
-/// not by episode 200).
+/// episodes: seeds 0, 1 and 2 solve it at episode 80, 60 and 80 (BENCHMARKS.md, "The
+/// defaults become G"; the defaults before the shaping and the cheap blocked move had not
+/// on seed 0 by episode 200).
 #[test]
 fn the_defaults_learn_a_narrow_door_far_off_the_straight_line() {
     let map = open_map(
