@@ -24,6 +24,19 @@ fn open_map(size: f64, goal: [f64; 2], obstacles: Vec<ObstacleSpec>) -> Arc<Map>
     )
 }
 
+/// A 10 x 10 world with a wall from the bottom to 9 between the start (1, 1) and the goal
+/// (9, 1): its door at the top is 0.5 free for the robot's centre.
+fn door_map() -> Arc<Map> {
+    open_map(
+        10.0,
+        [9.0, 1.0],
+        vec![ObstacleSpec {
+            min: [4.0, 0.0],
+            max: [5.0, 9.0],
+        }],
+    )
+}
+
 /// A small, fast configuration: small networks, early and frequent updates.
 fn tiny(episodes: usize, seed: u64) -> RunConfig {
     let sets = [
@@ -505,14 +518,7 @@ fn the_defaults_learn_a_detour_round_alternating_walls() {
 /// on seed 0 by episode 200).
 #[test]
 fn the_defaults_learn_a_narrow_door_far_off_the_straight_line() {
-    let map = open_map(
-        10.0,
-        [9.0, 1.0],
-        vec![ObstacleSpec {
-            min: [4.0, 0.0],
-            max: [5.0, 9.0],
-        }],
-    );
+    let map = door_map();
     solved_by_the_defaults(map, 120, 1.15);
 }
 
@@ -547,14 +553,7 @@ fn solved_by_the_defaults(map: Arc<Map>, episodes: usize, max_ratio: f64) -> rlp
 /// and a budget too small to find it.
 #[test]
 fn an_unsolved_run_says_why_and_what_to_try() {
-    let map = open_map(
-        10.0,
-        [9.0, 1.0],
-        vec![ObstacleSpec {
-            min: [4.0, 0.0],
-            max: [5.0, 9.0],
-        }],
-    );
+    let map = door_map();
     // The paper's task: no shaping, and a blocked move costs 10 (rlpath's defaults shape and
     // charge 1, so those two hints would not be given).
     let config = tiny(6, 0)
