@@ -5,6 +5,7 @@
 //! - [`Sac`] with [`SacForm::Paper`] (value network, the HER-SAC paper's equations) and
 //!   [`SacForm::Modern`] (twin target critics); [`Td3`], with DDPG as [`Td3Config::ddpg`].
 //! - [`Agent`]: the interface the trainer drives; [`UpdateStats`], [`AgentError`].
+//! - [`Discount`]: `gamma`, a number or `"auto"` (a horizon that follows the map).
 //! - [`noise`]: coloured (temporally correlated) exploration noise, [`noise::ColoredNoise`].
 //! - [`squash`]: the tanh-squashed Gaussian head; [`Critics`]: one or two Q networks;
 //!   [`losses`]: the losses and the Bellman target.
@@ -21,6 +22,7 @@
 
 pub mod agent;
 pub mod critics;
+pub mod discount;
 mod helper;
 pub mod losses;
 pub mod net;
@@ -33,5 +35,6 @@ pub mod tensors;
 
 pub use agent::{Agent, AgentError, AgentRng, UpdateStats};
 pub use critics::Critics;
+pub use discount::Discount;
 pub use sac::{Sac, SacConfig, SacForm};
 pub use td3::{Td3, Td3Config};

@@ -25,6 +25,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::agent::{finite, finite_params, Agent, AgentError, AgentRng, UpdateStats};
 use crate::critics::Critics;
+use crate::discount::Discount;
 use crate::losses::{actor_loss, bellman_targets, mse, temperature};
 use crate::net::{Net, Trained};
 use crate::nn::{Activation, Adam, AdamConfig, NnError};
@@ -60,8 +61,10 @@ pub struct SacConfig {
     pub critic_lr: f64,
     /// Adam learning rate of `log alpha` (when learned).
     pub alpha_lr: f64,
-    /// Discount factor.
-    pub gamma: f64,
+    /// Discount factor: a number, or `"auto"` ([`Discount`]), which the trainer resolves
+    /// on its map before building the agent (an agent built without one uses `auto`'s
+    /// floor).
+    pub gamma: Discount,
     /// Polyak coefficient of the target networks.
     pub tau: f64,
     /// Initial (or fixed) entropy temperature.
@@ -84,7 +87,7 @@ impl Default for SacConfig {
             actor_lr: 1e-3,
             critic_lr: 1e-3,
             alpha_lr: 1e-3,
-            gamma: 0.98,
+            gamma: Discount::Fixed(0.98),
             // The paper's is 0.005 (configs/paper/); 0.01 let values spread back from the
             // goal faster on held-out maps (BENCHMARKS.md, "Learning").
             tau: 0.01,
@@ -142,18 +145,20 @@ impl SacConfig {
 }
 
 /// Checks the fields every algorithm has.
-pub(crate) fn check_common(hidden: &[usize], gamma: f64, tau: f64) -> Result<(), FieldError> {
+pub(crate) fn check_common(hidden: &[usize], gamma: Discount, tau: f64) -> Result<(), FieldError> {
     if hidden.is_empty() || hidden.len() > 16 || hidden.iter().any(|&h| h == 0 || h > 4096) {
         return Err(FieldError::new(
             "hidden",
             format!("must list 1 to 16 layer sizes in 1..=4096, found {hidden:?}"),
         ));
     }
-    if !(gamma.is_finite() && (0.0..=1.0).contains(&gamma)) {
-        return Err(FieldError::new(
-            "gamma",
-            format!("must be in [0, 1], found {gamma}"),
-        ));
+    if let Discount::Fixed(g) = gamma {
+        if !(g.is_finite() && (0.0..=1.0).contains(&g)) {
+            return Err(FieldError::new(
+                "gamma",
+                format!("must be in [0, 1] or \"auto\", found {g}"),
+            ));
+        }
     }
     if !(tau.is_finite() && tau > 0.0 && tau <= 1.0) {
         return Err(FieldError::new(
@@ -356,7 +361,7 @@ impl Sac {
         rng: &mut AgentRng,
     ) -> Result<UpdateStats, AgentError> {
         let n = batch.size;
-        let gamma = self.config.gamma as f32;
+        let gamma = self.config.gamma.fixed() as f32;
         let alpha = self.log_alpha.exp();
         // Target: y = r + gamma (1 - terminated) (min Q_target(s', a') - alpha log pi(a'|s')).
         self.sample_policy(&batch.next_obs, n, rng, true);
@@ -400,7 +405,7 @@ impl Sac {
         rng: &mut AgentRng,
     ) -> Result<UpdateStats, AgentError> {
         let n = batch.size;
-        let gamma = self.config.gamma as f32;
+        let gamma = self.config.gamma.fixed() as f32;
         let alpha = self.log_alpha.exp();
         let inv_b = 1.0 / n as f32;
         // a~ ~ pi(.|s); min Q(s, a~) and its action gradient at the current critics.

@@ -15,6 +15,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::agent::{finite, finite_params, Agent, AgentError, AgentRng, UpdateStats};
 use crate::critics::Critics;
+use crate::discount::Discount;
 use crate::losses::bellman_targets;
 use crate::net::{Net, Trained};
 use crate::nn::{Activation, NnError};
@@ -36,8 +37,10 @@ pub struct Td3Config {
     pub actor_lr: f64,
     /// Adam learning rate of the critics.
     pub critic_lr: f64,
-    /// Discount factor.
-    pub gamma: f64,
+    /// Discount factor: a number, or `"auto"` ([`Discount`]), which the trainer resolves
+    /// on its map before building the agent (an agent built without one uses `auto`'s
+    /// floor).
+    pub gamma: Discount,
     /// Polyak coefficient of the target networks.
     pub tau: f64,
     /// Number of critics: 2 (TD3) or 1 (DDPG).
@@ -59,7 +62,7 @@ impl Default for Td3Config {
             hidden: vec![128, 128],
             actor_lr: 1e-3,
             critic_lr: 1e-3,
-            gamma: 0.98,
+            gamma: Discount::Fixed(0.98),
             tau: 0.005,
             n_critics: 2,
             policy_delay: 2,
@@ -228,7 +231,7 @@ impl Agent for Td3 {
     fn update(&mut self, batch: &Batch, rng: &mut AgentRng) -> Result<UpdateStats, AgentError> {
         let n = batch.size;
         let a = self.act_dim;
-        let gamma = self.config.gamma as f32;
+        let gamma = self.config.gamma.fixed() as f32;
         // Target actions with smoothing noise, then the clipped double-Q target.
         let mu_t = self.actor_target.forward(&batch.next_obs, n);
         self.next_act[..n * a].copy_from_slice(mu_t);

@@ -7,12 +7,14 @@
 //! the narrowest passage that path goes through ([`Map::passage_width`]); then the
 //! configuration changes that address what it found, most likely first.
 
+use rlpath_agents::Discount;
 use rlpath_env::MaxSteps;
 use rlpath_map::{Map, Point};
 use rlpath_worlds::GoalDistance;
 use serde::{Deserialize, Serialize};
 
 use crate::config::RunConfig;
+use crate::learner::{configured_discount, section};
 
 /// Training episodes counted as the end of the run for [`Diagnosis::recent_reached`].
 pub const RECENT_EPISODES: usize = 100;
@@ -134,6 +136,19 @@ impl Diagnosis {
                 self.optimal_steps.ceil(),
                 self.step_limit
             ));
+        }
+        if let Discount::Fixed(g) = configured_discount(config) {
+            let horizon = 1.0 / (1.0 - g);
+            let needs = Discount::AUTO_HORIZONS * self.optimal_steps.ceil();
+            if g < 1.0 && horizon < needs {
+                let key = format!("{}.gamma", section(config.algo));
+                hints.push(format!(
+                    "{key} = \"auto\" (the discount follows the map): {key} = {g} looks about \
+                     {horizon:.0} steps ahead, and the shortest path takes {:.0}, so the \
+                     goal's reward fades before it reaches the start",
+                    self.optimal_steps.ceil()
+                ));
+            }
         }
         if config.train.shaping.is_none() {
             let why = if self.training_reached == 0 {

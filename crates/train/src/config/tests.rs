@@ -407,3 +407,33 @@ fn shaping_is_on_by_default_and_none_turns_it_off_in_files_and_sets() {
     assert_eq!(e.key.as_deref(), Some("train.shaping"), "{e}");
     assert!(e.to_string().contains("\"none\""), "{e}");
 }
+
+#[test]
+fn a_discount_is_a_number_or_auto_in_files_and_sets() {
+    use rlpath_agents::Discount;
+    let sets = |sets: &[&str]| {
+        RunConfig::resolve(
+            Some(Algo::HerSac),
+            None,
+            &sets.iter().map(|s| s.to_string()).collect::<Vec<_>>(),
+        )
+    };
+    let auto = sets(&["sac.gamma=auto", "td3.gamma=\"auto\""]).unwrap();
+    assert_eq!(
+        (auto.sac.gamma, auto.td3.gamma),
+        (Discount::Auto, Discount::Auto)
+    );
+    let text = auto.to_toml();
+    assert!(text.contains("gamma = \"auto\""), "{text}");
+    assert_eq!(RunConfig::from_toml(&text, None).unwrap(), auto);
+    assert_eq!(
+        sets(&["sac.gamma=0.99"]).unwrap().sac.gamma,
+        Discount::Fixed(0.99)
+    );
+    for bad in ["sac.gamma=long", "sac.gamma=1.5", "ddpg.gamma=-0.1"] {
+        let e = sets(&[bad]).unwrap_err();
+        let key = bad.split('=').next().unwrap();
+        assert_eq!(e.key.as_deref(), Some(key), "{bad}: {e}");
+        assert!(e.to_string().contains("auto"), "{bad}: {e}");
+    }
+}

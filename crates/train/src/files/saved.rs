@@ -108,7 +108,8 @@ impl SavedRun {
     pub fn agent(&self) -> Result<Box<dyn Agent>, TrainError> {
         let path = self.dir.join(CHECKPOINT_FILE);
         let mut streams = Streams::new(self.config.seed);
-        let mut agent = build_agent(&self.config, self.identity.obs_dim, &mut streams.init);
+        // The discount does not act: `"auto"` need not be resolved on the run's map.
+        let mut agent = build_agent(&self.config, self.identity.obs_dim, None, &mut streams.init);
         let built_tensors = agent.tensors();
         let built = network_shapes(&built_tensors);
         let expected = Expected {

@@ -50,11 +50,17 @@ impl<'t> Session<'t> {
         let (obs_dim, observation_dim, act_dim) =
             (env.obs_dim(), env.observation_dim(), env.action_dim());
         let mut rng = Streams::new(cfg.seed);
-        let mut agent = build_agent(cfg, obs_dim, &mut rng.init);
+        // `gamma = "auto"` follows the run's one map (its optimal number of steps, as the
+        // step limit counts them); over many maps it is its floor.
+        let optimal_steps = trainer
+            .worlds
+            .is_none()
+            .then(|| (trainer.optimal_path_length / env.max_action()).ceil());
+        let mut agent = build_agent(cfg, obs_dim, optimal_steps, &mut rng.init);
         agent.set_threads(trainer.threads);
         let buffer = HerBuffer::new(
             cfg.replay_for_algo(),
-            discount(cfg),
+            discount(cfg, optimal_steps),
             observation_dim,
             act_dim,
             env.reward_fn(),

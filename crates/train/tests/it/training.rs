@@ -7,7 +7,7 @@ use rlpath_map::{Map, MapSpec, ObstacleSpec};
 use rlpath_planners::validate_reachable;
 use rlpath_train::{Algo, Callback, EpisodeRecord, Recorder, RunConfig, RunDir, SavedRun, Trainer};
 
-fn open_map(size: f64, goal: [f64; 2], obstacles: Vec<ObstacleSpec>) -> Arc<Map> {
+pub(crate) fn open_map(size: f64, goal: [f64; 2], obstacles: Vec<ObstacleSpec>) -> Arc<Map> {
     Arc::new(
         Map::new(MapSpec {
             name: "open".into(),
@@ -38,7 +38,7 @@ fn door_map() -> Arc<Map> {
 }
 
 /// A small, fast configuration: small networks, early and frequent updates.
-fn tiny(episodes: usize, seed: u64) -> RunConfig {
+pub(crate) fn tiny(episodes: usize, seed: u64) -> RunConfig {
     let sets = [
         format!("episodes={episodes}"),
         format!("seed={seed}"),
@@ -59,7 +59,7 @@ fn with_algo(algo: Algo, config: RunConfig) -> RunConfig {
     RunConfig { algo, ..config }
 }
 
-fn train(algo: Algo, config: RunConfig, map: Arc<Map>) -> Recorder {
+pub(crate) fn train(algo: Algo, config: RunConfig, map: Arc<Map>) -> Recorder {
     let optimal = validate_reachable(&map).expect("reachable").length;
     let trainer = Trainer::new(with_algo(algo, config), map, optimal).expect("trainer");
     let mut rec = Recorder::default();
@@ -555,11 +555,13 @@ fn solved_by_the_defaults(map: Arc<Map>, episodes: usize, max_ratio: f64) -> rlp
 fn an_unsolved_run_says_why_and_what_to_try() {
     let map = door_map();
     // The paper's task: no shaping, and a blocked move costs 10 (rlpath's defaults shape and
-    // charge 1, so those two hints would not be given).
+    // charge 1, so those two hints would not be given); a discount that looks 10 steps ahead
+    // on a path of 20.
     let config = tiny(6, 0)
         .with_sets(&[
             "train.shaping=none".to_string(),
             "env.r_collision=-10".to_string(),
+            "sac.gamma=0.9".to_string(),
         ])
         .expect("sets");
     let s = train(Algo::HerSac, config, map.clone())
@@ -581,6 +583,7 @@ fn an_unsolved_run_says_why_and_what_to_try() {
     assert!(hints.contains("passage 0.50 wide"), "{hints}");
     assert!(hints.contains("train.shaping"), "{hints}");
     assert!(hints.contains("env.r_collision = -1 "), "{hints}");
+    assert!(hints.contains("sac.gamma = \"auto\""), "{hints}");
     assert_eq!(
         hints.contains("train.curriculum"),
         d.training_reached == 0,
