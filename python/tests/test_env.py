@@ -54,8 +54,9 @@ def test_the_same_seed_gives_the_same_episode(map1):
     assert not np.array_equal(a[0][0]["desired_goal"], c[0][0]["desired_goal"])
 
 
-# PATHWORLD.md's rewards (rlpath's defaults charge a blocked move -1, as any step).
-PAPER_REWARDS = {"env.r_collision": -10.0}
+# PATHWORLD.md's world where it matters here (rlpath's defaults charge a blocked move -1, as
+# any step, and limit a step's length to 1, not each component).
+PAPER_REWARDS = {"env.r_collision": -10.0, "env.action_clip": "box"}
 
 
 def test_a_step_follows_pathworld_rules(map1):
@@ -193,9 +194,10 @@ def test_bad_actions_raise_action_errors(map1, action, text):
     env.reset(seed=0)
     with pytest.raises(rlpath.ActionError, match=text):
         env.step(action)
-    # The state is unchanged: a good action still works from the start.
+    # The state is unchanged: a good action still works from the start (a diagonal step is
+    # at most 1 long under rlpath's default `env.action_clip = "disk"`).
     obs, *_ = env.step(np.array([1.0, 1.0]))
-    np.testing.assert_allclose(obs["achieved_goal"], [2.0, 2.0])
+    np.testing.assert_allclose(obs["achieved_goal"], [1.0 + 0.5**0.5] * 2)
 
 
 def test_sb3_check_env_passes(map1):

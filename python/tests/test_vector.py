@@ -64,9 +64,9 @@ def test_random_starts_are_redrawn_at_each_reset_and_seeded(map1):
 
 
 def test_final_info_reports_success_and_lengths(open10):
-    venv = PathWorldVecEnv(2, map=open10, config={"observation.kind": "position"})
+    venv = PathWorldVecEnv(2, map=open10, config={"observation.kind": "position", "env.action_clip": "box"})
     venv.reset(seed=0)
-    # (1,1) -> (7,6): five diagonal steps then one along x.
+    # (1,1) -> (7,6): five diagonal steps (each component clipped to 1) then one along x.
     for a in [[1.0, 1.0]] * 5:
         obs, r, te, tr, info = venv.step(np.array([a, [0.0, 0.0]]))
     obs, r, te, tr, info = venv.step(np.array([[1.0, 0.0], [0.0, 0.0]]))

@@ -87,7 +87,10 @@ impl Default for SacConfig {
             actor_lr: 1e-3,
             critic_lr: 1e-3,
             alpha_lr: 1e-3,
-            gamma: Discount::Fixed(0.98),
+            // The paper's is 0.98 (configs/paper/); "auto" is 0.98 on maps whose
+            // optimal path takes at most 25 steps, and looks further ahead on longer ones
+            // (BENCHMARKS.md, "Candidate I").
+            gamma: Discount::Auto,
             // The paper's is 0.005 (configs/paper/); 0.01 let values spread back from the
             // goal faster on held-out maps (BENCHMARKS.md, "Learning").
             tau: 0.01,

@@ -62,7 +62,10 @@ impl Default for Td3Config {
             hidden: vec![128, 128],
             actor_lr: 1e-3,
             critic_lr: 1e-3,
-            gamma: Discount::Fixed(0.98),
+            // The paper's is 0.98 (configs/paper/); "auto" is 0.98 on maps whose
+            // optimal path takes at most 25 steps, and looks further ahead on longer ones
+            // (BENCHMARKS.md, "Candidate I").
+            gamma: Discount::Auto,
             tau: 0.005,
             n_critics: 2,
             policy_delay: 2,

@@ -152,15 +152,18 @@ pub struct EnvConfig {
 
 impl Default for EnvConfig {
     /// rlpath's defaults: [`EnvConfig::paper`] with `max_steps = "auto"` (3 x the optimal
-    /// number of steps, at least the paper's 100: on map1 and map2 the paper's 100) and
+    /// number of steps, at least the paper's 100: on map1 and map2 the paper's 100),
     /// `r_collision = -1` (a blocked move stays put and costs what any step costs; in this
     /// deterministic world a blocked move never helps, so the optimal policies are the
-    /// same, but an exploring policy loses less by probing a narrow door). Measured on
-    /// `bench/hard/`, BENCHMARKS.md "Candidate G".
+    /// same, but an exploring policy loses less by probing a narrow door) and
+    /// `action_clip = "disk"` (a step at most `max_action` long, so that the fewest steps
+    /// are the shortest path). Measured on `bench/hard/`, BENCHMARKS.md "Candidate G" and
+    /// "Candidate I".
     fn default() -> Self {
         Self {
             max_steps: MaxSteps::Auto,
             r_collision: -1.0,
+            action_clip: ActionClip::Disk,
             ..Self::paper()
         }
     }
@@ -225,11 +228,15 @@ mod tests {
             EnvConfig {
                 max_steps: MaxSteps::Fixed(100),
                 r_collision: -10.0,
+                action_clip: ActionClip::Box,
                 ..d
             },
             c
         );
-        assert_eq!((d.max_steps, d.r_collision), (MaxSteps::Auto, -1.0));
+        assert_eq!(
+            (d.max_steps, d.r_collision, d.action_clip),
+            (MaxSteps::Auto, -1.0, ActionClip::Disk)
+        );
     }
 
     #[test]

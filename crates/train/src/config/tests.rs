@@ -392,15 +392,23 @@ fn shaping_is_on_by_default_and_none_turns_it_off_in_files_and_sets() {
     let legacy = text.replace("shaping = \"none\"\n", "");
     assert_ne!(legacy, text);
     assert_eq!(RunConfig::from_toml(&legacy, None).unwrap(), off);
-    // The hash leaves the word out: a paper run's hash is what it was before (a pin taken
-    // with the binary of commit 08eff34, `rlpath train --config configs/paper/her-sac.toml
-    // --episodes 220 --seed 1`).
+    // The hash leaves the word out, as runs written before shaping was the default did. A
+    // pin of `rlpath train --config configs/paper/her-sac.toml --episodes 220 --seed 1`:
+    // 91b9ba71f97261a7 from 08eff34 until `td3.gamma` and `ddpg.gamma` (sections this run
+    // does not use, which the paper's SAC files leave to the defaults) became "auto"; its
+    // episodes stayed the same byte for byte (BENCHMARKS.md, "Candidate I").
     let paper = resolve(
         Some(&configs().join("paper/her-sac.toml")),
         &["episodes=220", "seed=1"],
     );
     assert_eq!(paper.train.shaping, None);
-    assert_eq!(paper.hash(), "91b9ba71f97261a7");
+    let text = paper.to_toml();
+    assert!(text.contains("\nshaping = \"none\"\n"), "{text}");
+    assert_eq!(
+        paper.hash(),
+        rlpath_core::fnv1a64_hex(text.replacen("\nshaping = \"none\"\n", "\n", 1).as_bytes())
+    );
+    assert_eq!(paper.hash(), "2ca1c5d40a9f80db");
     // Anything else is named.
     let e =
         RunConfig::resolve(Some(Algo::HerSac), None, &["train.shaping=off".into()]).unwrap_err();

@@ -554,13 +554,14 @@ fn solved_by_the_defaults(map: Arc<Map>, episodes: usize, max_ratio: f64) -> rlp
 #[test]
 fn an_unsolved_run_says_why_and_what_to_try() {
     let map = door_map();
-    // The paper's task: no shaping, and a blocked move costs 10 (rlpath's defaults shape and
-    // charge 1, so those two hints would not be given); a discount that looks 10 steps ahead
-    // on a path of 20.
+    // The paper's task: no shaping, a blocked move costs 10 (rlpath's defaults shape and
+    // charge 1, so those two hints would not be given), each action component clipped; and
+    // a discount that looks 10 steps ahead on a path of 20.
     let config = tiny(6, 0)
         .with_sets(&[
             "train.shaping=none".to_string(),
             "env.r_collision=-10".to_string(),
+            "env.action_clip=box".to_string(),
             "sac.gamma=0.9".to_string(),
         ])
         .expect("sets");
@@ -577,7 +578,10 @@ fn an_unsolved_run_says_why_and_what_to_try() {
     let p = d.narrowest_passage.expect("the path bends at the door");
     assert!((p.width - 0.5).abs() < 1e-9 && p.at[1] == 9.25, "{p:?}");
     let r = d.remaining.expect("the end is connected to the goal");
-    assert!(r > 0.0 && r <= optimal + 1e-9, "{r} of {optimal}");
+    // The end may lie farther from the goal than the start: progress is then 0.
+    assert!(r > 0.0 && r.is_finite(), "{r} of {optimal}");
+    let progress = d.progress.expect("a progress");
+    assert!((progress - (1.0 - r / optimal).clamp(0.0, 1.0)).abs() < 1e-12);
     let hints = d.hints.join("\n");
     assert!(hints.contains("env.max_steps = \"auto\""), "{hints}");
     assert!(hints.contains("passage 0.50 wide"), "{hints}");
