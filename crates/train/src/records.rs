@@ -129,6 +129,13 @@ pub struct Summary {
     /// map with movers (the cuts are tested against the static map only).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub final_shortcut_length: Option<f64>,
+    /// The discount the learner used: its `gamma`, with `"auto"` resolved on the run's map
+    /// (absent from summaries written before the option existed).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub discount: Option<f64>,
+    /// One map: the step limit of its episodes, with `env.max_steps = "auto"` resolved.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub step_limit: Option<u32>,
     /// One map, the final greedy episode failed: why, and what to try.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub diagnosis: Option<Diagnosis>,

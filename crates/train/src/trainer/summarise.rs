@@ -63,6 +63,8 @@ impl Session<'_> {
             // Shortcuts are cut against the static map: with movers they could meet one.
             final_shortcut_length: (!many && last.record.success && self.map.movers().is_empty())
                 .then(|| polyline_length(&shortcut_path(self.map, &final_rollout.waypoints))),
+            discount: Some(self.buffer.discount()),
+            step_limit: (!many).then(|| self.eval_env.step_limit()),
             diagnosis: (!many && !last.record.success).then(|| {
                 let greedy = GreedyEpisode {
                     waypoints: &final_rollout.waypoints,
