@@ -46,21 +46,6 @@ impl Discount {
     }
 }
 
-impl From<f64> for Discount {
-    fn from(g: f64) -> Self {
-        Discount::Fixed(g)
-    }
-}
-
-impl fmt::Display for Discount {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            Discount::Fixed(g) => write!(f, "{g}"),
-            Discount::Auto => f.write_str("auto"),
-        }
-    }
-}
-
 impl Serialize for Discount {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         match self {

@@ -56,6 +56,13 @@ pub enum MaxSteps {
     Auto,
 }
 
+/// The fewest steps of at most `max_action` that cover a path `optimal_length` long (rounded
+/// up): what every `"auto"` setting that follows the map counts (the step limit, the
+/// discount).
+pub fn optimal_steps(optimal_length: f64, max_action: f64) -> f64 {
+    (optimal_length / max_action).ceil()
+}
+
 impl MaxSteps {
     /// How many optimal paths' worth of steps `auto` allows.
     pub const AUTO_FACTOR: f64 = 3.0;
@@ -67,7 +74,7 @@ impl MaxSteps {
         match self {
             MaxSteps::Fixed(n) => n,
             MaxSteps::Auto => {
-                let steps = (optimal_length / max_action).ceil();
+                let steps = optimal_steps(optimal_length, max_action);
                 let auto = if steps.is_finite() {
                     (Self::AUTO_FACTOR * steps).min(1e6) as u32
                 } else {

@@ -24,7 +24,7 @@ pub mod traits;
 pub mod vec;
 pub mod world;
 
-pub use config::{ActionClip, EnvConfig, MaxSteps};
+pub use config::{optimal_steps, ActionClip, EnvConfig, MaxSteps};
 pub use error::{Error, ErrorKind};
 pub use obs::{scale, unscale, ObservationBuilder, ObservationConfig};
 pub use reward::RewardFn;

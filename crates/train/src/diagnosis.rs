@@ -14,7 +14,7 @@ use rlpath_worlds::GoalDistance;
 use serde::{Deserialize, Serialize};
 
 use crate::config::RunConfig;
-use crate::learner::{configured_discount, section};
+use crate::learner::configured_discount;
 
 /// Training episodes counted as the end of the run for [`Diagnosis::recent_reached`].
 pub const RECENT_EPISODES: usize = 100;
@@ -137,16 +137,15 @@ impl Diagnosis {
                 self.step_limit
             ));
         }
-        if let Discount::Fixed(g) = configured_discount(config) {
+        if let (section, Discount::Fixed(g)) = configured_discount(config) {
             let horizon = 1.0 / (1.0 - g);
-            let needs = Discount::AUTO_HORIZONS * self.optimal_steps.ceil();
-            if g < 1.0 && horizon < needs {
-                let key = format!("{}.gamma", section(config.algo));
+            let steps = self.optimal_steps.ceil();
+            if g < 1.0 && horizon < Discount::AUTO_HORIZONS * steps {
+                let key = format!("{section}.gamma");
                 hints.push(format!(
                     "{key} = \"auto\" (the discount follows the map): {key} = {g} looks about \
-                     {horizon:.0} steps ahead, and the shortest path takes {:.0}, so the \
-                     goal's reward fades before it reaches the start",
-                    self.optimal_steps.ceil()
+                     {horizon:.0} steps ahead, and the shortest path takes {steps:.0}, so the \
+                     goal's reward fades before it reaches the start"
                 ));
             }
         }

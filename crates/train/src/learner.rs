@@ -45,22 +45,13 @@ pub fn build_agent(
     }
 }
 
-/// The configuration section of `algo`'s learner: `sac`, `td3` or `ddpg`.
-pub fn section(algo: Algo) -> &'static str {
-    match algo {
-        Algo::Sac | Algo::HerSac | Algo::SacV1 | Algo::HerSacV1 => "sac",
-        Algo::Td3 | Algo::HerTd3 => "td3",
-        Algo::Ddpg | Algo::HerDdpg => "ddpg",
-    }
-}
-
-/// The discount the run's learner is configured with (`sac.gamma`, `td3.gamma` or
-/// `ddpg.gamma`), before it is resolved on a map.
-pub fn configured_discount(config: &RunConfig) -> Discount {
+/// The configuration section of the run's learner (`sac`, `td3` or `ddpg`) and the discount
+/// it is configured with there (its `gamma`), before it is resolved on a map.
+pub fn configured_discount(config: &RunConfig) -> (&'static str, Discount) {
     match config.algo {
-        Algo::Sac | Algo::HerSac | Algo::SacV1 | Algo::HerSacV1 => config.sac.gamma,
-        Algo::Td3 | Algo::HerTd3 => config.td3.gamma,
-        Algo::Ddpg | Algo::HerDdpg => config.ddpg.gamma,
+        Algo::Sac | Algo::HerSac | Algo::SacV1 | Algo::HerSacV1 => ("sac", config.sac.gamma),
+        Algo::Td3 | Algo::HerTd3 => ("td3", config.td3.gamma),
+        Algo::Ddpg | Algo::HerDdpg => ("ddpg", config.ddpg.gamma),
     }
 }
 
@@ -68,5 +59,5 @@ pub fn configured_discount(config: &RunConfig) -> Discount {
 /// steps; `None` (training over many maps, or an agent loaded only to act) resolves
 /// `"auto"` to its floor.
 pub fn discount(config: &RunConfig, optimal_steps: Option<f64>) -> f64 {
-    configured_discount(config).value(optimal_steps)
+    configured_discount(config).1.value(optimal_steps)
 }

@@ -6,6 +6,12 @@ fn configs() -> std::path::PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs")
 }
 
+/// `--algo her-sac` with `file` and `sets`, resolved.
+fn her_sac(file: Option<&Path>, sets: &[&str]) -> Result<RunConfig, ConfigError> {
+    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    RunConfig::resolve(Some(Algo::HerSac), file, &sets)
+}
+
 /// The algorithm a bundled per-algorithm file is for (`her-sac.toml`).
 fn algo_of(path: &Path) -> Algo {
     let stem = path.file_stem().map(|n| n.to_string_lossy().into_owned());
@@ -315,13 +321,7 @@ fn validation_names_the_key() {
 
 #[test]
 fn shaping_and_curriculum_are_checked_and_named_in_full() {
-    let set = |s: &[&str]| {
-        RunConfig::resolve(
-            Some(Algo::HerSac),
-            None,
-            &s.iter().map(|s| s.to_string()).collect::<Vec<_>>(),
-        )
-    };
+    let set = |s: &[&str]| her_sac(None, s);
     let c = set(&[
         "train.shaping={ potential = \"geodesic\" }",
         "train.curriculum={ along = \"path\", jitter = 0.1 }",
@@ -364,14 +364,7 @@ fn shaping_and_curriculum_are_checked_and_named_in_full() {
 
 #[test]
 fn shaping_is_on_by_default_and_none_turns_it_off_in_files_and_sets() {
-    let resolve = |file: Option<&Path>, sets: &[&str]| {
-        RunConfig::resolve(
-            Some(Algo::HerSac),
-            file,
-            &sets.iter().map(|s| s.to_string()).collect::<Vec<_>>(),
-        )
-        .unwrap()
-    };
+    let resolve = |file: Option<&Path>, sets: &[&str]| her_sac(file, sets).unwrap();
     let on = Some(rlpath_worlds::Shaping::default());
     assert_eq!(RunConfig::new(Algo::HerSac).train.shaping, on);
     assert_eq!(resolve(None, &[]).train.shaping, on);
@@ -419,13 +412,7 @@ fn shaping_is_on_by_default_and_none_turns_it_off_in_files_and_sets() {
 #[test]
 fn a_discount_is_a_number_or_auto_in_files_and_sets() {
     use rlpath_agents::Discount;
-    let sets = |sets: &[&str]| {
-        RunConfig::resolve(
-            Some(Algo::HerSac),
-            None,
-            &sets.iter().map(|s| s.to_string()).collect::<Vec<_>>(),
-        )
-    };
+    let sets = |sets: &[&str]| her_sac(None, sets);
     let auto = sets(&["sac.gamma=auto", "td3.gamma=\"auto\""]).unwrap();
     assert_eq!(
         (auto.sac.gamma, auto.td3.gamma),

@@ -5,7 +5,7 @@ use std::time::Instant;
 
 use rlpath_agents::tensors::network_shapes;
 use rlpath_core::{Batch, TensorMap};
-use rlpath_env::{Env, GoalEnv, PathWorld};
+use rlpath_env::{optimal_steps, Env, GoalEnv, PathWorld};
 use rlpath_replay::HerBuffer;
 use rlpath_worlds::{Curriculum, GoalDistance};
 
@@ -52,15 +52,15 @@ impl<'t> Session<'t> {
         let mut rng = Streams::new(cfg.seed);
         // `gamma = "auto"` follows the run's one map (its optimal number of steps, as the
         // step limit counts them); over many maps it is its floor.
-        let optimal_steps = trainer
+        let map_steps = trainer
             .worlds
             .is_none()
-            .then(|| (trainer.optimal_path_length / env.max_action()).ceil());
-        let mut agent = build_agent(cfg, obs_dim, optimal_steps, &mut rng.init);
+            .then(|| optimal_steps(trainer.optimal_path_length, env.max_action()));
+        let mut agent = build_agent(cfg, obs_dim, map_steps, &mut rng.init);
         agent.set_threads(trainer.threads);
         let buffer = HerBuffer::new(
             cfg.replay_for_algo(),
-            discount(cfg, optimal_steps),
+            discount(cfg, map_steps),
             observation_dim,
             act_dim,
             env.reward_fn(),
