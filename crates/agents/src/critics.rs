@@ -116,11 +116,17 @@ impl Critics {
     /// Lets the per-critic work use up to `threads` threads (see the [module docs](self);
     /// the results do not depend on it).
     pub fn set_threads(&mut self, threads: usize) {
-        if threads <= 1 || self.online.len() < 2 {
+        if threads <= 1 {
             self.helper = None;
         } else if self.helper.is_none() {
             self.helper = Helper::new();
         }
+    }
+
+    /// The helper thread, when there is one: the agent's own passes (the actor's, the
+    /// value network's) use it too, between the critics' calls.
+    pub(crate) fn helper(&self) -> Option<&Helper> {
+        self.helper.as_ref()
     }
 
     pub fn len(&self) -> usize {
@@ -176,6 +182,7 @@ impl Critics {
         if weighted {
             self.td.resize(batch, 0.0);
         }
+        let inner = self.helper.as_ref().filter(|_| self.online.len() < 2);
         let td = &mut self.td;
         let pairs: Vec<_> = self.online.iter_mut().zip(&mut self.grad).collect();
         let mut td_slot = weighted.then_some(td);
@@ -197,7 +204,7 @@ impl Critics {
             } else {
                 mse(q, &y[..batch], scale, &mut grad[..batch])
             };
-            c.step(&grad[..batch]);
+            c.step_with(&grad[..batch], inner);
             (loss, q_sum)
         });
         let mut loss = 0.0f64;
@@ -264,9 +271,8 @@ impl Critics {
 
     /// Polyak-averages the targets towards the online critics.
     pub fn track(&mut self, tau: f32) {
-        for (t, c) in self.target.iter_mut().zip(&self.online) {
-            t.track(&c.net, tau);
-        }
+        let pairs: Vec<_> = self.target.iter_mut().zip(&self.online).collect();
+        each(pairs, self.helper.as_ref(), |(t, c)| t.track(&c.net, tau));
     }
 
     /// Checks every online critic's parameters (the targets are convex combinations of

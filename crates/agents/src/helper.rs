@@ -3,12 +3,15 @@
 //!
 //! Spawning a thread per call costs about 80 microseconds on the 2-core machine of
 //! BENCHMARKS.md, a fifth of a critic's pass, and waking a parked thread about 9 each
-//! way. So the helper stands, and after each job it spins for a while (`SPIN`) before
-//! parking: the next job of an update comes within a few hundred microseconds. The caller
+//! way (and far more under a hypervisor: on the KVM guest of 2026-12-21 an update with two
+//! threads that let the helper park between its jobs took 3.7 ms against 2.1 ms on one).
+//! So the helper stands, and after each job it spins for a while (`SPIN`) before parking;
+//! while the caller [holds](Helper::hold) it (for the length of one gradient update,
+//! whose jobs come a few hundred microseconds apart) neither side parks at all. The caller
 //! spins the same way while it waits for the helper's result.
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
-use std::sync::atomic::{AtomicU32, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU32, Ordering};
 use std::sync::{Arc, Mutex, PoisonError};
 use std::thread::{JoinHandle, Thread};
 use std::time::{Duration, Instant};
@@ -26,14 +29,16 @@ const SHUTDOWN: u32 = 4;
 
 struct Shared {
     state: AtomicU32,
+    /// While set (a [`Hold`] lives), neither side parks: more jobs are coming soon.
+    held: AtomicBool,
     job: Mutex<Option<Job>>,
     /// The thread waiting for the job's end.
     caller: Mutex<Option<Thread>>,
 }
 
-/// Spins (then parks) until `state` is one of `until`; returns it.
-fn wait_for(state: &AtomicU32, until: &[u32]) -> u32 {
-    let start = Instant::now();
+/// Spins (then parks, unless `held`) until `state` is one of `until`; returns it.
+fn wait_for(state: &AtomicU32, held: &AtomicBool, until: &[u32]) -> u32 {
+    let mut start = Instant::now();
     let mut spins = 0u32;
     loop {
         let s = state.load(Ordering::Acquire);
@@ -41,7 +46,13 @@ fn wait_for(state: &AtomicU32, until: &[u32]) -> u32 {
             return s;
         }
         spins = spins.wrapping_add(1);
-        if !spins.is_multiple_of(64) || start.elapsed() < SPIN {
+        if !spins.is_multiple_of(64) {
+            std::hint::spin_loop();
+        } else if held.load(Ordering::Relaxed) {
+            // Held: the spin's clock starts again when the hold ends.
+            start = Instant::now();
+            std::hint::spin_loop();
+        } else if start.elapsed() < SPIN {
             std::hint::spin_loop();
         } else {
             // Woken by the other side's `unpark`, which comes after its store of the
@@ -65,6 +76,7 @@ impl Helper {
     pub fn new() -> Option<Self> {
         let shared = Arc::new(Shared {
             state: AtomicU32::new(IDLE),
+            held: AtomicBool::new(false),
             job: Mutex::new(None),
             caller: Mutex::new(None),
         });
@@ -72,7 +84,7 @@ impl Helper {
         let thread = std::thread::Builder::new()
             .name("rlpath-helper".into())
             .spawn(move || loop {
-                if wait_for(&s.state, &[POSTED, SHUTDOWN]) == SHUTDOWN {
+                if wait_for(&s.state, &s.held, &[POSTED, SHUTDOWN]) == SHUTDOWN {
                     return;
                 }
                 let job = s.job.lock().unwrap_or_else(PoisonError::into_inner).take();
@@ -123,12 +135,13 @@ impl Helper {
         /// `here` too); `ok` says whether it finished without panicking.
         struct Wait<'a> {
             state: &'a AtomicU32,
+            held: &'a AtomicBool,
             ok: Option<bool>,
         }
         impl Wait<'_> {
             fn finish(&mut self) -> bool {
                 *self.ok.get_or_insert_with(|| {
-                    let s = wait_for(self.state, &[DONE, PANICKED]);
+                    let s = wait_for(self.state, self.held, &[DONE, PANICKED]);
                     self.state.store(IDLE, Ordering::Release);
                     s == DONE
                 })
@@ -141,6 +154,7 @@ impl Helper {
         }
         let mut wait = Wait {
             state: &sh.state,
+            held: &sh.held,
             ok: None,
         };
         let a = here();
@@ -150,6 +164,46 @@ impl Helper {
             (true, Some(b)) => (a, b),
             _ => panic!("a network pass on the helper thread panicked"),
         }
+    }
+}
+
+/// Runs `here` and `there`: side by side on `helper` when there is one, else `there`
+/// first and then `here` on this thread.
+pub(crate) fn join(
+    helper: Option<&Helper>,
+    mut here: impl FnMut(),
+    mut there: impl FnMut() + Send,
+) {
+    match helper {
+        Some(h) => {
+            h.join(here, there);
+        }
+        None => {
+            there();
+            here();
+        }
+    }
+}
+
+/// Keeps both sides of a [`Helper`] spinning instead of parking while it lives
+/// ([`Helper::hold`]).
+/// It shares the helper's state rather than borrowing the helper, so that the agent that
+/// owns the helper can be borrowed mutably meanwhile.
+pub(crate) struct Hold(Arc<Shared>);
+
+impl Drop for Hold {
+    fn drop(&mut self) {
+        self.0.held.store(false, Ordering::Relaxed);
+    }
+}
+
+impl Helper {
+    /// Neither side parks until the returned guard is dropped: for a burst of jobs (one
+    /// gradient update). Spinning keeps the helper's core busy, so hold only while work is
+    /// coming.
+    pub fn hold(&self) -> Hold {
+        self.shared.held.store(true, Ordering::Relaxed);
+        Hold(self.shared.clone())
     }
 }
 
@@ -191,6 +245,28 @@ mod tests {
         }
         assert_eq!(left, [101, 102, 103]);
         assert_eq!(right, [310, 320]);
+    }
+
+    #[test]
+    fn a_hold_keeps_jobs_running_and_ends_with_its_guard() {
+        let h = Helper::new().expect("a thread");
+        let hold = h.hold();
+        assert!(h.shared.held.load(Ordering::Relaxed));
+        for k in 0..20 {
+            if k % 5 == 0 {
+                // Longer than SPIN: a held helper is still spinning, and takes the job.
+                std::thread::sleep(Duration::from_millis(1));
+            }
+            assert_eq!(h.join(|| k, || k + 1), (k, k + 1));
+        }
+        drop(hold);
+        assert!(!h.shared.held.load(Ordering::Relaxed));
+        std::thread::sleep(Duration::from_millis(2));
+        assert_eq!(h.join(|| 1, || 2), (1, 2));
+        let mut order = Vec::new();
+        let mut there = 0;
+        join(None, || order.push("here"), || there += 1);
+        assert_eq!((order, there), (vec!["here"], 1));
     }
 
     #[test]

@@ -4,6 +4,7 @@
 
 use rand::Rng;
 
+use crate::helper::{join, Helper};
 use crate::nn::{polyak, Activation, Adam, AdamConfig, Mlp, MlpSpec, MlpWork};
 
 /// An MLP with everything one forward/backward pass over a batch needs.
@@ -19,6 +20,39 @@ pub struct Net {
     /// When set, [`Net::forward`] reads rows of `full_dim` values and feeds the network
     /// only these columns (an actor that sees part of the agent's input).
     columns: Option<(Vec<usize>, usize)>,
+    /// A second workspace, for a forward pass on another thread beside the main one
+    /// ([`Net::forward_two`]); made by [`Net::reserve_spare`].
+    spare: Option<Box<Spare>>,
+}
+
+/// The buffers of one forward pass.
+struct Spare {
+    work: MlpWork<f32>,
+    out: Vec<f32>,
+    input: Vec<f32>,
+}
+
+/// `x`'s rows as the network sees them: all of each row, or the selected `columns` of it,
+/// gathered into `input`.
+fn select<'a>(
+    columns: &Option<(Vec<usize>, usize)>,
+    x: &'a [f32],
+    batch: usize,
+    input: &'a mut [f32],
+) -> &'a [f32] {
+    match columns {
+        None => x,
+        Some((cols, full)) => {
+            let w = cols.len();
+            for r in 0..batch {
+                let row = &x[r * full..(r + 1) * full];
+                for (d, &c) in input[r * w..(r + 1) * w].iter_mut().zip(cols) {
+                    *d = row[c];
+                }
+            }
+            &input[..batch * w]
+        }
+    }
 }
 
 impl Net {
@@ -49,6 +83,7 @@ impl Net {
             grad_in: vec![0.0; max_batch * i],
             mlp,
             columns: None,
+            spare: None,
         }
     }
 
@@ -74,22 +109,67 @@ impl Net {
     /// Forward pass over `batch` rows of `x`; the result is in `self.out[..batch * out]`.
     pub fn forward(&mut self, x: &[f32], batch: usize) -> &[f32] {
         let o = self.mlp.out_dim();
-        let x = match &self.columns {
-            None => x,
-            Some((cols, full)) => {
-                let w = cols.len();
-                for r in 0..batch {
-                    let row = &x[r * full..(r + 1) * full];
-                    for (d, &c) in self.input[r * w..(r + 1) * w].iter_mut().zip(cols) {
-                        *d = row[c];
-                    }
-                }
-                &self.input[..batch * w]
-            }
-        };
+        let x = select(&self.columns, x, batch, &mut self.input);
         let y = self.mlp.forward(x, batch, &mut self.work);
         self.out[..batch * o].copy_from_slice(&y[..batch * o]);
         &self.out[..batch * o]
+    }
+
+    /// Allocates the second workspace of [`Net::forward_two`] (once; it is kept).
+    pub(crate) fn reserve_spare(&mut self) {
+        if self.spare.is_none() {
+            let max_batch = self.work.max_batch();
+            self.spare = Some(Box::new(Spare {
+                work: MlpWork::new(self.mlp.spec(), max_batch),
+                out: vec![0.0; self.out.len()],
+                input: vec![0.0; self.input.len()],
+            }));
+        }
+    }
+
+    /// Two forward passes with the same parameters: over `x` as [`Net::forward`] (its
+    /// activations kept for a backward pass), and over `other`, whose output is returned
+    /// second and whose activations are not kept. With a `helper` the two run side by
+    /// side; either way each is the same arithmetic as alone.
+    ///
+    /// # Panics
+    /// Unless [`Net::reserve_spare`] was called (a programming error).
+    pub(crate) fn forward_two(
+        &mut self,
+        x: &[f32],
+        other: &[f32],
+        batch: usize,
+        helper: Option<&Helper>,
+    ) -> (&[f32], &[f32]) {
+        let o = self.mlp.out_dim();
+        let Self {
+            mlp,
+            work,
+            out,
+            input,
+            columns,
+            spare,
+            ..
+        } = self;
+        let Some(sp) = spare.as_deref_mut() else {
+            panic!("Net::forward_two: no second workspace (call reserve_spare first)");
+        };
+        let mlp = &*mlp;
+        let main = || {
+            let y = mlp.forward(select(columns, x, batch, input), batch, work);
+            out[..batch * o].copy_from_slice(&y[..batch * o]);
+        };
+        let Spare {
+            work: w2,
+            out: o2,
+            input: i2,
+        } = sp;
+        let side = || {
+            let y = mlp.forward(select(columns, other, batch, i2), batch, w2);
+            o2[..batch * o].copy_from_slice(&y[..batch * o]);
+        };
+        join(helper, main, side);
+        (&out[..batch * o], &sp.out[..batch * o])
     }
 
     /// Forward pass over rows `[a_i, b_i]` (a critic's `[obs, action]`).
@@ -130,8 +210,19 @@ impl Net {
 
     /// Accumulates the weight gradients of the last forward pass into `grads`.
     pub fn param_grad(&mut self, grad_out: &[f32], grads: &mut [f32]) {
+        self.param_grad_with(grad_out, grads, None);
+    }
+
+    /// [`Net::param_grad`], each layer's two products side by side with a `helper`
+    /// ([`Mlp::backward_with`]: the same bits).
+    pub(crate) fn param_grad_with(
+        &mut self,
+        grad_out: &[f32],
+        grads: &mut [f32],
+        helper: Option<&Helper>,
+    ) {
         self.mlp
-            .backward(&mut self.work, grad_out, Some(grads), None);
+            .backward_with(&mut self.work, grad_out, Some(grads), None, helper);
     }
 
     /// Both: weight gradients into `grads` and `dL/d input` into `self.grad_in`.
@@ -177,18 +268,59 @@ impl Trained {
     /// Zeroes the gradients, back-propagates `grad_out` from the last forward pass and
     /// takes one Adam step.
     pub fn step(&mut self, grad_out: &[f32]) {
+        self.step_with(grad_out, None);
+    }
+
+    /// [`Trained::step`], the backward pass's products side by side with a `helper`.
+    pub(crate) fn step_with(&mut self, grad_out: &[f32], helper: Option<&Helper>) {
         self.grads.fill(0.0);
-        self.net.param_grad(grad_out, &mut self.grads);
+        self.net.param_grad_with(grad_out, &mut self.grads, helper);
         self.adam.step(self.net.mlp.params_mut(), &self.grads);
     }
 }
 
 #[cfg(test)]
 mod tests {
-    use rand::SeedableRng;
+    use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 
     use super::*;
+
+    #[test]
+    fn passes_on_two_threads_give_the_bits_of_one() {
+        let helper = Helper::new().expect("a thread");
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let batch = 40;
+        // Hidden layers wide enough for `gemm`, a narrow input and head.
+        let mut net = Net::new(vec![6, 48, 40, 3], Activation::Tanh, batch, &mut rng);
+        net.reserve_spare();
+        let x: Vec<f32> = (0..batch * 6)
+            .map(|_| rng.random_range(-1.0..1.0))
+            .collect();
+        let other: Vec<f32> = (0..batch * 6)
+            .map(|_| rng.random_range(-1.0..1.0))
+            .collect();
+        let g: Vec<f32> = (0..batch * 3)
+            .map(|_| rng.random_range(-1.0..1.0))
+            .collect();
+        let n = net.mlp.num_params();
+        // One thread, one pass after the other.
+        let y_other = net.forward(&other, batch).to_vec();
+        let y = net.forward(&x, batch).to_vec();
+        let mut grads = vec![0.0; n];
+        net.param_grad(&g, &mut grads);
+        // Two threads.
+        let (a, b) = net.forward_two(&x, &other, batch, Some(&helper));
+        assert_eq!((a, b), (&y[..], &y_other[..]));
+        let mut grads2 = vec![0.0; n];
+        net.param_grad_with(&g, &mut grads2, Some(&helper));
+        let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&grads), bits(&grads2));
+        assert!(grads.iter().any(|&v| v != 0.0));
+        // Without a helper, forward_two is the same too.
+        let (a, b) = net.forward_two(&x, &other, batch, None);
+        assert_eq!((a, b), (&y[..], &y_other[..]));
+    }
 
     #[test]
     fn a_net_with_columns_sees_only_those_columns() {

@@ -26,6 +26,7 @@ use serde::{Deserialize, Serialize};
 use crate::agent::{finite, finite_params, Agent, AgentError, AgentRng, UpdateStats};
 use crate::critics::Critics;
 use crate::discount::Discount;
+use crate::helper::{join, Helper};
 use crate::losses::{actor_loss, bellman_targets, mse, temperature};
 use crate::net::{Net, Trained};
 use crate::nn::{Activation, Adam, AdamConfig, NnError};
@@ -172,6 +173,13 @@ pub(crate) fn check_common(hidden: &[usize], gamma: Discount, tau: f64) -> Resul
     Ok(())
 }
 
+/// Fills `out` with standard normal draws, in order.
+fn draw_normal(out: &mut [f32], rng: &mut AgentRng) {
+    for e in out {
+        *e = rng.sample(StandardNormal);
+    }
+}
+
 /// The value networks of the paper's form.
 struct ValueNets {
     v: Trained,
@@ -195,6 +203,9 @@ pub struct Sac {
     // Preallocated buffers, `max_batch` rows each.
     head: Vec<f32>,
     eps: Vec<f32>,
+    /// The policy head and draws at `s'` (modern form), beside those at `s`.
+    head_next: Vec<f32>,
+    eps_next: Vec<f32>,
     act: Vec<f32>,
     logp: Vec<f32>,
     next_act: Vec<f32>,
@@ -225,6 +236,8 @@ impl Sac {
         if let Some(cols) = &config.actor_inputs {
             actor_net = actor_net.with_columns(cols.clone(), obs_dim);
         }
+        // The modern form's update samples at `s` and `s'` side by side.
+        actor_net.reserve_spare();
         let actor = Trained::new(actor_net, config.actor_lr);
         let modern = form == SacForm::Modern;
         let critics = Critics::new(
@@ -273,6 +286,8 @@ impl Sac {
             updates: 0,
             head: vec![0.0; b * 2 * act_dim],
             eps: vec![0.0; b * act_dim],
+            head_next: vec![0.0; b * 2 * act_dim],
+            eps_next: vec![0.0; b * act_dim],
             act: vec![0.0; b * act_dim],
             logp: vec![0.0; b],
             next_act: vec![0.0; b * act_dim],
@@ -295,28 +310,37 @@ impl Sac {
         f64::from(self.log_alpha.exp())
     }
 
-    /// Samples `a ~ pi(.|obs)` for `batch` rows into `act`/`logp`, with fresh noise in
-    /// `self.eps`, keeping the actor's forward cache (and `self.head`) for a backward pass.
-    fn sample_policy(&mut self, obs: &[f32], batch: usize, rng: &mut AgentRng, next: bool) {
-        let a = self.act_dim;
-        let head = self.actor.net.forward(obs, batch);
-        self.head[..batch * 2 * a].copy_from_slice(head);
-        for e in &mut self.eps[..batch * a] {
-            *e = rng.sample(StandardNormal);
-        }
-        let (act, logp) = if next {
-            (&mut self.next_act, &mut self.next_logp)
-        } else {
-            (&mut self.act, &mut self.logp)
+    /// Samples `a ~ pi(.|obs)` into `act`/`logp` and `a' ~ pi(.|next_obs)` into
+    /// `next_act`/`next_logp` for `batch` rows, with the draws already in `self.eps` and
+    /// `self.eps_next`, keeping the actor's forward cache at `obs` (and `self.head`) for a
+    /// backward pass. With a helper thread the two samples are taken side by side.
+    fn sample_both(&mut self, obs: &[f32], next_obs: &[f32], batch: usize) {
+        let (a, bounds) = (self.act_dim, self.bounds);
+        let helper = self.critics.helper();
+        let (h, hn) = self.actor.net.forward_two(obs, next_obs, batch, helper);
+        self.head[..batch * 2 * a].copy_from_slice(h);
+        self.head_next[..batch * 2 * a].copy_from_slice(hn);
+        let now = || {
+            squash::sample(
+                &self.head[..batch * 2 * a],
+                &self.eps[..batch * a],
+                a,
+                bounds,
+                &mut self.act[..batch * a],
+                &mut self.logp[..batch],
+            );
         };
-        squash::sample(
-            &self.head[..batch * 2 * a],
-            &self.eps[..batch * a],
-            a,
-            self.bounds,
-            &mut act[..batch * a],
-            &mut logp[..batch],
-        );
+        let next = || {
+            squash::sample(
+                &self.head_next[..batch * 2 * a],
+                &self.eps_next[..batch * a],
+                a,
+                bounds,
+                &mut self.next_act[..batch * a],
+                &mut self.next_logp[..batch],
+            );
+        };
+        join(helper, now, next);
     }
 
     /// One Adam step of `log alpha` on `J = -mean(log alpha (logp + H_target))`.
@@ -335,7 +359,7 @@ impl Sac {
     }
 
     /// Actor step from `self.grad_act` (already `dL/da`) and `dL/dlogp = alpha / B`, using the
-    /// actor's forward cache of the last `sample_policy(obs)`. Returns the loss.
+    /// actor's forward cache of the last sample at `s`. Returns the loss.
     fn step_actor(&mut self, batch: usize, alpha: f32) -> f64 {
         let a = self.act_dim;
         let (loss, _) = actor_loss(
@@ -354,7 +378,8 @@ impl Sac {
             &self.grad_logp[..batch],
             &mut self.grad_head[..batch * 2 * a],
         );
-        self.actor.step(&self.grad_head[..batch * 2 * a]);
+        self.actor
+            .step_with(&self.grad_head[..batch * 2 * a], self.critics.helper());
         f64::from(loss)
     }
 
@@ -366,16 +391,19 @@ impl Sac {
         let n = batch.size;
         let gamma = self.config.gamma.fixed() as f32;
         let alpha = self.log_alpha.exp();
+        // a' ~ pi(.|s') for the target and a ~ pi(.|s) (kept for the actor step): the
+        // draws in that order, then both samples.
+        let a = self.act_dim;
+        draw_normal(&mut self.eps_next[..n * a], rng);
+        draw_normal(&mut self.eps[..n * a], rng);
+        self.sample_both(&batch.obs, &batch.next_obs, n);
         // Target: y = r + gamma (1 - terminated) (min Q_target(s', a') - alpha log pi(a'|s')).
-        self.sample_policy(&batch.next_obs, n, rng, true);
         self.critics
             .target_min(&batch.next_obs, &self.next_act, n, &mut self.y);
         for b in 0..n {
             self.y[b] -= alpha * self.next_logp[b];
         }
         bellman_targets(batch, gamma, &mut self.y[..n]);
-        // Policy sample at s (kept for the actor step), then the temperature.
-        self.sample_policy(&batch.obs, n, rng, false);
         self.step_alpha(n);
         let (critic_loss, q_mean) =
             self.critics
@@ -411,8 +439,34 @@ impl Sac {
         let gamma = self.config.gamma.fixed() as f32;
         let alpha = self.log_alpha.exp();
         let inv_b = 1.0 / n as f32;
-        // a~ ~ pi(.|s); min Q(s, a~) and its action gradient at the current critics.
-        self.sample_policy(&batch.obs, n, rng, false);
+        let a = self.act_dim;
+        // a~ ~ pi(.|s) beside V(s) and V_target(s') (whose parameters change only at the
+        // end of the update); then min Q(s, a~) and its action gradient at the current
+        // critics.
+        draw_normal(&mut self.eps[..n * a], rng);
+        let Some(value) = self.value.as_mut() else {
+            unreachable!("the paper's form always has value networks")
+        };
+        let helper = self.critics.helper();
+        let (actor, bounds) = (&mut self.actor, self.bounds);
+        let (head, eps, act, logp) = (&mut self.head, &self.eps, &mut self.act, &mut self.logp);
+        let policy = || {
+            let h = actor.net.forward(&batch.obs, n);
+            head[..n * 2 * a].copy_from_slice(h);
+            squash::sample(
+                &head[..n * 2 * a],
+                &eps[..n * a],
+                a,
+                bounds,
+                &mut act[..n * a],
+                &mut logp[..n],
+            );
+        };
+        let values = || {
+            value.v.net.forward(&batch.obs, n);
+            value.v_target.forward(&batch.next_obs, n);
+        };
+        join(helper, policy, values);
         self.critics.min_q_and_action_grad(
             &batch.obs,
             &self.act,
@@ -421,20 +475,16 @@ impl Sac {
             &mut self.min_q,
             &mut self.grad_act,
         );
-        let Some(value) = self.value.as_mut() else {
-            unreachable!("the paper's form always has value networks")
-        };
         // V(s) towards min Q(s, a~) - alpha log pi(a~|s) (eq. 5).
-        let v = value.v.net.forward(&batch.obs, n);
         for b in 0..n {
             self.y[b] = self.min_q[b] - alpha * self.logp[b];
         }
+        let v = &value.v.net.out[..n];
         let value_loss = f64::from(mse(v, &self.y[..n], 0.5, &mut self.grad_v[..n]));
         finite(value_loss, "v", "loss", self.updates + 1)?;
-        value.v.step(&self.grad_v[..n]);
+        value.v.step_with(&self.grad_v[..n], self.critics.helper());
         // Q towards r + gamma (1 - terminated) V_target(s') (eqs. 7-8).
-        let vt = value.v_target.forward(&batch.next_obs, n);
-        self.y[..n].copy_from_slice(&vt[..n]);
+        self.y[..n].copy_from_slice(&value.v_target.out[..n]);
         bellman_targets(batch, gamma, &mut self.y[..n]);
         let (critic_loss, q_mean) =
             self.critics
@@ -517,6 +567,7 @@ impl Agent for Sac {
     }
 
     fn update(&mut self, batch: &Batch, rng: &mut AgentRng) -> Result<UpdateStats, AgentError> {
+        let _hold = self.critics.helper().map(Helper::hold);
         let stats = match self.form {
             SacForm::Modern => self.update_modern(batch, rng),
             SacForm::Paper => self.update_paper(batch, rng),

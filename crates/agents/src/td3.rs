@@ -16,6 +16,7 @@ use serde::{Deserialize, Serialize};
 use crate::agent::{finite, finite_params, Agent, AgentError, AgentRng, UpdateStats};
 use crate::critics::Critics;
 use crate::discount::Discount;
+use crate::helper::{join, Helper};
 use crate::losses::bellman_targets;
 use crate::net::{Net, Trained};
 use crate::nn::{Activation, NnError};
@@ -235,9 +236,27 @@ impl Agent for Td3 {
         let n = batch.size;
         let a = self.act_dim;
         let gamma = self.config.gamma.fixed() as f32;
-        // Target actions with smoothing noise, then the clipped double-Q target.
-        let mu_t = self.actor_target.forward(&batch.next_obs, n);
-        self.next_act[..n * a].copy_from_slice(mu_t);
+        let _hold = self.critics.helper().map(Helper::hold);
+        let policy_step = (self.updates + 1).is_multiple_of(u64::from(self.config.policy_delay));
+        // Target actions mu_target(s'), and on a policy step the actor's mu(s) beside them
+        // (its parameters do not change before the actor step uses this pass).
+        let helper = self.critics.helper();
+        let (actor, actor_target) = (&mut self.actor, &mut self.actor_target);
+        let (act, next_act) = (&mut self.act, &mut self.next_act);
+        join(
+            helper.filter(|_| policy_step),
+            || {
+                if policy_step {
+                    let mu = actor.net.forward(&batch.obs, n);
+                    act[..n * a].copy_from_slice(mu);
+                }
+            },
+            || {
+                let mu_t = actor_target.forward(&batch.next_obs, n);
+                next_act[..n * a].copy_from_slice(mu_t);
+            },
+        );
+        // Smoothing noise, then the clipped double-Q target.
         if self.config.target_noise > 0.0 {
             let (s, c) = (
                 self.config.target_noise as f32,
@@ -258,13 +277,8 @@ impl Agent for Td3 {
         finite(q_mean, "critic", "q_value", self.updates + 1)?;
         self.updates += 1;
         let mut actor_loss = None;
-        if self
-            .updates
-            .is_multiple_of(u64::from(self.config.policy_delay))
-        {
-            // Deterministic policy gradient through Q_1 only.
-            let mu = self.actor.net.forward(&batch.obs, n);
-            self.act[..n * a].copy_from_slice(mu);
+        if policy_step {
+            // Deterministic policy gradient through Q_1 only, at mu(s) from above.
             let q1 = &mut self.critics.online[0].net;
             let q = q1.forward_pair(&batch.obs, self.obs_dim, &self.act, a, n);
             let loss = -q.iter().map(|&v| f64::from(v)).sum::<f64>() / n as f64;
@@ -277,7 +291,8 @@ impl Agent for Td3 {
                 }
             }
             // Through the tanh output layer of the actor (part of the network).
-            self.actor.step(&self.grad_act[..n * a]);
+            self.actor
+                .step_with(&self.grad_act[..n * a], self.critics.helper());
             actor_loss = Some(finite(loss, "actor", "loss", self.updates)?);
             let tau = self.config.tau as f32;
             self.actor_target.track(&self.actor.net, tau);

@@ -21,6 +21,7 @@ use super::layer_ops::{
 };
 use super::scalar::Scalar;
 use super::spec::{layout, Layer, MlpSpec};
+use crate::helper::Helper;
 
 /// A dense multilayer perceptron over `f32` (training) or `f64` (gradient checks).
 #[derive(Clone, Debug, PartialEq)]
@@ -225,8 +226,24 @@ impl<T: Scalar> Mlp<T> {
         &self,
         work: &mut MlpWork<T>,
         grad_out: &[T],
+        param_grads: Option<&mut [T]>,
+        input_grads: Option<&mut [T]>,
+    ) {
+        self.backward_with(work, grad_out, param_grads, input_grads, None);
+    }
+
+    /// [`Mlp::backward`], with each layer's weight gradient computed on `helper` while this
+    /// thread computes the gradient flowing to the layer below (the two products of a
+    /// layer's backward are independent, and cost the same). Each product does exactly the
+    /// arithmetic it does on one thread, into its own part of the gradients, so the
+    /// results are the same bit for bit.
+    pub(crate) fn backward_with(
+        &self,
+        work: &mut MlpWork<T>,
+        grad_out: &[T],
         mut param_grads: Option<&mut [T]>,
         mut input_grads: Option<&mut [T]>,
+        helper: Option<&Helper>,
     ) {
         assert!(
             work.sizes == self.spec.sizes,
@@ -277,23 +294,49 @@ impl<T: Scalar> Mlp<T> {
         let a_out = &acts[act_off[n_layers]..act_off[n_layers] + n];
         let db = param_grads.as_deref_mut().map(|g| &mut g[last.b_range()]);
         activation_backward(&mut cur[..n], a_out, self.spec.output, db);
+        let hidden = self.spec.hidden;
         for l in (0..n_layers).rev() {
             let layer = self.layers[l];
             let dz = &cur[..batch * layer.out];
             let x = &acts[act_off[l]..act_off[l] + batch * layer.inp];
             let w = &self.params[layer.w_range()];
-            if let Some(g) = param_grads.as_deref_mut() {
-                linear_backward_weight(batch, layer, dz, x, &mut g[layer.w_range()]);
+            // This layer's weight gradient, and the bias gradient of the layer below (which
+            // lies before it in the parameters).
+            let (below, dw) = match param_grads.as_deref_mut() {
+                Some(g) => {
+                    let (left, right) = g.split_at_mut(layer.w);
+                    let db = (l > 0).then(|| &mut left[self.layers[l - 1].b_range()]);
+                    (db, Some(&mut right[..layer.out * layer.inp]))
+                }
+                None => (None, None),
+            };
+            let down: Option<&mut [T]> = if l > 0 {
+                Some(&mut next[..batch * layer.inp])
+            } else {
+                input_grads.as_deref_mut()
+            };
+            let input_side = |da: &mut [T], wt: &mut Vec<T>| {
+                linear_backward_input(batch, layer, dz, w, wt, da);
+                if l > 0 {
+                    activation_backward(da, x, hidden, below);
+                }
+            };
+            let weight_side = |dw: &mut [T]| linear_backward_weight(batch, layer, dz, x, dw);
+            match (down, dw, helper) {
+                (Some(da), Some(dw), Some(h)) => {
+                    h.join(|| input_side(da, wt), || weight_side(dw));
+                }
+                (down, dw, _) => {
+                    if let Some(dw) = dw {
+                        weight_side(dw);
+                    }
+                    if let Some(da) = down {
+                        input_side(da, wt);
+                    }
+                }
             }
             if l > 0 {
-                let da = &mut next[..batch * layer.inp];
-                linear_backward_input(batch, layer, dz, w, wt, da);
-                let prev = self.layers[l - 1];
-                let db = param_grads.as_deref_mut().map(|g| &mut g[prev.b_range()]);
-                activation_backward(da, x, self.spec.hidden, db);
                 std::mem::swap(&mut cur, &mut next);
-            } else if let Some(dx) = input_grads.as_deref_mut() {
-                linear_backward_input(batch, layer, dz, w, wt, dx);
             }
         }
     }
