@@ -275,7 +275,8 @@ impl Trained {
     pub(crate) fn step_with(&mut self, grad_out: &[f32], helper: Option<&Helper>) {
         self.grads.fill(0.0);
         self.net.param_grad_with(grad_out, &mut self.grads, helper);
-        self.adam.step(self.net.mlp.params_mut(), &self.grads);
+        self.adam
+            .step_with(self.net.mlp.params_mut(), &self.grads, helper);
     }
 }
 

@@ -3,6 +3,7 @@
 use super::error::NnError;
 use super::kernels::multiversion;
 use super::scalar::Scalar;
+use crate::helper::Helper;
 use serde::{Deserialize, Serialize};
 
 /// Hyperparameters of [`Adam`]; the defaults are PyTorch's.
@@ -96,6 +97,13 @@ impl<T: Scalar> Adam<T> {
     /// # Panics
     /// If `params` or `grads` does not have [`Adam::num_params`] elements.
     pub fn step(&mut self, params: &mut [T], grads: &[T]) {
+        self.step_with(params, grads, None);
+    }
+
+    /// [`Adam::step`], the parameters split in two halves, one of them on `helper`. Each
+    /// parameter's update is the same arithmetic either way (the update is element-wise),
+    /// so the result is the same bit for bit.
+    pub(crate) fn step_with(&mut self, params: &mut [T], grads: &[T], helper: Option<&Helper>) {
         assert_eq!(params.len(), self.m.len(), "Adam::step: params length");
         assert_eq!(grads.len(), self.m.len(), "Adam::step: grads length");
         self.t = self.t.saturating_add(1);
@@ -112,10 +120,26 @@ impl<T: Scalar> Adam<T> {
             eps: T::from_f64(c.eps),
             weight_decay: T::from_f64(c.weight_decay),
         };
-        if c.weight_decay != 0.0 {
-            adam_update::<T, true>(params, grads, &mut self.m, &mut self.v, k);
-        } else {
-            adam_update::<T, false>(params, grads, &mut self.m, &mut self.v, k);
+        let wd = c.weight_decay != 0.0;
+        let run = move |p: &mut [T], g: &[T], m: &mut [T], v: &mut [T]| {
+            if wd {
+                adam_update::<T, true>(p, g, m, v, k);
+            } else {
+                adam_update::<T, false>(p, g, m, v, k);
+            }
+        };
+        // Halves on a 64-element boundary; below a few thousand parameters the hand-over
+        // costs more than it saves.
+        let mid = (params.len() / 2) & !63;
+        match helper.filter(|_| params.len() >= 4096) {
+            Some(h) => {
+                let (p0, p1) = params.split_at_mut(mid);
+                let (g0, g1) = grads.split_at(mid);
+                let (m0, m1) = self.m.split_at_mut(mid);
+                let (v0, v1) = self.v.split_at_mut(mid);
+                h.join(|| run(p0, g0, m0, v0), || run(p1, g1, m1, v1));
+            }
+            None => run(params, grads, &mut self.m, &mut self.v),
         }
     }
 
@@ -202,6 +226,28 @@ mod tests {
     /// step 2, g = -1:  m = 0.9 * 0.2 - 0.1 = 0.08, v = 0.999 * 0.004 + 0.001 = 0.004996,
     ///                  m^ = 0.08 / 0.19, v^ = 0.004996 / 0.001999,
     ///                  p = p1 - 0.1 * m^ / (sqrt(v^) + 1e-8).
+    #[test]
+    fn adam_in_two_halves_on_two_threads_gives_the_bits_of_one() {
+        let helper = Helper::new().expect("a thread");
+        let n = 5000;
+        let mut one = Adam::<f32>::new(AdamConfig::default(), n);
+        let mut two = Adam::<f32>::new(AdamConfig::default(), n);
+        let mut p1: Vec<f32> = (0..n).map(|i| (i as f32 * 0.37).sin()).collect();
+        let mut p2 = p1.clone();
+        for step in 0..5 {
+            let g: Vec<f32> = (0..n)
+                .map(|i| ((i * 7 + step) as f32 * 0.11).cos())
+                .collect();
+            one.step(&mut p1, &g);
+            two.step_with(&mut p2, &g, Some(&helper));
+        }
+        let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&p1), bits(&p2));
+        assert_eq!(bits(one.state().0), bits(two.state().0));
+        assert_eq!(bits(one.state().1), bits(two.state().1));
+        assert_eq!(one.state().2, two.state().2);
+    }
+
     #[test]
     fn adam_two_steps_by_hand() {
         let cfg = AdamConfig {
