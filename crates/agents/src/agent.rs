@@ -60,8 +60,10 @@ pub trait Agent: Send {
     /// One gradient update on `batch`.
     fn update(&mut self, batch: &Batch, rng: &mut AgentRng) -> Result<UpdateStats, AgentError>;
     /// Lets an update use up to `threads` threads (1 by default: the caller's only). The
-    /// critics' passes run side by side (`crate::critics`), so every result is the same
-    /// bit for bit whatever the count; only the time changes.
+    /// critics' passes run side by side (`crate::critics`), and so do independent passes
+    /// of the other networks and the two products of each layer's backward pass; each
+    /// piece does the arithmetic it does alone, so every result is the same bit for bit
+    /// whatever the count; only the time changes.
     fn set_threads(&mut self, threads: usize);
     /// `|Q - y|` of the first critic per row of the last update's batch, when it was
     /// weighted (prioritised replay: `Batch::weight`); empty otherwise.

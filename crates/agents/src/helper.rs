@@ -1,5 +1,6 @@
 //! [`Helper`]: a second thread that one network's work can be handed to for the length of
-//! a call, the caller doing other work meanwhile (the critics' passes side by side).
+//! a call, the caller doing other work meanwhile (the critics' passes side by side, the
+//! actor's two samples, the two products of a layer's backward pass).
 //!
 //! Spawning a thread per call costs about 80 microseconds on the 2-core machine of
 //! BENCHMARKS.md, a fifth of a critic's pass, and waking a parked thread about 9 each

@@ -1,5 +1,5 @@
 //! One gradient update on one thread and on two (`Agent::set_threads`: the critics'
-//! passes side by side), wall time, for SAC (both forms) and TD3 at batch 256, on the
+//! passes, the actor's samples and each layer's backward products side by side), wall time, for SAC (both forms) and TD3 at batch 256, on the
 //! paper's inputs (4: position and goal) and the navigator's (35: 32 readings and the
 //! goal's distance and direction). The networks come out the same bit for bit either
 //! way (`crates/agents/tests/it/threads.rs`); only the time differs.

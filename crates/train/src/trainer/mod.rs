@@ -262,7 +262,8 @@ impl Trainer {
     }
 
     /// Lets each gradient update use up to `threads` threads (1 by default): the two
-    /// critics' passes side by side (`Agent::set_threads`). Every result is the same bit
+    /// critics' passes, the actor's two samples, each layer's two backward products side
+    /// by side (`Agent::set_threads`). Every result is the same bit
     /// for bit whatever the count (so it is no part of the configuration); the run takes
     /// less time when the second thread has a core of its own.
     pub fn with_threads(mut self, threads: usize) -> Self {
