@@ -8,8 +8,10 @@
 //! threads that let the helper park between its jobs took 3.7 ms against 2.1 ms on one).
 //! So the helper stands, and after each job it spins for a while (`SPIN`) before parking;
 //! while the caller [holds](Helper::hold) it (for the length of one gradient update,
-//! whose jobs come a few hundred microseconds apart) neither side parks at all. The caller
-//! spins the same way while it waits for the helper's result.
+//! whose jobs come at most a few hundred microseconds apart) either side spins up to 3 ms
+//! (`HELD_SPIN`), yielding its core now and then, so that on a machine with more threads
+//! than cores the thread it waits for can run. The caller spins the same way while it
+//! waits for the helper's result.
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::sync::atomic::{AtomicBool, AtomicU32, Ordering};
@@ -21,6 +23,11 @@ type Job = Box<dyn FnOnce() + Send + 'static>;
 
 /// How long either side spins before it parks.
 const SPIN: Duration = Duration::from_micros(300);
+
+/// How long either side spins before it parks while the helper is held (the jobs of one
+/// update come well within this). Past it the waiting side parks as usual: a wait that
+/// long means the other thread has no core (more threads than cores on the machine).
+const HELD_SPIN: Duration = Duration::from_millis(3);
 
 const IDLE: u32 = 0;
 const POSTED: u32 = 1;
@@ -37,9 +44,11 @@ struct Shared {
     caller: Mutex<Option<Thread>>,
 }
 
-/// Spins (then parks, unless `held`) until `state` is one of `until`; returns it.
+/// Spins (then parks) until `state` is one of `until`; returns it. While `held` the spin
+/// lasts longer ([`HELD_SPIN`]) and yields the core now and then, so that a thread it
+/// waits for that shares its core (an oversubscribed machine) gets to run.
 fn wait_for(state: &AtomicU32, held: &AtomicBool, until: &[u32]) -> u32 {
-    let mut start = Instant::now();
+    let start = Instant::now();
     let mut spins = 0u32;
     loop {
         let s = state.load(Ordering::Acquire);
@@ -49,12 +58,16 @@ fn wait_for(state: &AtomicU32, held: &AtomicBool, until: &[u32]) -> u32 {
         spins = spins.wrapping_add(1);
         if !spins.is_multiple_of(64) {
             std::hint::spin_loop();
-        } else if held.load(Ordering::Relaxed) {
-            // Held: the spin's clock starts again when the hold ends.
-            start = Instant::now();
-            std::hint::spin_loop();
-        } else if start.elapsed() < SPIN {
-            std::hint::spin_loop();
+            continue;
+        }
+        let is_held = held.load(Ordering::Relaxed);
+        let limit = if is_held { HELD_SPIN } else { SPIN };
+        if start.elapsed() < limit {
+            if is_held && spins.is_multiple_of(1024) {
+                std::thread::yield_now();
+            } else {
+                std::hint::spin_loop();
+            }
         } else {
             // Woken by the other side's `unpark`, which comes after its store of the
             // state (a wake-up before the park is kept by the thread's token); the timeout
@@ -186,9 +199,8 @@ pub(crate) fn join(
     }
 }
 
-/// Keeps both sides of a [`Helper`] spinning instead of parking while it lives
-/// ([`Helper::hold`]).
-/// It shares the helper's state rather than borrowing the helper, so that the agent that
+/// Keeps both sides of a [`Helper`] spinning longer before they park while it lives
+/// ([`Helper::hold`]). It shares the helper's state rather than borrowing the helper, so that the agent that
 /// owns the helper can be borrowed mutably meanwhile.
 pub(crate) struct Hold(Arc<Shared>);
 
@@ -199,9 +211,9 @@ impl Drop for Hold {
 }
 
 impl Helper {
-    /// Neither side parks until the returned guard is dropped: for a burst of jobs (one
-    /// gradient update). Spinning keeps the helper's core busy, so hold only while work is
-    /// coming.
+    /// Until the returned guard is dropped, either side spins longer before it parks
+    /// (`HELD_SPIN`): for a burst of jobs (one gradient update). Spinning keeps the
+    /// helper's core busy, so hold only while work is coming.
     pub fn hold(&self) -> Hold {
         self.shared.held.store(true, Ordering::Relaxed);
         Hold(self.shared.clone())

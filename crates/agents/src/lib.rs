@@ -29,6 +29,7 @@ pub mod net;
 pub mod nn;
 pub mod noise;
 pub mod sac;
+mod sac_config;
 pub mod squash;
 pub mod td3;
 pub mod tensors;

@@ -21,157 +21,18 @@
 
 use rand::Rng;
 use rand_distr::StandardNormal;
-use serde::{Deserialize, Serialize};
 
 use crate::agent::{finite, finite_params, Agent, AgentError, AgentRng, UpdateStats};
 use crate::critics::Critics;
-use crate::discount::Discount;
 use crate::helper::{join, Helper};
 use crate::losses::{actor_loss, bellman_targets, mse, temperature};
 use crate::net::{Net, Trained};
 use crate::nn::{Activation, Adam, AdamConfig, NnError};
 use crate::squash::{self, LogStdBounds};
 use crate::tensors::{count, load_mlp, load_trained, save_net, save_trained, tensor};
-use rlpath_core::{Batch, FieldError, Tensor, TensorMap};
+use rlpath_core::{Batch, Tensor, TensorMap};
 
-/// Which SAC.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum SacForm {
-    /// With a state-value network, as in the 2018 paper and the HER-SAC paper.
-    Paper,
-    /// Twin target Q networks, no value network (SB3, CleanRL).
-    Modern,
-}
-
-/// SAC hyperparameters. Defaults are rlpath's: the HER-SAC paper's protocol (PATHWORLD.md,
-/// "The paper's protocol") but for `tau` (0.01; the paper's 0.005) and `target_entropy`
-/// (-1; the paper's and the usual `-|A|`, -2), as `configs/paper/` restores.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct SacConfig {
-    /// The input columns the actor sees (`None`: all of them). Not a configuration key:
-    /// set from the observation's layout when the agent is built.
-    #[serde(skip)]
-    pub actor_inputs: Option<Vec<usize>>,
-    /// Hidden layer sizes of every network.
-    pub hidden: Vec<usize>,
-    /// Adam learning rate of the policy.
-    pub actor_lr: f64,
-    /// Adam learning rate of the Q (and V) networks.
-    pub critic_lr: f64,
-    /// Adam learning rate of `log alpha` (when learned).
-    pub alpha_lr: f64,
-    /// Discount factor: a number, or `"auto"` ([`Discount`]), which the trainer resolves
-    /// on its map before building the agent (an agent built without one uses `auto`'s
-    /// floor).
-    pub gamma: Discount,
-    /// Polyak coefficient of the target networks.
-    pub tau: f64,
-    /// Initial (or fixed) entropy temperature.
-    pub alpha: f64,
-    /// Learn the temperature towards `target_entropy`.
-    pub learn_alpha: bool,
-    /// Target entropy; `None` means `-|A|`.
-    pub target_entropy: Option<f64>,
-    /// Lower clamp of the policy's log standard deviation.
-    pub log_std_min: f64,
-    /// Upper clamp of the policy's log standard deviation.
-    pub log_std_max: f64,
-}
-
-impl Default for SacConfig {
-    fn default() -> Self {
-        Self {
-            actor_inputs: None,
-            hidden: vec![128, 128],
-            actor_lr: 1e-3,
-            critic_lr: 1e-3,
-            alpha_lr: 1e-3,
-            // The paper's is 0.98 (configs/paper/); "auto" is 0.98 on maps whose
-            // optimal path takes at most 25 steps, and looks further ahead on longer ones
-            // (BENCHMARKS.md, "Candidate I").
-            gamma: Discount::Auto,
-            // The paper's is 0.005 (configs/paper/); 0.01 let values spread back from the
-            // goal faster on held-out maps (BENCHMARKS.md, "Learning").
-            tau: 0.01,
-            alpha: 1.0,
-            learn_alpha: true,
-            // The usual -|A| is -2 here (configs/paper/); -1 keeps the policy a little wider
-            // for longer: on 58 runs over map1, map2 and 14 held-out maps it solved all
-            // (57 with -2), with paths as close (BENCHMARKS.md, "Learning").
-            target_entropy: Some(-1.0),
-            log_std_min: -20.0,
-            log_std_max: 2.0,
-        }
-    }
-}
-
-impl SacConfig {
-    /// Checks every field; the error names the first bad one.
-    pub fn validate(&self) -> Result<(), FieldError> {
-        check_common(&self.hidden, self.gamma, self.tau)?;
-        for (name, v) in [
-            ("actor_lr", self.actor_lr),
-            ("critic_lr", self.critic_lr),
-            ("alpha_lr", self.alpha_lr),
-            ("alpha", self.alpha),
-        ] {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(FieldError::new(
-                    name,
-                    format!("must be a positive finite number, found {v}"),
-                ));
-            }
-        }
-        if let Some(h) = self.target_entropy {
-            if !h.is_finite() {
-                return Err(FieldError::new(
-                    "target_entropy",
-                    format!("must be finite, found {h}"),
-                ));
-            }
-        }
-        if !(self.log_std_min.is_finite()
-            && self.log_std_max.is_finite()
-            && self.log_std_min < self.log_std_max)
-        {
-            return Err(FieldError::new(
-                "log_std_min",
-                format!(
-                    "must be below `log_std_max`, both finite; found {} and {}",
-                    self.log_std_min, self.log_std_max
-                ),
-            ));
-        }
-        Ok(())
-    }
-}
-
-/// Checks the fields every algorithm has.
-pub(crate) fn check_common(hidden: &[usize], gamma: Discount, tau: f64) -> Result<(), FieldError> {
-    if hidden.is_empty() || hidden.len() > 16 || hidden.iter().any(|&h| h == 0 || h > 4096) {
-        return Err(FieldError::new(
-            "hidden",
-            format!("must list 1 to 16 layer sizes in 1..=4096, found {hidden:?}"),
-        ));
-    }
-    if let Discount::Fixed(g) = gamma {
-        if !(g.is_finite() && (0.0..=1.0).contains(&g)) {
-            return Err(FieldError::new(
-                "gamma",
-                format!("must be in [0, 1] or \"auto\", found {g}"),
-            ));
-        }
-    }
-    if !(tau.is_finite() && tau > 0.0 && tau <= 1.0) {
-        return Err(FieldError::new(
-            "tau",
-            format!("must be in (0, 1], found {tau}"),
-        ));
-    }
-    Ok(())
-}
+pub use crate::sac_config::{SacConfig, SacForm};
 
 /// Fills `out` with standard normal draws, in order.
 fn draw_normal(out: &mut [f32], rng: &mut AgentRng) {

@@ -20,7 +20,7 @@ use crate::helper::{join, Helper};
 use crate::losses::bellman_targets;
 use crate::net::{Net, Trained};
 use crate::nn::{Activation, NnError};
-use crate::sac::check_common;
+use crate::sac_config::check_common;
 use crate::tensors::{count, load_mlp, load_trained, save_net, save_trained};
 use rlpath_core::{Batch, FieldError, Tensor, TensorMap};
 

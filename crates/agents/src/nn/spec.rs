@@ -16,7 +16,7 @@ pub enum Activation {
     Tanh,
 }
 
-/// The shape of an [`Mlp`]: layer widths and activations.
+/// The shape of an [`Mlp`](super::Mlp): layer widths and activations.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct MlpSpec {
     /// Widths `[in, h1, ..., out]`: at least two, none zero.

@@ -48,9 +48,10 @@ pub struct Args {
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
-    /// Threads for each gradient update: with 2, the two critics' passes run side by side
-    /// (SAC, TD3; DDPG has one critic). Results are the same bit for bit for any count;
-    /// default: 2 on a machine of two cores or more, else 1.
+    /// Threads for each gradient update: with 2, independent passes run side by side (the
+    /// two critics', the actor's two samples, the two products of each layer's backward
+    /// pass, the halves of each Adam step); more than 2 uses 2. Results are the same bit
+    /// for bit for any count; default: 2 on a machine of two cores or more, else 1.
     #[arg(long, value_parser = clap::value_parser!(u16).range(1..=256))]
     pub threads: Option<u16>,
     /// Go on with the interrupted (Ctrl-C, SIGTERM, killed, crashed) run in RUN_DIR from
@@ -133,7 +134,8 @@ fn prepare_resume(args: &Args, dir: &std::path::Path) -> anyhow::Result<Option<S
     Ok(Some(run))
 }
 
-/// Threads for an update by default: the two critics' work needs two; more would idle.
+/// Threads for an update by default: an update splits its work in two (one helper
+/// thread); more would idle.
 pub fn default_threads() -> usize {
     std::thread::available_parallelism().map_or(1, |n| n.get().min(2))
 }
