@@ -13,7 +13,7 @@ use rand::Rng;
 use rlpath_core::{Tensor, TensorMap};
 
 use crate::agent::{finite_params, AgentError};
-use crate::helper::Helper;
+use crate::helper::{Helper, WORTH_SHARING};
 use crate::losses::{mse, weighted_mse};
 use crate::net::{Net, Trained};
 use crate::nn::{Activation, NnError};
@@ -40,6 +40,12 @@ pub struct Critics {
     /// `|Q_1 - y|` per row of the last weighted [`Critics::regress`] (prioritised replay's
     /// TD errors).
     pub td: Vec<f32>,
+}
+
+/// The helper for passes of `macs` multiply-adds a row over `batch` rows: none when they
+/// are too small to be worth sharing.
+fn sharing(helper: &Option<Helper>, macs: usize, batch: usize) -> Option<&Helper> {
+    helper.as_ref().filter(|_| batch * macs >= WORTH_SHARING)
 }
 
 /// Runs `f` on every item and returns the results in order: the second item on the
@@ -129,6 +135,11 @@ impl Critics {
         self.helper.as_ref()
     }
 
+    /// Multiply-adds of one critic's forward pass over one row.
+    fn macs(&self) -> usize {
+        self.online.first().map_or(0, |c| c.net.mlp.macs_per_row())
+    }
+
     pub fn len(&self) -> usize {
         self.online.len()
     }
@@ -140,8 +151,9 @@ impl Critics {
     /// Q values of every online critic at `(obs, act)`, into `self.q`.
     pub fn forward(&mut self, obs: &[f32], act: &[f32], batch: usize) {
         let (od, ad) = (self.obs_dim, self.act_dim);
+        let helper = sharing(&self.helper, self.macs(), batch);
         let pairs: Vec<_> = self.online.iter_mut().zip(&mut self.q).collect();
-        each(pairs, self.helper.as_ref(), |(c, q)| {
+        each(pairs, helper, |(c, q)| {
             let out = c.net.forward_pair(obs, od, act, ad, batch);
             q[..batch].copy_from_slice(out);
         });
@@ -150,8 +162,9 @@ impl Critics {
     /// `out[b] = min_i Q_target_i(obs_b, act_b)` (the only target for a single critic).
     pub fn target_min(&mut self, obs: &[f32], act: &[f32], batch: usize, out: &mut [f32]) {
         let (od, ad) = (self.obs_dim, self.act_dim);
+        let helper = sharing(&self.helper, self.macs(), batch);
         let pairs: Vec<_> = self.target.iter_mut().zip(&mut self.target_q).collect();
-        each(pairs, self.helper.as_ref(), |(t, q)| {
+        each(pairs, helper, |(t, q)| {
             let v = t.forward_pair(obs, od, act, ad, batch);
             q[..batch].copy_from_slice(v);
         });
@@ -182,6 +195,7 @@ impl Critics {
         if weighted {
             self.td.resize(batch, 0.0);
         }
+        let helper = sharing(&self.helper, self.macs(), batch);
         let inner = self.helper.as_ref().filter(|_| self.online.len() < 2);
         let td = &mut self.td;
         let pairs: Vec<_> = self.online.iter_mut().zip(&mut self.grad).collect();
@@ -191,7 +205,7 @@ impl Critics {
             .enumerate()
             .map(|(i, p)| (p, if i == 0 { td_slot.take() } else { None }))
             .collect();
-        let each_loss = each(jobs, self.helper.as_ref(), |((c, grad), td)| {
+        let each_loss = each(jobs, helper, |((c, grad), td)| {
             let q = c.net.forward_pair(obs, od, act, ad, batch);
             let q_sum: f64 = q.iter().map(|&v| f64::from(v)).sum();
             let loss = if weighted {
@@ -235,6 +249,7 @@ impl Critics {
     ) {
         let (od, ad) = (self.obs_dim, self.act_dim);
         let w = od + ad;
+        let helper = sharing(&self.helper, self.macs(), batch);
         let jobs: Vec<_> = self
             .online
             .iter_mut()
@@ -242,7 +257,7 @@ impl Critics {
             .zip(&mut self.grad)
             .zip(&mut self.grad_act)
             .collect();
-        each(jobs, self.helper.as_ref(), |(((c, q), grad), out)| {
+        each(jobs, helper, |(((c, q), grad), out)| {
             let v = c.net.forward_pair(obs, od, act, ad, batch);
             q[..batch].copy_from_slice(v);
             grad[..batch].fill(weight);
@@ -271,8 +286,11 @@ impl Critics {
 
     /// Polyak-averages the targets towards the online critics.
     pub fn track(&mut self, tau: f32) {
+        // Polyak is one multiply-add a parameter.
+        let n = self.online.first().map_or(0, |c| c.net.mlp.num_params());
+        let helper = sharing(&self.helper, n, 1);
         let pairs: Vec<_> = self.target.iter_mut().zip(&self.online).collect();
-        each(pairs, self.helper.as_ref(), |(t, c)| t.track(&c.net, tau));
+        each(pairs, helper, |(t, c)| t.track(&c.net, tau));
     }
 
     /// Checks every online critic's parameters (the targets are convex combinations of

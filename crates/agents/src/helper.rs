@@ -181,6 +181,12 @@ impl Helper {
     }
 }
 
+/// Work below this many multiply-adds stays on one thread: handing it over (about a
+/// microsecond there and back) would cost about what it saves. A layer of a `[256, 128]`
+/// batch into 128 units is 4.2 M, its 1-wide head 32 K; the networks of the tests' tiny
+/// configurations (hidden 8) stay below it.
+pub(crate) const WORTH_SHARING: usize = 1 << 15;
+
 /// Runs `here` and `there`: side by side on `helper` when there is one, else `there`
 /// first and then `here` on this thread.
 pub(crate) fn join(

@@ -4,7 +4,7 @@
 
 use rand::Rng;
 
-use crate::helper::{join, Helper};
+use crate::helper::{join, Helper, WORTH_SHARING};
 use crate::nn::{polyak, Activation, Adam, AdamConfig, Mlp, MlpSpec, MlpWork};
 
 /// An MLP with everything one forward/backward pass over a batch needs.
@@ -142,6 +142,7 @@ impl Net {
         helper: Option<&Helper>,
     ) -> (&[f32], &[f32]) {
         let o = self.mlp.out_dim();
+        let self_macs = self.mlp.macs_per_row();
         let Self {
             mlp,
             work,
@@ -168,7 +169,11 @@ impl Net {
             let y = mlp.forward(select(columns, other, batch, i2), batch, w2);
             o2[..batch * o].copy_from_slice(&y[..batch * o]);
         };
-        join(helper, main, side);
+        join(
+            helper.filter(|_| batch * self_macs >= WORTH_SHARING),
+            main,
+            side,
+        );
         (&out[..batch * o], &sp.out[..batch * o])
     }
 

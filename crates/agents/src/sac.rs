@@ -24,7 +24,7 @@ use rand_distr::StandardNormal;
 
 use crate::agent::{finite, finite_params, Agent, AgentError, AgentRng, UpdateStats};
 use crate::critics::Critics;
-use crate::helper::{join, Helper};
+use crate::helper::{join, Helper, WORTH_SHARING};
 use crate::losses::{actor_loss, bellman_targets, mse, temperature};
 use crate::net::{Net, Trained};
 use crate::nn::{Activation, Adam, AdamConfig, NnError};
@@ -201,7 +201,8 @@ impl Sac {
                 &mut self.next_logp[..batch],
             );
         };
-        join(helper, now, next);
+        let worth = batch * self.actor.net.mlp.macs_per_row() >= WORTH_SHARING;
+        join(helper.filter(|_| worth), now, next);
     }
 
     /// One Adam step of `log alpha` on `J = -mean(log alpha (logp + H_target))`.
@@ -308,7 +309,8 @@ impl Sac {
         let Some(value) = self.value.as_mut() else {
             unreachable!("the paper's form always has value networks")
         };
-        let helper = self.critics.helper();
+        let worth = n * self.actor.net.mlp.macs_per_row() >= WORTH_SHARING;
+        let helper = self.critics.helper().filter(|_| worth);
         let (actor, bounds) = (&mut self.actor, self.bounds);
         let (head, eps, act, logp) = (&mut self.head, &self.eps, &mut self.act, &mut self.logp);
         let policy = || {

@@ -16,7 +16,7 @@ use serde::{Deserialize, Serialize};
 use crate::agent::{finite, finite_params, Agent, AgentError, AgentRng, UpdateStats};
 use crate::critics::Critics;
 use crate::discount::Discount;
-use crate::helper::{join, Helper};
+use crate::helper::{join, Helper, WORTH_SHARING};
 use crate::losses::bellman_targets;
 use crate::net::{Net, Trained};
 use crate::nn::{Activation, NnError};
@@ -240,11 +240,12 @@ impl Agent for Td3 {
         let policy_step = (self.updates + 1).is_multiple_of(u64::from(self.config.policy_delay));
         // Target actions mu_target(s'), and on a policy step the actor's mu(s) beside them
         // (its parameters do not change before the actor step uses this pass).
-        let helper = self.critics.helper();
+        let worth = n * self.actor.net.mlp.macs_per_row() >= WORTH_SHARING;
+        let helper = self.critics.helper().filter(|_| policy_step && worth);
         let (actor, actor_target) = (&mut self.actor, &mut self.actor_target);
         let (act, next_act) = (&mut self.act, &mut self.next_act);
         join(
-            helper.filter(|_| policy_step),
+            helper,
             || {
                 if policy_step {
                     let mu = actor.net.forward(&batch.obs, n);

@@ -21,7 +21,7 @@ use super::layer_ops::{
 };
 use super::scalar::Scalar;
 use super::spec::{layout, Layer, MlpSpec};
-use crate::helper::Helper;
+use crate::helper::{Helper, WORTH_SHARING};
 
 /// A dense multilayer perceptron over `f32` (training) or `f64` (gradient checks).
 #[derive(Clone, Debug, PartialEq)]
@@ -117,6 +117,11 @@ impl<T: Scalar> Mlp<T> {
     /// Number of linear layers.
     pub fn num_layers(&self) -> usize {
         self.layers.len()
+    }
+
+    /// Multiply-adds of one row's forward pass (the weights' count).
+    pub fn macs_per_row(&self) -> usize {
+        self.layers.iter().map(|l| l.inp * l.out).sum()
     }
 
     /// Number of parameters.
@@ -322,6 +327,7 @@ impl<T: Scalar> Mlp<T> {
                 }
             };
             let weight_side = |dw: &mut [T]| linear_backward_weight(batch, layer, dz, x, dw);
+            let helper = helper.filter(|_| batch * layer.inp * layer.out >= WORTH_SHARING);
             match (down, dw, helper) {
                 (Some(da), Some(dw), Some(h)) => {
                     h.join(|| input_side(da, wt), || weight_side(dw));

@@ -1,5 +1,7 @@
 //! An update on two threads gives the same networks, bit for bit, as on one: the critics'
-//! passes run side by side, each doing exactly what it does alone.
+//! passes, the actor's samples, each layer's two backward products and the halves of
+//! Adam run side by side, each doing exactly what it does alone. (Hidden 64 at batch 64:
+//! large enough that these pieces are shared, `helper::WORTH_SHARING`.)
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -9,11 +11,11 @@ use rlpath_core::Batch;
 fn learner(kind: usize) -> Box<dyn Agent> {
     let mut rng = ChaCha8Rng::seed_from_u64(11);
     let sac = SacConfig {
-        hidden: vec![32, 32],
+        hidden: vec![64, 64],
         ..SacConfig::default()
     };
     let td3 = Td3Config {
-        hidden: vec![32, 32],
+        hidden: vec![64, 64],
         ..Td3Config::default()
     };
     match kind {
