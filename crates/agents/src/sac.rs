@@ -97,8 +97,10 @@ impl Sac {
         if let Some(cols) = &config.actor_inputs {
             actor_net = actor_net.with_columns(cols.clone(), obs_dim);
         }
-        // The modern form's update samples at `s` and `s'` side by side.
-        actor_net.reserve_spare();
+        if form == SacForm::Modern {
+            // The modern form's update samples at `s` and `s'` side by side.
+            actor_net.reserve_spare();
+        }
         let actor = Trained::new(actor_net, config.actor_lr);
         let modern = form == SacForm::Modern;
         let critics = Critics::new(
