@@ -183,24 +183,24 @@ impl Sac {
         let (h, hn) = self.actor.net.forward_two(obs, next_obs, batch, helper);
         self.head[..batch * 2 * a].copy_from_slice(h);
         self.head_next[..batch * 2 * a].copy_from_slice(hn);
-        let now = || {
+        let (rows, n2) = (batch * a, batch * 2 * a);
+        let sample = |head: &[f32], eps: &[f32], act: &mut [f32], logp: &mut [f32]| {
             squash::sample(
-                &self.head[..batch * 2 * a],
-                &self.eps[..batch * a],
+                &head[..n2],
+                &eps[..rows],
                 a,
                 bounds,
-                &mut self.act[..batch * a],
-                &mut self.logp[..batch],
+                &mut act[..rows],
+                &mut logp[..batch],
             );
         };
+        let now = || sample(&self.head, &self.eps, &mut self.act, &mut self.logp);
         let next = || {
-            squash::sample(
-                &self.head_next[..batch * 2 * a],
-                &self.eps_next[..batch * a],
-                a,
-                bounds,
-                &mut self.next_act[..batch * a],
-                &mut self.next_logp[..batch],
+            sample(
+                &self.head_next,
+                &self.eps_next,
+                &mut self.next_act,
+                &mut self.next_logp,
             );
         };
         let worth = batch * self.actor.net.mlp.macs_per_row() >= WORTH_SHARING;
