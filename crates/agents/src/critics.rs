@@ -49,29 +49,31 @@ fn sharing(helper: &Option<Helper>, macs: usize, batch: usize) -> Option<&Helper
 }
 
 /// Runs `f` on every item and returns the results in order: the second item on the
-/// helper (when there is one) while this thread does the others.
+/// helper (when there is one) while this thread does the first, then any others here.
+/// Takes the items as an iterator and collects nothing it does not return, so a pass
+/// whose results are `()` allocates nothing.
 fn each<T: Send, R: Send>(
-    items: Vec<T>,
+    items: impl IntoIterator<Item = T>,
     helper: Option<&Helper>,
     f: impl Fn(T) -> R + Sync,
 ) -> Vec<R> {
-    let Some(helper) = helper.filter(|_| items.len() >= 2) else {
-        return items.into_iter().map(f).collect();
-    };
     let mut items = items.into_iter();
-    let (Some(first), Some(second)) = (items.next(), items.next()) else {
-        unreachable!("two items at least")
+    let mut out = Vec::new();
+    let Some(first) = items.next() else {
+        return out;
     };
-    let rest: Vec<T> = items.collect();
+    let Some(second) = items.next() else {
+        out.push(f(first));
+        return out;
+    };
     let f = &f;
-    let ((r0, mut tail), r1) = helper.join(
-        || (f(first), rest.into_iter().map(f).collect::<Vec<R>>()),
-        move || f(second),
-    );
-    let mut out = Vec::with_capacity(tail.len() + 2);
+    let (r0, r1) = match helper {
+        Some(h) => h.join(|| f(first), move || f(second)),
+        None => (f(first), f(second)),
+    };
     out.push(r0);
     out.push(r1);
-    out.append(&mut tail);
+    out.extend(items.map(f));
     out
 }
 
@@ -152,7 +154,7 @@ impl Critics {
     pub fn forward(&mut self, obs: &[f32], act: &[f32], batch: usize) {
         let (od, ad) = (self.obs_dim, self.act_dim);
         let helper = sharing(&self.helper, self.macs(), batch);
-        let pairs: Vec<_> = self.online.iter_mut().zip(&mut self.q).collect();
+        let pairs = self.online.iter_mut().zip(&mut self.q);
         each(pairs, helper, |(c, q)| {
             let out = c.net.forward_pair(obs, od, act, ad, batch);
             q[..batch].copy_from_slice(out);
@@ -163,7 +165,7 @@ impl Critics {
     pub fn target_min(&mut self, obs: &[f32], act: &[f32], batch: usize, out: &mut [f32]) {
         let (od, ad) = (self.obs_dim, self.act_dim);
         let helper = sharing(&self.helper, self.macs(), batch);
-        let pairs: Vec<_> = self.target.iter_mut().zip(&mut self.target_q).collect();
+        let pairs = self.target.iter_mut().zip(&mut self.target_q);
         each(pairs, helper, |(t, q)| {
             let v = t.forward_pair(obs, od, act, ad, batch);
             q[..batch].copy_from_slice(v);
@@ -198,13 +200,12 @@ impl Critics {
         let helper = sharing(&self.helper, self.macs(), batch);
         let inner = self.helper.as_ref().filter(|_| self.online.len() < 2);
         let td = &mut self.td;
-        let pairs: Vec<_> = self.online.iter_mut().zip(&mut self.grad).collect();
         let mut td_slot = weighted.then_some(td);
-        let jobs: Vec<_> = pairs
-            .into_iter()
-            .enumerate()
-            .map(|(i, p)| (p, if i == 0 { td_slot.take() } else { None }))
-            .collect();
+        let jobs = self
+            .online
+            .iter_mut()
+            .zip(&mut self.grad)
+            .map(|p| (p, td_slot.take()));
         let each_loss = each(jobs, helper, |((c, grad), td)| {
             let q = c.net.forward_pair(obs, od, act, ad, batch);
             let q_sum: f64 = q.iter().map(|&v| f64::from(v)).sum();
@@ -250,13 +251,12 @@ impl Critics {
         let (od, ad) = (self.obs_dim, self.act_dim);
         let w = od + ad;
         let helper = sharing(&self.helper, self.macs(), batch);
-        let jobs: Vec<_> = self
+        let jobs = self
             .online
             .iter_mut()
             .zip(&mut self.q)
             .zip(&mut self.grad)
-            .zip(&mut self.grad_act)
-            .collect();
+            .zip(&mut self.grad_act);
         each(jobs, helper, |(((c, q), grad), out)| {
             let v = c.net.forward_pair(obs, od, act, ad, batch);
             q[..batch].copy_from_slice(v);
@@ -289,7 +289,7 @@ impl Critics {
         // Polyak is one multiply-add a parameter.
         let n = self.online.first().map_or(0, |c| c.net.mlp.num_params());
         let helper = sharing(&self.helper, n, 1);
-        let pairs: Vec<_> = self.target.iter_mut().zip(&self.online).collect();
+        let pairs = self.target.iter_mut().zip(&self.online);
         each(pairs, helper, |(t, c)| t.track(&c.net, tau));
     }
 

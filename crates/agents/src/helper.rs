@@ -19,7 +19,12 @@ use std::sync::{Arc, Mutex, PoisonError};
 use std::thread::{JoinHandle, Thread};
 use std::time::{Duration, Instant};
 
-type Job = Box<dyn FnOnce() + Send + 'static>;
+/// A job posted to the helper: a closure on the caller's stack, called once.
+struct Job(*mut (dyn FnMut() + Send + 'static));
+
+// SAFETY: the closure behind the pointer is `Send`; the caller that posts it keeps it alive
+// and leaves it alone until the helper reports the job's end (see `Helper::join`).
+unsafe impl Send for Job {}
 
 /// How long either side spins before it parks.
 const SPIN: Duration = Duration::from_micros(300);
@@ -37,7 +42,8 @@ const SHUTDOWN: u32 = 4;
 
 struct Shared {
     state: AtomicU32,
-    /// While set (a [`Hold`] lives), neither side parks: more jobs are coming soon.
+    /// While set (a [`Hold`] lives), either side spins longer before it parks
+    /// (`HELD_SPIN`): more jobs are coming soon.
     held: AtomicBool,
     job: Mutex<Option<Job>>,
     /// The thread waiting for the job's end.
@@ -102,7 +108,10 @@ impl Helper {
                     return;
                 }
                 let job = s.job.lock().unwrap_or_else(PoisonError::into_inner).take();
-                let ok = job.is_some_and(|job| catch_unwind(AssertUnwindSafe(job)).is_ok());
+                // SAFETY: the closure lives until this job's end is stored below (`Job`).
+                let ok = job.is_some_and(|Job(f)| {
+                    catch_unwind(AssertUnwindSafe(|| unsafe { (*f)() })).is_ok()
+                });
                 s.state
                     .store(if ok { DONE } else { PANICKED }, Ordering::Release);
                 if let Some(t) = s
@@ -131,13 +140,24 @@ impl Helper {
         RB: Send,
     {
         let mut slot: Option<RB> = None;
+        let mut there = Some(there);
         let out = &mut slot;
-        let job: Box<dyn FnOnce() + Send + '_> = Box::new(move || *out = Some(there()));
-        // SAFETY: the job borrows from this frame (`slot` and what `there` captures). Only
-        // the helper runs it, and it sets the state to DONE or PANICKED when the job has
-        // finished; `Wait` below waits for that before this function returns or unwinds,
-        // so every borrow outlives the job's run.
-        let job: Job = unsafe { std::mem::transmute::<Box<dyn FnOnce() + Send + '_>, Job>(job) };
+        // On this frame, not boxed: posting a job allocates nothing.
+        let mut call = move || {
+            if let Some(f) = there.take() {
+                *out = Some(f());
+            }
+        };
+        let ptr: *mut (dyn FnMut() + Send + '_) = &mut call;
+        // SAFETY: the job borrows from this frame (`call`, `slot` and what `there`
+        // captures). Only the helper runs it, and it sets the state to DONE or PANICKED
+        // when the job has finished; `Wait` below waits for that before this function
+        // returns or unwinds, so every borrow outlives the job's run.
+        let job = Job(unsafe {
+            std::mem::transmute::<*mut (dyn FnMut() + Send + '_), *mut (dyn FnMut() + Send + 'static)>(
+                ptr,
+            )
+        });
         let sh = &*self.shared;
         *sh.caller.lock().unwrap_or_else(PoisonError::into_inner) = Some(std::thread::current());
         *sh.job.lock().unwrap_or_else(PoisonError::into_inner) = Some(job);
@@ -206,8 +226,8 @@ pub(crate) fn join(
 }
 
 /// Keeps both sides of a [`Helper`] spinning longer before they park while it lives
-/// ([`Helper::hold`]). It shares the helper's state rather than borrowing the helper, so that the agent that
-/// owns the helper can be borrowed mutably meanwhile.
+/// ([`Helper::hold`]). It shares the helper's state rather than borrowing the helper, so
+/// that the agent that owns the helper can be borrowed mutably meanwhile.
 pub(crate) struct Hold(Arc<Shared>);
 
 impl Drop for Hold {
@@ -273,7 +293,8 @@ mod tests {
         assert!(h.shared.held.load(Ordering::Relaxed));
         for k in 0..20 {
             if k % 5 == 0 {
-                // Longer than SPIN: a held helper is still spinning, and takes the job.
+                // Longer than SPIN: jobs still run across such gaps (whether the helper
+                // spun or parked meanwhile is timing, measured by benches/update_threads.rs).
                 std::thread::sleep(Duration::from_millis(1));
             }
             assert_eq!(h.join(|| k, || k + 1), (k, k + 1));

@@ -142,7 +142,7 @@ impl Net {
         helper: Option<&Helper>,
     ) -> (&[f32], &[f32]) {
         let o = self.mlp.out_dim();
-        let self_macs = self.mlp.macs_per_row();
+        let macs = self.mlp.macs_per_row();
         let Self {
             mlp,
             work,
@@ -169,11 +169,7 @@ impl Net {
             let y = mlp.forward(select(columns, other, batch, i2), batch, w2);
             o2[..batch * o].copy_from_slice(&y[..batch * o]);
         };
-        join(
-            helper.filter(|_| batch * self_macs >= WORTH_SHARING),
-            main,
-            side,
-        );
+        join(helper.filter(|_| batch * macs >= WORTH_SHARING), main, side);
         (&out[..batch * o], &sp.out[..batch * o])
     }
 

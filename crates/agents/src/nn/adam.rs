@@ -3,7 +3,7 @@
 use super::error::NnError;
 use super::kernels::multiversion;
 use super::scalar::Scalar;
-use crate::helper::Helper;
+use crate::helper::{Helper, WORTH_SHARING};
 use serde::{Deserialize, Serialize};
 
 /// Hyperparameters of [`Adam`]; the defaults are PyTorch's.
@@ -128,10 +128,11 @@ impl<T: Scalar> Adam<T> {
                 adam_update::<T, false>(p, g, m, v, k);
             }
         };
-        // Halves on a 64-element boundary; below a few thousand parameters the hand-over
-        // costs more than it saves.
+        // Halves on a 64-element boundary. A parameter's update (a square root, a division
+        // and a few multiply-adds) counts as about eight multiply-adds against
+        // `WORTH_SHARING`: networks of 4096 parameters or more are shared.
         let mid = (params.len() / 2) & !63;
-        match helper.filter(|_| params.len() >= 4096) {
+        match helper.filter(|_| params.len() * 8 >= WORTH_SHARING) {
             Some(h) => {
                 let (p0, p1) = params.split_at_mut(mid);
                 let (g0, g1) = grads.split_at(mid);
@@ -219,13 +220,6 @@ multiversion! {
 mod tests {
     use super::*;
 
-    /// Two steps worked by hand, lr 0.1, default betas, eps 1e-8, one parameter p0 = 1:
-    ///
-    /// step 1, g = 2:   m = 0.2, v = 0.004, m^ = 2, v^ = 4, p = 1 - 0.1 * 2 / (2 + 1e-8)
-    ///                  = 0.9 + 5e-10
-    /// step 2, g = -1:  m = 0.9 * 0.2 - 0.1 = 0.08, v = 0.999 * 0.004 + 0.001 = 0.004996,
-    ///                  m^ = 0.08 / 0.19, v^ = 0.004996 / 0.001999,
-    ///                  p = p1 - 0.1 * m^ / (sqrt(v^) + 1e-8).
     #[test]
     fn adam_in_two_halves_on_two_threads_gives_the_bits_of_one() {
         let helper = Helper::new().expect("a thread");
@@ -248,6 +242,13 @@ mod tests {
         assert_eq!(one.state().2, two.state().2);
     }
 
+    /// Two steps worked by hand, lr 0.1, default betas, eps 1e-8, one parameter p0 = 1:
+    ///
+    /// step 1, g = 2:   m = 0.2, v = 0.004, m^ = 2, v^ = 4, p = 1 - 0.1 * 2 / (2 + 1e-8)
+    ///                  = 0.9 + 5e-10
+    /// step 2, g = -1:  m = 0.9 * 0.2 - 0.1 = 0.08, v = 0.999 * 0.004 + 0.001 = 0.004996,
+    ///                  m^ = 0.08 / 0.19, v^ = 0.004996 / 0.001999,
+    ///                  p = p1 - 0.1 * m^ / (sqrt(v^) + 1e-8).
     #[test]
     fn adam_two_steps_by_hand() {
         let cfg = AdamConfig {
