@@ -51,6 +51,7 @@ fn her_sample(c: &mut Criterion) {
         capacity: Capacity::Episodes(10_000),
         n_step: 1,
         priority: None,
+        ..HerConfig::default()
     };
     let mut buf = HerBuffer::new(config, 0.98, 2, 2, reward, goals).expect("buffer");
     let mut rng = ChaCha8Rng::seed_from_u64(0);

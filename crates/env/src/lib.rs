@@ -26,7 +26,7 @@ pub mod world;
 
 pub use config::{optimal_steps, ActionClip, EnvConfig, MaxSteps};
 pub use error::{Error, ErrorKind};
-pub use obs::{scale, unscale, ObservationBuilder, ObservationConfig};
+pub use obs::{scale, unscale, Dihedral, ObservationBuilder, ObservationConfig, Visits};
 pub use reward::RewardFn;
 pub use starts::{near_goal_point, random_free_point, StartGoalDistribution};
 pub use traits::{Env, GoalEnv, Step};

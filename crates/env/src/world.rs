@@ -32,6 +32,9 @@ pub struct PathWorld {
     /// The scaled range readings at the previous step's position and time (for the
     /// observation's `changes`; empty without them).
     prev_readings: Vec<f32>,
+    /// The positions at the episode's earlier steps (for the observation's `visits`;
+    /// empty without them).
+    trail: Vec<Point>,
 }
 
 impl PathWorld {
@@ -66,6 +69,7 @@ impl PathWorld {
             last_action: [0.0; 2],
             limit,
             prev_readings: Vec::new(),
+            trail: Vec::new(),
         })
         .map(|mut w: Self| {
             w.reset();
@@ -138,6 +142,15 @@ impl PathWorld {
 
     /// Writes each reading's change since the last step into the goal-free observation
     /// `obs` (which holds the current readings).
+    /// With the observation's `visits`: the sectors of the earlier positions round the
+    /// robot.
+    fn fill_visits(&self, obs: &mut [f32]) {
+        if let Some(visits) = self.obs.visits() {
+            self.obs
+                .write_visits(self.pos, &self.trail, &mut obs[visits]);
+        }
+    }
+
     fn fill_changes(&self, obs: &mut [f32]) {
         if let Some(changes) = self.obs.changes() {
             let readings = self.obs.readings();
@@ -254,6 +267,7 @@ impl Env for PathWorld {
         self.done = false;
         self.last_action = [0.0; 2];
         self.remember_readings();
+        self.trail.clear();
     }
 
     fn step(&mut self, action: &[f64]) -> Result<Step, Error> {
@@ -262,6 +276,9 @@ impl Env for PathWorld {
         }
         let a = clip_action(action, self.config.max_action, self.config.action_clip, 0)?;
         self.remember_readings();
+        if self.obs.visits().is_some() {
+            self.trail.push(self.pos);
+        }
         let q = self.pos + a;
         let collided = !self.map.segment_free(self.pos, q);
         let to = if collided { self.pos } else { q };
@@ -312,6 +329,7 @@ impl Env for PathWorld {
             &mut out[..n],
         );
         self.fill_changes(&mut out[..n]);
+        self.fill_visits(&mut out[..n]);
         self.obs
             .write_goal(self.pos, self.goal, &mut out[n..n + self.obs.goal_dim()]);
     }
@@ -347,6 +365,7 @@ impl GoalEnv for PathWorld {
             out,
         );
         self.fill_changes(out);
+        self.fill_visits(out);
     }
 
     fn write_goal(&self, at: Point, goal: Point, out: &mut [f32]) {

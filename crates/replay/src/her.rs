@@ -18,11 +18,12 @@
 //! one the environment gave, bit for bit.
 
 use rand::Rng;
-use rlpath_env::{ObservationBuilder, RewardFn};
+use rlpath_env::{Dihedral, ObservationBuilder, RewardFn};
 use rlpath_map::Point;
 
 use crate::episode::{Episode, StoredEpisode};
 use crate::error::{Error, ErrorKind};
+use crate::her_config::Symmetry;
 pub use crate::her_config::{Capacity, GoalStrategy, HerConfig};
 use crate::priority::{Priorities, PriorityState};
 use crate::store::EpisodeStore;
@@ -112,6 +113,20 @@ impl HerBuffer {
                     store.capacity()
                 ),
             ));
+        }
+        if config.symmetry == Symmetry::Dihedral {
+            goals
+                .check_dihedral()
+                .map_err(|why| Error::config("symmetry", format!("\"dihedral\" {why}")))?;
+            if store.act_dim() != 2 {
+                return Err(Error::config(
+                    "symmetry",
+                    format!(
+                        "\"dihedral\" needs planar actions, found {}",
+                        store.act_dim()
+                    ),
+                ));
+            }
         }
         let priorities = config.priority.clone().map(|p| {
             let mut pr = Priorities::new(p);
@@ -331,6 +346,17 @@ impl HerBuffer {
             self.goals
                 .write_goal(ep.achieved(t + m), goal, &mut next_obs[od..]);
             batch.action[i * ad..(i + 1) * ad].copy_from_slice(ep.action(t, ad));
+            if self.config.symmetry == Symmetry::Dihedral {
+                // One image for the whole transition: both inputs and the action.
+                let g = Dihedral::from_index(rng.random_range(0..8u8));
+                let row = i * obs_dim..(i + 1) * obs_dim;
+                self.goals.transform(g, &mut batch.obs[row.clone()]);
+                self.goals.transform(g, &mut batch.next_obs[row]);
+                let a = &mut batch.action[i * ad..(i + 1) * ad];
+                let [x, y] = g.vector([a[0], a[1]]);
+                a[0] = x;
+                a[1] = y;
+            }
             batch.reward[i] = reward as f32;
             batch.terminated[i] = if terminated { 1.0 } else { 0.0 };
             batch.horizon[i] = m as f32;

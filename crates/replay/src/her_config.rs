@@ -84,6 +84,32 @@ pub struct HerConfig {
     /// Prioritised replay ([`crate::priority`]); none (uniform draws) by default.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub priority: Option<crate::PriorityConfig>,
+    /// Which images of a sampled transition the learner may get (`none`: the transition
+    /// as it was). Absent from configurations without it, so their hashes stay as they
+    /// were.
+    #[serde(skip_serializing_if = "Symmetry::is_none")]
+    pub symmetry: Symmetry,
+}
+
+/// The images of a transition that replay may hand out instead of the transition itself.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Symmetry {
+    /// The transition as it was collected.
+    #[default]
+    None,
+    /// Each sampled transition turned by one of the square's eight symmetries, drawn
+    /// uniformly (quarter turns, with or without a mirror: `rlpath_env::Dihedral`), its
+    /// observations and action alike; a transition of the turned world, which the
+    /// step rule and the rewards respect. Needs the `ego` observation with a ray count
+    /// that is a multiple of 4.
+    Dihedral,
+}
+
+impl Symmetry {
+    fn is_none(&self) -> bool {
+        *self == Symmetry::None
+    }
 }
 
 impl Default for HerConfig {
@@ -94,6 +120,7 @@ impl Default for HerConfig {
             capacity: Capacity::default(),
             n_step: 1,
             priority: None,
+            symmetry: Symmetry::None,
         }
     }
 }
@@ -157,6 +184,7 @@ mod tests {
             capacity: Capacity::Transitions(500),
             n_step: 1,
             priority: None,
+            symmetry: Symmetry::None,
         };
         let json = serde_json::to_string(&c).unwrap();
         assert_eq!(
@@ -167,5 +195,10 @@ mod tests {
         let partial: HerConfig = serde_json::from_str(r#"{"k":0}"#).unwrap();
         assert_eq!(partial.strategy, GoalStrategy::Future);
         assert!(serde_json::from_str::<HerConfig>(r#"{"kk":0}"#).is_err());
+        let d: HerConfig = serde_json::from_str(r#"{"symmetry":"dihedral"}"#).unwrap();
+        assert_eq!(d.symmetry, Symmetry::Dihedral);
+        assert!(serde_json::to_string(&d)
+            .unwrap()
+            .contains(r#""symmetry":"dihedral""#));
     }
 }

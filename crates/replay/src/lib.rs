@@ -29,7 +29,7 @@ pub mod transition;
 pub use episode::{Episode, StoredEpisode};
 pub use error::{Error, ErrorKind};
 pub use her::{GoalSource, HerBuffer, HerSample};
-pub use her_config::{Capacity, GoalStrategy, HerConfig};
+pub use her_config::{Capacity, GoalStrategy, HerConfig, Symmetry};
 pub use priority::{PriorityConfig, PriorityState};
 pub use store::EpisodeStore;
 pub use transition::{ReplayBuffer, Transition};

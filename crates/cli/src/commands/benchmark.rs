@@ -73,7 +73,7 @@ pub struct Args {
     pub mover_speeds: Vec<f64>,
     /// Family suites: run each once per number of movers a map (comma-separated, e.g.
     /// 1,2,4; with --mover-speeds, every count at every speed); groups are named
-    /// `{family} movers {n}`, and `--out` adds the figure metrics_by_count.
+    /// `{family} movers {count}`, and `--out` adds the figure metrics_by_count.
     #[arg(long, value_name = "COUNTS", value_delimiter = ',')]
     pub mover_counts: Vec<u32>,
     /// Family suites: the split to draw maps from.

@@ -4,6 +4,7 @@ use rlpath_map::{Map, Point};
 
 use super::config::ObservationConfig;
 use super::scale;
+use super::symmetry::Dihedral;
 use crate::error::Error;
 
 /// Builds observations for one map; holds the precomputed ray directions.
@@ -99,6 +100,10 @@ impl ObservationBuilder {
             if with {
                 out[n..n + 2].copy_from_slice(&last_action);
             }
+            if let Some(visits) = self.visits() {
+                // The world that keeps the trail fills them in; none yet.
+                out[visits].fill(-1.0);
+            }
             if let Some(changes) = self.changes() {
                 // The world that owns the previous readings fills them in.
                 out[changes].fill(0.0);
@@ -125,6 +130,45 @@ impl ObservationBuilder {
     pub fn changes(&self) -> Option<std::ops::Range<usize>> {
         let n = self.rays.len();
         self.config.changes().then(|| self.dim() - n..self.dim())
+    }
+
+    /// Where the visit sectors sit in the goal-free observation (`ego` with `visits`).
+    pub fn visits(&self) -> Option<std::ops::Range<usize>> {
+        let v = self.config.visits()?;
+        let start = self.rays.len() + if self.config.last_action() { 2 } else { 0 };
+        Some(start..start + v.sectors as usize)
+    }
+
+    /// The visit sectors at `pos` of the earlier positions `trail` into `out[..sectors]`
+    /// ([`crate::Visits`]): a position within `range` counts in the sector of its
+    /// direction from `pos` (nearest sector centre), one where the robot stands now (a
+    /// blocked move, a standstill) in every sector. Nothing without `visits`.
+    pub fn write_visits(&self, pos: Point, trail: &[Point], out: &mut [f32]) {
+        let Some(v) = self.config.visits() else {
+            return;
+        };
+        let s = v.sectors as usize;
+        let mut counts = [0u32; 360];
+        let counts = &mut counts[..s];
+        let r2 = v.range * v.range;
+        let per = std::f64::consts::TAU / s as f64;
+        for p in trail {
+            let (dx, dy) = (p.x - pos.x, p.y - pos.y);
+            let d2 = dx * dx + dy * dy;
+            if d2 > r2 {
+                continue;
+            }
+            if d2 < 1e-18 {
+                counts.iter_mut().for_each(|c| *c += 1);
+                continue;
+            }
+            let k = (dy.atan2(dx) / per).round().rem_euclid(s as f64) as usize % s;
+            counts[k] += 1;
+        }
+        let cap = crate::obs::Visits::CAP;
+        for (o, &c) in out[..s].iter_mut().zip(counts.iter()) {
+            *o = 2.0 * c.min(cap) as f32 / cap as f32 - 1.0;
+        }
     }
 
     /// The range readings at `pos` and `time` (movers where they are then), scaled to
@@ -180,5 +224,63 @@ impl ObservationBuilder {
         out[1] = scale(goal.y, self.height);
         let (x, y) = (out[0], out[1]);
         self.write_features(x, y, &mut out[2..self.goal_dim()]);
+    }
+
+    /// Whether inputs of this observation can be transformed by the square's symmetries
+    /// ([`ObservationBuilder::transform`]): the `ego` kind, with a ray count that is a
+    /// multiple of 4 (a quarter turn then takes every ray onto another). The error says
+    /// which of the two is missing.
+    pub fn check_dihedral(&self) -> Result<(), String> {
+        match self.config {
+            ObservationConfig::Ego {
+                visits: Some(v), ..
+            } if v.sectors % 4 != 0 => Err(format!(
+                "needs a sector count that is a multiple of 4 (observation.visits.sectors = {})",
+                v.sectors
+            )),
+            ObservationConfig::Ego { rays, .. } if rays % 4 == 0 => Ok(()),
+            ObservationConfig::Ego { rays, .. } => Err(format!(
+                "needs a ray count that is a multiple of 4 (observation.rays = {rays})"
+            )),
+            _ => Err("needs the `ego` observation (the other kinds see absolute positions)".into()),
+        }
+    }
+
+    /// Transforms `input` (the goal-free observation, then the goal as the agent sees it:
+    /// `dim() + goal_dim()` numbers) into the input of the world turned by `g`: readings
+    /// (and their changes) re-indexed, the last action and the goal's direction turned.
+    /// Only for inputs [`ObservationBuilder::check_dihedral`] accepts.
+    pub fn transform(&self, g: Dihedral, input: &mut [f32]) {
+        debug_assert!(self.check_dihedral().is_ok());
+        if g == Dihedral::IDENTITY {
+            return;
+        }
+        let n = self.rays.len();
+        let mut old = [0.0f32; 360];
+        let mut permute = |part: &mut [f32]| {
+            let m = part.len();
+            let old = &mut old[..m];
+            old.copy_from_slice(part);
+            for (k, &v) in old.iter().enumerate() {
+                part[g.ray(k, m)] = v;
+            }
+        };
+        permute(&mut input[..n]);
+        if let Some(visits) = self.visits() {
+            permute(&mut input[visits]);
+        }
+        if let Some(changes) = self.changes() {
+            permute(&mut input[changes]);
+        }
+        let mut turn = |at: usize| {
+            let [x, y] = g.vector([input[at], input[at + 1]]);
+            input[at] = x;
+            input[at + 1] = y;
+        };
+        if self.config.last_action() {
+            turn(n);
+        }
+        // The goal: its capped distance (unchanged), then its direction.
+        turn(self.dim() + 1);
     }
 }

@@ -45,7 +45,9 @@ pub enum ObservationConfig {
     /// (zeros on the goal). No input depends on the world's size or on absolute
     /// coordinates, so a policy trained on some maps can be run on any other. With
     /// `changes`, the observation ends with each reading's change since the last step
-    /// (zeros at the start), so that motion (the movers') is observable.
+    /// (zeros at the start), so that motion (the movers') is observable. With `visits`,
+    /// [`Visits`] sectors round the robot come between the last action and the changes:
+    /// a memory of where the robot has been in this episode.
     Ego {
         #[serde(default = "default_ego_rays")]
         rays: u32,
@@ -58,7 +60,36 @@ pub enum ObservationConfig {
         /// Absent from configurations without it, so their hashes stay as they were.
         #[serde(default, skip_serializing_if = "std::ops::Not::not")]
         changes: bool,
+        /// Absent from configurations without it, so their hashes stay as they were.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        visits: Option<Visits>,
     },
+}
+
+/// The `ego` observation's memory of the episode's earlier positions
+/// (`observation.visits = { sectors = 8, range = 2.0 }`): `sectors` sectors round the robot,
+/// sector `k` centred on the direction `k * 360 / sectors` degrees (the first along +x,
+/// counter-clockwise, as the readings), each holding how many of the positions the robot
+/// held at earlier steps of the episode lie within `range` of it in that sector, capped
+/// at [`Visits::CAP`] and scaled to [-1, 1] (-1: none). A memoryless policy that has
+/// circled in front of an obstacle sees the same readings as when it arrived and may
+/// circle for ever; with visits, what it sees changes as it comes back, and the places
+/// it has been look different from those it has not.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Visits {
+    pub sectors: u32,
+    #[serde(default = "default_visit_range")]
+    pub range: f64,
+}
+
+impl Visits {
+    /// The count at which a sector is full (reads 1).
+    pub const CAP: u32 = 8;
+}
+
+fn default_visit_range() -> f64 {
+    2.0
 }
 
 /// Rays of the `ego` observation by default.
@@ -107,6 +138,18 @@ impl ObservationConfig {
             } => {
                 positive("observation.max_range", *max_range)?;
                 positive("observation.goal_range", *goal_range)?;
+                if let ObservationConfig::Ego {
+                    visits: Some(v), ..
+                } = self
+                {
+                    positive("observation.visits.range", v.range)?;
+                    if v.sectors == 0 || v.sectors > 360 {
+                        return Err(FieldError::new(
+                            "observation.visits.sectors",
+                            format!("must be between 1 and 360, found {}", v.sectors),
+                        ));
+                    }
+                }
                 Some(*rays)
             }
             _ => None,
@@ -142,10 +185,13 @@ impl ObservationConfig {
                 rays,
                 last_action,
                 changes,
+                visits,
                 ..
             } => {
                 let rays = *rays as usize;
-                rays + if *last_action { 2 } else { 0 } + if *changes { rays } else { 0 }
+                rays + if *last_action { 2 } else { 0 }
+                    + visits.map_or(0, |v| v.sectors as usize)
+                    + if *changes { rays } else { 0 }
             }
             _ => 2 + self.rays() + 4 * self.frequencies(),
         }
@@ -155,6 +201,14 @@ impl ObservationConfig {
     /// `ego` kind's `changes`).
     pub fn changes(&self) -> bool {
         matches!(self, ObservationConfig::Ego { changes: true, .. })
+    }
+
+    /// The `ego` kind's memory of earlier positions, if it has one.
+    pub fn visits(&self) -> Option<Visits> {
+        match self {
+            ObservationConfig::Ego { visits, .. } => *visits,
+            _ => None,
+        }
     }
 
     /// Whether the observation holds the previous action (the `ego` kind's option).

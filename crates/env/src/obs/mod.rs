@@ -10,11 +10,15 @@
 
 mod builder;
 mod config;
+mod symmetry;
 #[cfg(test)]
 mod tests;
 
 pub use builder::ObservationBuilder;
-pub use config::{ObservationConfig, DEFAULT_EGO_RANGE, DEFAULT_EGO_RAYS, DEFAULT_GOAL_RANGE};
+pub use config::{
+    ObservationConfig, Visits, DEFAULT_EGO_RANGE, DEFAULT_EGO_RAYS, DEFAULT_GOAL_RANGE,
+};
+pub use symmetry::Dihedral;
 
 /// Scales a coordinate in `[0, size]` to `[-1, 1]`.
 #[inline]

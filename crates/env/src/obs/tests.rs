@@ -159,6 +159,7 @@ fn ego(last_action: bool) -> ObservationConfig {
         goal_range: 10.0,
         last_action,
         changes: false,
+        visits: None,
     }
 }
 
@@ -196,6 +197,7 @@ fn ego_sizes_and_defaults() {
             goal_range: DEFAULT_GOAL_RANGE,
             last_action: false,
             changes: false,
+            visits: None,
         }
     );
     let bad = ObservationConfig::Ego {
@@ -204,6 +206,7 @@ fn ego_sizes_and_defaults() {
         goal_range: f64::NAN,
         last_action: false,
         changes: false,
+        visits: None,
     };
     assert!(bad
         .validate()
@@ -275,4 +278,188 @@ fn ego_inputs_are_invariant_to_translation_and_world_size() {
         v
     };
     assert_ne!(p(&cases[0]), p(&cases[1]));
+}
+
+/// The image of `p` under `g` in a `w` x `h` world turned with it (a quarter turn maps
+/// `[0, w] x [0, h]` onto `[0, h] x [0, w]`).
+fn turned_point(g: Dihedral, p: Point, w: f64, h: f64) -> (Point, f64, f64) {
+    let (mut x, mut y, mut w, mut h) = (p.x, p.y, w, h);
+    if g.mirror {
+        y = h - y;
+    }
+    for _ in 0..g.quarter_turns {
+        (x, y, w, h) = (h - y, x, h, w);
+    }
+    (Point::new(x, y), w, h)
+}
+
+/// A transformed input is the input of the turned world at the turned position, for each
+/// of the eight symmetries: readings, changes, last action and goal.
+#[test]
+fn dihedral_images_are_the_inputs_of_the_turned_world() {
+    let (w, h) = (20.0, 12.0);
+    let blocks = [((3.0, 2.0), (6.0, 4.5)), ((9.0, 7.0), (10.0, 11.0))];
+    let cfg = ObservationConfig::Ego {
+        rays: 16,
+        max_range: 5.0,
+        goal_range: 10.0,
+        last_action: true,
+        changes: true,
+        visits: Some(Visits {
+            sectors: 8,
+            range: 3.0,
+        }),
+    };
+    let (pos, goal, last) = (Point::new(7.3, 5.1), Point::new(15.0, 9.0), [0.6f32, -0.3]);
+    // Earlier positions: here (every sector), near in several directions, one too far.
+    let trail = [
+        Point::new(7.3, 5.1),
+        Point::new(8.3, 5.2),
+        Point::new(6.0, 6.4),
+        Point::new(7.1, 3.2),
+        Point::new(8.1, 3.9),
+        Point::new(12.0, 5.0),
+    ];
+    let input_in = |g: Dihedral| {
+        let (p, tw, th) = turned_point(g, pos, w, h);
+        let (q, _, _) = turned_point(g, goal, w, h);
+        let mut text = format!(
+            "width = {tw:?}\nheight = {th:?}\nstart = [{:?}, {:?}]\ngoal = [{:?}, {:?}]\n",
+            p.x, p.y, q.x, q.y
+        );
+        for ((x0, y0), (x1, y1)) in blocks {
+            let (a, _, _) = turned_point(g, Point::new(x0, y0), w, h);
+            let (b, _, _) = turned_point(g, Point::new(x1, y1), w, h);
+            text += &format!(
+                "[[obstacles]]\nmin = [{:?}, {:?}]\nmax = [{:?}, {:?}]\n",
+                a.x.min(b.x),
+                a.y.min(b.y),
+                a.x.max(b.x),
+                a.y.max(b.y)
+            );
+        }
+        let map = rlpath_map::parse_map(&text, None).unwrap();
+        let b = ObservationBuilder::new(cfg.clone(), &map).unwrap();
+        let mut v = vec![0.0f32; cfg.input_dim()];
+        let n = cfg.dim();
+        b.write_observation(&map, p, g.vector(last), 0.0, &mut v[..n]);
+        let turned: Vec<Point> = trail.iter().map(|&t| turned_point(g, t, w, h).0).collect();
+        b.write_visits(p, &turned, &mut v[b.visits().unwrap()]);
+        // Changes: made up, but each ray's own, so that re-indexing them shows.
+        let changes = b.changes().unwrap();
+        for k in 0..16 {
+            let a = std::f64::consts::TAU * k as f64 / 16.0;
+            let d = g.vector([a.cos() as f32, a.sin() as f32]);
+            let j = (0..16)
+                .min_by(|&i, &j| {
+                    let e = |i: usize| {
+                        let b = std::f64::consts::TAU * i as f64 / 16.0;
+                        (b.cos() - f64::from(d[0])).hypot(b.sin() - f64::from(d[1]))
+                    };
+                    e(i).total_cmp(&e(j))
+                })
+                .unwrap();
+            v[changes.start + j] = 0.01 * k as f32;
+        }
+        b.write_goal(p, q, &mut v[n..]);
+        (b, v)
+    };
+    let (b, original) = input_in(Dihedral::IDENTITY);
+    b.check_dihedral().unwrap();
+    let mut distinct = 0;
+    for i in 0..8 {
+        let g = Dihedral::from_index(i);
+        let (_, expected) = input_in(g);
+        let mut got = original.clone();
+        b.transform(g, &mut got);
+        for (k, (a, e)) in got.iter().zip(&expected).enumerate() {
+            assert!((a - e).abs() < 1e-5, "g {g:?}, input {k}: {a} vs {e}");
+        }
+        distinct += usize::from(got != original);
+    }
+    assert_eq!(
+        distinct, 7,
+        "every element but the identity changes this input"
+    );
+    let odd = ObservationConfig::Ego {
+        rays: 6,
+        max_range: 5.0,
+        goal_range: 10.0,
+        last_action: false,
+        changes: false,
+        visits: None,
+    };
+    let map = block_map(20.0, 20.0, 8.0, 8.0);
+    let e = ObservationBuilder::new(odd, &map)
+        .unwrap()
+        .check_dihedral()
+        .unwrap_err();
+    assert!(e.contains("multiple of 4"), "{e}");
+    let e = ObservationBuilder::new(ObservationConfig::Position, &map)
+        .unwrap()
+        .check_dihedral()
+        .unwrap_err();
+    assert!(e.contains("ego"), "{e}");
+}
+
+/// Visit sectors count the earlier positions within range by direction, the current
+/// position in every sector, and saturate at the cap.
+#[test]
+fn visits_count_earlier_positions_by_direction() {
+    let map = block_map(20.0, 20.0, 14.0, 14.0);
+    let cfg = ObservationConfig::Ego {
+        rays: 8,
+        max_range: 3.0,
+        goal_range: 10.0,
+        last_action: true,
+        changes: false,
+        visits: Some(Visits {
+            sectors: 4,
+            range: 2.0,
+        }),
+    };
+    assert_eq!(cfg.dim(), 8 + 2 + 4);
+    let b = ObservationBuilder::new(cfg, &map).unwrap();
+    assert_eq!(b.visits(), Some(10..14));
+    let at = Point::new(5.0, 5.0);
+    let mut o = [0.0f32; 14];
+    b.write_observation(&map, at, [0.0; 2], 0.0, &mut o);
+    assert_eq!(&o[10..], &[-1.0; 4], "no trail: empty sectors");
+    let trail = [
+        Point::new(6.0, 5.2), // +x
+        Point::new(6.5, 4.5), // +x
+        Point::new(5.1, 6.5), // +y
+        Point::new(3.0, 5.0), // -x, at the range
+        Point::new(5.0, 2.9), // -y, beyond it
+        Point::new(5.0, 5.0), // here: every sector
+    ];
+    let mut v = [0.0f32; 4];
+    b.write_visits(at, &trail, &mut v);
+    let scaled = |c: f32| 2.0 * c / Visits::CAP as f32 - 1.0;
+    assert_eq!(v, [scaled(3.0), scaled(2.0), scaled(2.0), scaled(1.0)]);
+    let many = vec![Point::new(5.5, 5.0); 20];
+    b.write_visits(at, &many, &mut v);
+    assert_eq!(v, [1.0, -1.0, -1.0, -1.0], "capped");
+    let bad = ObservationConfig::Ego {
+        rays: 8,
+        max_range: 3.0,
+        goal_range: 10.0,
+        last_action: false,
+        changes: false,
+        visits: Some(Visits {
+            sectors: 0,
+            range: 2.0,
+        }),
+    };
+    let e = bad.validate().unwrap_err().to_string();
+    assert!(e.contains("observation.visits.sectors"), "{e}");
+    let parsed: ObservationConfig =
+        toml::from_str("kind = \"ego\"\nvisits = { sectors = 8 }").unwrap();
+    assert_eq!(
+        parsed.visits(),
+        Some(Visits {
+            sectors: 8,
+            range: 2.0
+        })
+    );
 }

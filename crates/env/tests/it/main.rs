@@ -2,3 +2,4 @@
 
 mod movers;
 mod proptest_env;
+mod visits;

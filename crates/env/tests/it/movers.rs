@@ -110,6 +110,7 @@ fn ego_changes_are_each_readings_change_since_the_last_step() {
         goal_range: 10.0,
         last_action: true,
         changes,
+        visits: None,
     };
     let map = crossing(1.0);
     let mut with =

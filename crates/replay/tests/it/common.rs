@@ -48,6 +48,7 @@ pub fn her(
             capacity,
             n_step: 1,
             priority: None,
+            ..HerConfig::default()
         },
         0.98,
         observation_dim,
@@ -133,6 +134,7 @@ pub fn nstep_buffer(n_step: u32, k: u32) -> HerBuffer {
             capacity: Capacity::Episodes(100),
             n_step,
             priority: None,
+            ..HerConfig::default()
         },
         GAMMA,
         2,

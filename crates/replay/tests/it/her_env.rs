@@ -93,6 +93,7 @@ fn real_goal_rewards_and_terminations_match_the_env_bit_for_bit() {
             capacity: Capacity::Episodes(100),
             n_step: 1,
             priority: None,
+            ..HerConfig::default()
         },
         0.98,
         env.observation_dim(),

@@ -39,6 +39,7 @@ fn a_strike_is_terminal_with_the_collision_reward_for_every_goal() {
             capacity: Capacity::Episodes(10),
             n_step: 1,
             priority: None,
+            ..HerConfig::default()
         },
         0.98,
         od,

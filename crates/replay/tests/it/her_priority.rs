@@ -22,6 +22,7 @@ fn buffer(capacity: usize) -> HerBuffer {
                 beta: 0.5,
                 epsilon: 1e-6,
             }),
+            ..HerConfig::default()
         },
         0.98,
         OD,

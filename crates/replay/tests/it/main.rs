@@ -8,4 +8,5 @@ mod her_priority;
 mod her_props;
 mod her_sampling;
 mod her_shaping;
+mod her_symmetry;
 mod replay_ring;
