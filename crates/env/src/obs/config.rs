@@ -67,11 +67,12 @@ pub enum ObservationConfig {
 }
 
 /// The `ego` observation's memory of the episode's earlier positions
-/// (`observation.visits = { sectors = 8, range = 2.0 }`): `sectors` sectors round the robot,
-/// sector `k` centred on the direction `k * 360 / sectors` degrees (the first along +x,
-/// counter-clockwise, as the readings), each holding how many of the positions the robot
-/// held at earlier steps of the episode lie within `range` of it in that sector, capped
-/// at [`Visits::CAP`] and scaled to [-1, 1] (-1: none). A memoryless policy that has
+/// (`observation.visits = { sectors = 8, range = 3.0 }`; `range` is 3 by default):
+/// `sectors` sectors round the robot, sector `k` centred on the direction
+/// `k * 360 / sectors` degrees (the first along +x, counter-clockwise, as the readings),
+/// each holding how many of the positions the robot held at earlier steps of the episode
+/// lie within `range` of it in that sector, capped at [`Visits::CAP`] and scaled to
+/// [-1, 1] (-1: none). A memoryless policy that has
 /// circled in front of an obstacle sees the same readings as when it arrived and may
 /// circle for ever; with visits, what it sees changes as it comes back, and the places
 /// it has been look different from those it has not.
@@ -89,7 +90,7 @@ impl Visits {
 }
 
 fn default_visit_range() -> f64 {
-    2.0
+    3.0
 }
 
 /// Rays of the `ego` observation by default.

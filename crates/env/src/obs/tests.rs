@@ -459,7 +459,7 @@ fn visits_count_earlier_positions_by_direction() {
         parsed.visits(),
         Some(Visits {
             sectors: 8,
-            range: 2.0
+            range: 3.0
         })
     );
 }
