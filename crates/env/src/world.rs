@@ -140,8 +140,6 @@ impl PathWorld {
         );
     }
 
-    /// Writes each reading's change since the last step into the goal-free observation
-    /// `obs` (which holds the current readings).
     /// With the observation's `visits`: the sectors of the earlier positions round the
     /// robot.
     fn fill_visits(&self, obs: &mut [f32]) {
@@ -151,6 +149,8 @@ impl PathWorld {
         }
     }
 
+    /// Writes each reading's change since the last step into the goal-free observation
+    /// `obs` (which holds the current readings).
     fn fill_changes(&self, obs: &mut [f32]) {
         if let Some(changes) = self.obs.changes() {
             let readings = self.obs.readings();

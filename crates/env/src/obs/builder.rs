@@ -227,28 +227,15 @@ impl ObservationBuilder {
     }
 
     /// Whether inputs of this observation can be transformed by the square's symmetries
-    /// ([`ObservationBuilder::transform`]): the `ego` kind, with a ray count that is a
-    /// multiple of 4 (a quarter turn then takes every ray onto another). The error says
-    /// which of the two is missing.
+    /// ([`ObservationBuilder::transform`]; [`ObservationConfig::check_dihedral`]).
     pub fn check_dihedral(&self) -> Result<(), String> {
-        match self.config {
-            ObservationConfig::Ego {
-                visits: Some(v), ..
-            } if v.sectors % 4 != 0 => Err(format!(
-                "needs a sector count that is a multiple of 4 (observation.visits.sectors = {})",
-                v.sectors
-            )),
-            ObservationConfig::Ego { rays, .. } if rays % 4 == 0 => Ok(()),
-            ObservationConfig::Ego { rays, .. } => Err(format!(
-                "needs a ray count that is a multiple of 4 (observation.rays = {rays})"
-            )),
-            _ => Err("needs the `ego` observation (the other kinds see absolute positions)".into()),
-        }
+        self.config.check_dihedral()
     }
 
     /// Transforms `input` (the goal-free observation, then the goal as the agent sees it:
-    /// `dim() + goal_dim()` numbers) into the input of the world turned by `g`: readings
-    /// (and their changes) re-indexed, the last action and the goal's direction turned.
+    /// `dim() + goal_dim()` numbers) into the input of the world turned by `g`: readings,
+    /// visit sectors and readings' changes re-indexed, the last action and the goal's
+    /// direction turned.
     /// Only for inputs [`ObservationBuilder::check_dihedral`] accepts.
     pub fn transform(&self, g: Dihedral, input: &mut [f32]) {
         debug_assert!(self.check_dihedral().is_ok());

@@ -72,10 +72,10 @@ pub enum ObservationConfig {
 /// `k * 360 / sectors` degrees (the first along +x, counter-clockwise, as the readings),
 /// each holding how many of the positions the robot held at earlier steps of the episode
 /// lie within `range` of it in that sector, capped at [`Visits::CAP`] and scaled to
-/// [-1, 1] (-1: none). A memoryless policy that has
-/// circled in front of an obstacle sees the same readings as when it arrived and may
-/// circle for ever; with visits, what it sees changes as it comes back, and the places
-/// it has been look different from those it has not.
+/// [-1, 1] (-1: none). A memoryless policy that has circled in front of an obstacle sees
+/// the same readings as when it arrived and may circle for ever; with visits, what it sees
+/// changes as it comes back, and the places it has been look different from those it has
+/// not.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Visits {
@@ -202,6 +202,26 @@ impl ObservationConfig {
     /// `ego` kind's `changes`).
     pub fn changes(&self) -> bool {
         matches!(self, ObservationConfig::Ego { changes: true, .. })
+    }
+
+    /// Whether inputs of this observation can be turned by the square's symmetries (what
+    /// `replay.symmetry = "dihedral"` needs): the `ego` kind, with ray and visit sector
+    /// counts that are multiples of 4 (a quarter turn then takes every ray and sector onto
+    /// another). The error says what is missing.
+    pub fn check_dihedral(&self) -> Result<(), String> {
+        match self {
+            ObservationConfig::Ego {
+                visits: Some(v), ..
+            } if v.sectors % 4 != 0 => Err(format!(
+                "needs a sector count that is a multiple of 4 (observation.visits.sectors = {})",
+                v.sectors
+            )),
+            ObservationConfig::Ego { rays, .. } if rays % 4 == 0 => Ok(()),
+            ObservationConfig::Ego { rays, .. } => Err(format!(
+                "needs a ray count that is a multiple of 4 (observation.rays = {rays})"
+            )),
+            _ => Err("needs the `ego` observation (the other kinds see absolute positions)".into()),
+        }
     }
 
     /// The `ego` kind's memory of earlier positions, if it has one.

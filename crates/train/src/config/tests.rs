@@ -432,3 +432,38 @@ fn a_discount_is_a_number_or_auto_in_files_and_sets() {
         assert!(e.to_string().contains("auto"), "{bad}: {e}");
     }
 }
+
+#[test]
+fn the_symmetry_and_visits_are_checked_before_a_run_begins_and_absent_when_off() {
+    let nav = configs().join("navigator.toml");
+    let c = her_sac(Some(&nav), &[]).unwrap();
+    assert_eq!(c.replay.symmetry, rlpath_replay::Symmetry::Dihedral);
+    assert_eq!(c.observation.visits().map(|v| v.sectors), Some(8));
+    assert_eq!(RunConfig::from_toml(&c.to_toml(), None).unwrap(), c);
+    for (sets, word) in [
+        (vec!["replay.symmetry=\"dihedral\""], "`ego` observation"),
+        (
+            vec!["observation.rays=30"],
+            "multiple of 4 (observation.rays = 30)",
+        ),
+        (
+            vec!["observation.visits={ sectors = 6 }"],
+            "observation.visits.sectors = 6",
+        ),
+    ] {
+        let file = if sets[0].starts_with("replay") {
+            None
+        } else {
+            Some(nav.as_path())
+        };
+        let e = her_sac(file, &sets).unwrap_err();
+        assert_eq!(e.key.as_deref(), Some("replay.symmetry"), "{sets:?}: {e}");
+        assert!(e.to_string().contains(word), "{sets:?}: {e}");
+    }
+    // Off, neither is written: the hashes of runs without them are as they were.
+    let plain = RunConfig::new(Algo::HerSac).to_toml();
+    assert!(
+        !plain.contains("symmetry") && !plain.contains("visits"),
+        "{plain}"
+    );
+}

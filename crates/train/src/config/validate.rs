@@ -75,6 +75,11 @@ impl RunConfig {
         for (section, result) in sections {
             result.map_err(|e| ConfigError::field(section, e))?;
         }
+        if self.replay.symmetry == rlpath_replay::Symmetry::Dihedral {
+            self.observation.check_dihedral().map_err(|why| {
+                ConfigError::invalid("replay.symmetry", format!("\"dihedral\" {why}"))
+            })?;
+        }
         if let Some(maps) = &self.maps {
             maps.validate().map_err(|e| ConfigError::field("maps", e))?;
             if self.train.curriculum.is_some() {
