@@ -136,37 +136,39 @@ impl ObservationBuilder {
     pub fn visits(&self) -> Option<std::ops::Range<usize>> {
         let v = self.config.visits()?;
         let start = self.rays.len() + if self.config.last_action() { 2 } else { 0 };
-        Some(start..start + v.sectors as usize)
+        Some(start..start + v.dim())
     }
 
-    /// The visit sectors at `pos` of the earlier positions `trail` into `out[..sectors]`
+    /// The visit sectors at `pos` of the earlier positions `trail` into `out[..v.dim()]`
     /// ([`crate::Visits`]): a position within `range` counts in the sector of its
     /// direction from `pos` (nearest sector centre), one where the robot stands now (a
-    /// blocked move, a standstill) in every sector. Nothing without `visits`.
+    /// blocked move, a standstill) in every sector; with `far_range`, one beyond `range`
+    /// and within it counts in the far ring's sector. Nothing without `visits`.
     pub fn write_visits(&self, pos: Point, trail: &[Point], out: &mut [f32]) {
         let Some(v) = self.config.visits() else {
             return;
         };
         let s = v.sectors as usize;
-        let mut counts = [0u32; 360];
-        let counts = &mut counts[..s];
+        let mut counts = [0u32; 720];
+        let counts = &mut counts[..v.dim()];
         let r2 = v.range * v.range;
+        let f2 = v.far_range.map_or(r2, |f| f * f);
         let per = std::f64::consts::TAU / s as f64;
         for p in trail {
             let (dx, dy) = (p.x - pos.x, p.y - pos.y);
             let d2 = dx * dx + dy * dy;
-            if d2 > r2 {
+            if d2 > f2.max(r2) {
                 continue;
             }
             if d2 < 1e-18 {
-                counts.iter_mut().for_each(|c| *c += 1);
+                counts[..s].iter_mut().for_each(|c| *c += 1);
                 continue;
             }
             let k = (dy.atan2(dx) / per).round().rem_euclid(s as f64) as usize % s;
-            counts[k] += 1;
+            counts[if d2 > r2 { s + k } else { k }] += 1;
         }
         let cap = crate::obs::Visits::CAP;
-        for (o, &c) in out[..s].iter_mut().zip(counts.iter()) {
+        for (o, &c) in out[..v.dim()].iter_mut().zip(counts.iter()) {
             *o = 2.0 * c.min(cap) as f32 / cap as f32 - 1.0;
         }
     }
@@ -253,8 +255,11 @@ impl ObservationBuilder {
             }
         };
         permute(&mut input[..n]);
-        if let Some(visits) = self.visits() {
-            permute(&mut input[visits]);
+        if let (Some(visits), Some(v)) = (self.visits(), self.config.visits()) {
+            // Each ring on its own: its sectors turn as the readings do.
+            for ring in input[visits].chunks_mut(v.sectors as usize) {
+                permute(ring);
+            }
         }
         if let Some(changes) = self.changes() {
             permute(&mut input[changes]);

@@ -82,11 +82,20 @@ pub struct Visits {
     pub sectors: u32,
     #[serde(default = "default_visit_range")]
     pub range: f64,
+    /// With a far range: a second ring of `sectors` sectors after the first, counting the
+    /// earlier positions farther than `range` and within `far_range`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub far_range: Option<f64>,
 }
 
 impl Visits {
     /// The count at which a sector is full (reads 1).
     pub const CAP: u32 = 8;
+
+    /// The number of sector values: `sectors`, twice that with a far ring.
+    pub fn dim(&self) -> usize {
+        self.sectors as usize * if self.far_range.is_some() { 2 } else { 1 }
+    }
 }
 
 fn default_visit_range() -> f64 {
@@ -144,6 +153,17 @@ impl ObservationConfig {
                 } = self
                 {
                     positive("observation.visits.range", v.range)?;
+                    if let Some(far) = v.far_range {
+                        if !(far.is_finite() && far > v.range) {
+                            return Err(FieldError::new(
+                                "observation.visits.far_range",
+                                format!(
+                                    "must be a finite number above range ({}), found {far}",
+                                    v.range
+                                ),
+                            ));
+                        }
+                    }
                     if v.sectors == 0 || v.sectors > 360 {
                         return Err(FieldError::new(
                             "observation.visits.sectors",
@@ -191,7 +211,7 @@ impl ObservationConfig {
             } => {
                 let rays = *rays as usize;
                 rays + if *last_action { 2 } else { 0 }
-                    + visits.map_or(0, |v| v.sectors as usize)
+                    + visits.map_or(0, |v| v.dim())
                     + if *changes { rays } else { 0 }
             }
             _ => 2 + self.rays() + 4 * self.frequencies(),

@@ -307,7 +307,8 @@ fn dihedral_images_are_the_inputs_of_the_turned_world() {
         changes: true,
         visits: Some(Visits {
             sectors: 8,
-            range: 3.0,
+            range: 1.5,
+            far_range: Some(3.0),
         }),
     };
     let (pos, goal, last) = (Point::new(7.3, 5.1), Point::new(15.0, 9.0), [0.6f32, -0.3]);
@@ -416,6 +417,7 @@ fn visits_count_earlier_positions_by_direction() {
         visits: Some(Visits {
             sectors: 4,
             range: 2.0,
+            far_range: None,
         }),
     };
     assert_eq!(cfg.dim(), 8 + 2 + 4);
@@ -449,6 +451,7 @@ fn visits_count_earlier_positions_by_direction() {
         visits: Some(Visits {
             sectors: 0,
             range: 2.0,
+            far_range: None,
         }),
     };
     let e = bad.validate().unwrap_err().to_string();
@@ -459,7 +462,60 @@ fn visits_count_earlier_positions_by_direction() {
         parsed.visits(),
         Some(Visits {
             sectors: 8,
-            range: 3.0
+            range: 3.0,
+            far_range: None,
         })
     );
+    // A far ring: positions beyond the range and within the far range, in sectors of
+    // their own after the near ones.
+    let far = ObservationConfig::Ego {
+        rays: 8,
+        max_range: 3.0,
+        goal_range: 10.0,
+        last_action: true,
+        changes: false,
+        visits: Some(Visits {
+            sectors: 4,
+            range: 2.0,
+            far_range: Some(6.0),
+        }),
+    };
+    assert_eq!(far.dim(), 8 + 2 + 8);
+    let b = ObservationBuilder::new(far, &map).unwrap();
+    assert_eq!(b.visits(), Some(10..18));
+    let mut v = [0.0f32; 8];
+    b.write_visits(at, &trail, &mut v);
+    // Near as before; far: the one at 2.1 below (-y); the one at 7 to the right is out.
+    let mut more = trail.to_vec();
+    more.push(Point::new(12.0, 5.0));
+    let mut w = [0.0f32; 8];
+    b.write_visits(at, &more, &mut w);
+    assert_eq!(v, w, "beyond the far range: nowhere");
+    assert_eq!(
+        v,
+        [
+            scaled(3.0),
+            scaled(2.0),
+            scaled(2.0),
+            scaled(1.0),
+            -1.0,
+            -1.0,
+            -1.0,
+            scaled(1.0)
+        ]
+    );
+    let bad = ObservationConfig::Ego {
+        rays: 8,
+        max_range: 3.0,
+        goal_range: 10.0,
+        last_action: false,
+        changes: false,
+        visits: Some(Visits {
+            sectors: 4,
+            range: 2.0,
+            far_range: Some(1.0),
+        }),
+    };
+    let e = bad.validate().unwrap_err().to_string();
+    assert!(e.contains("observation.visits.far_range"), "{e}");
 }

@@ -22,6 +22,7 @@ fn the_trail_shows_in_the_sectors_and_a_reset_forgets_it() {
         visits: Some(Visits {
             sectors: 4,
             range: 2.0,
+            far_range: None,
         }),
     };
     let mut env = PathWorld::with_observation(Arc::new(map), EnvConfig::paper(), cfg).expect("env");
