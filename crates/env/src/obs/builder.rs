@@ -152,12 +152,13 @@ impl ObservationBuilder {
         let mut counts = [0u32; 720];
         let counts = &mut counts[..v.dim()];
         let r2 = v.range * v.range;
+        // The outer bound: the far ring's (validated above the range), else the range.
         let f2 = v.far_range.map_or(r2, |f| f * f);
         let per = std::f64::consts::TAU / s as f64;
         for p in trail {
             let (dx, dy) = (p.x - pos.x, p.y - pos.y);
             let d2 = dx * dx + dy * dy;
-            if d2 > f2.max(r2) {
+            if d2 > f2 {
                 continue;
             }
             if d2 < 1e-18 {

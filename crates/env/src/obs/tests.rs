@@ -153,13 +153,32 @@ fn fourier_features_encode_position_and_goal() {
 }
 
 fn ego(last_action: bool) -> ObservationConfig {
+    ego_with(last_action, None)
+}
+
+/// [`ego`] with visit sectors.
+fn ego_visits(
+    last_action: bool,
+    sectors: u32,
+    range: f64,
+    far_range: Option<f64>,
+) -> ObservationConfig {
+    let visits = Visits {
+        sectors,
+        range,
+        far_range,
+    };
+    ego_with(last_action, Some(visits))
+}
+
+fn ego_with(last_action: bool, visits: Option<Visits>) -> ObservationConfig {
     ObservationConfig::Ego {
         rays: 8,
         max_range: 3.0,
         goal_range: 10.0,
         last_action,
         changes: false,
-        visits: None,
+        visits,
     }
 }
 
@@ -408,18 +427,7 @@ fn dihedral_images_are_the_inputs_of_the_turned_world() {
 #[test]
 fn visits_count_earlier_positions_by_direction() {
     let map = block_map(20.0, 20.0, 14.0, 14.0);
-    let cfg = ObservationConfig::Ego {
-        rays: 8,
-        max_range: 3.0,
-        goal_range: 10.0,
-        last_action: true,
-        changes: false,
-        visits: Some(Visits {
-            sectors: 4,
-            range: 2.0,
-            far_range: None,
-        }),
-    };
+    let cfg = ego_visits(true, 4, 2.0, None);
     assert_eq!(cfg.dim(), 8 + 2 + 4);
     let b = ObservationBuilder::new(cfg, &map).unwrap();
     assert_eq!(b.visits(), Some(10..14));
@@ -442,18 +450,7 @@ fn visits_count_earlier_positions_by_direction() {
     let many = vec![Point::new(5.5, 5.0); 20];
     b.write_visits(at, &many, &mut v);
     assert_eq!(v, [1.0, -1.0, -1.0, -1.0], "capped");
-    let bad = ObservationConfig::Ego {
-        rays: 8,
-        max_range: 3.0,
-        goal_range: 10.0,
-        last_action: false,
-        changes: false,
-        visits: Some(Visits {
-            sectors: 0,
-            range: 2.0,
-            far_range: None,
-        }),
-    };
+    let bad = ego_visits(false, 0, 2.0, None);
     let e = bad.validate().unwrap_err().to_string();
     assert!(e.contains("observation.visits.sectors"), "{e}");
     let parsed: ObservationConfig =
@@ -468,18 +465,7 @@ fn visits_count_earlier_positions_by_direction() {
     );
     // A far ring: positions beyond the range and within the far range, in sectors of
     // their own after the near ones.
-    let far = ObservationConfig::Ego {
-        rays: 8,
-        max_range: 3.0,
-        goal_range: 10.0,
-        last_action: true,
-        changes: false,
-        visits: Some(Visits {
-            sectors: 4,
-            range: 2.0,
-            far_range: Some(6.0),
-        }),
-    };
+    let far = ego_visits(true, 4, 2.0, Some(6.0));
     assert_eq!(far.dim(), 8 + 2 + 8);
     let b = ObservationBuilder::new(far, &map).unwrap();
     assert_eq!(b.visits(), Some(10..18));
@@ -504,18 +490,7 @@ fn visits_count_earlier_positions_by_direction() {
             scaled(1.0)
         ]
     );
-    let bad = ObservationConfig::Ego {
-        rays: 8,
-        max_range: 3.0,
-        goal_range: 10.0,
-        last_action: false,
-        changes: false,
-        visits: Some(Visits {
-            sectors: 4,
-            range: 2.0,
-            far_range: Some(1.0),
-        }),
-    };
+    let bad = ego_visits(false, 4, 2.0, Some(1.0));
     let e = bad.validate().unwrap_err().to_string();
     assert!(e.contains("observation.visits.far_range"), "{e}");
 }

@@ -90,8 +90,14 @@ impl Session<'_> {
             noise.reset(&mut self.rng.act);
         }
         let max_action = self.env.max_action();
+        let od = act.observation.len();
+        let goal = self.env.desired_goal();
         let reached = loop {
-            self.env.write_obs(&mut act.obs);
+            // The agent's input: the observation already written for this state (at the
+            // reset or after the last step; its readings are not cast again), then the goal.
+            act.obs[..od].copy_from_slice(&act.observation);
+            self.env
+                .write_goal(self.env.achieved_goal(), goal, &mut act.obs[od..]);
             if !learning && cfg.train.warmup == Warmup::Uniform {
                 for v in act.a.iter_mut() {
                     *v = self.rng.act.random_range(-1.0f32..=1.0);
