@@ -42,8 +42,9 @@ pub struct Args {
     /// How the policy is told where to go, comma-separated, one method each: `none` (the
     /// goal itself), `exact` (carrots on the exact shortest path), `astar` (carrots on a
     /// grid A* path), `replan` (carrots on the exact path of the current snapshot, the
-    /// movers' boxes over the step as obstacles, planned again every step); e.g.
-    /// `none,exact`.
+    /// movers' boxes over the step as obstacles, planned again every step), `sensed`
+    /// (carrots on an A* path through what the robot's own scans have shown, unseen
+    /// space taken as free: the map not known in advance); e.g. `none,exact`.
     #[arg(long, default_value = "none")]
     pub subgoals: String,
     /// With subgoals: how far ahead on the path the policy's goal (the carrot) may be,

@@ -83,10 +83,11 @@ pub enum Command {
     GenMaps(gen_maps::Args),
     /// Navigate one map with a trained policy (by default the bundled navigator, trained
     /// on generated map families): from the map's start (or --start) to its goal (or
-    /// --goal), alone or under a global plan (--subgoals exact|astar), with or without the
-    /// shield (--shield); prints success, path length against the exact optimum, steps
-    /// and decisions per second, and draws it. `--subgoals exact --shield` is the most
-    /// reliable mode (BENCHMARKS.md, "The navigator").
+    /// --goal), alone or under a global plan (--subgoals exact|astar, or sensed: planned on
+    /// what the robot's own scans have shown, for a map not known in advance), with or
+    /// without the shield (--shield); prints success, path length against the exact
+    /// optimum, steps and decisions per second, and draws it. `--subgoals exact --shield`
+    /// is the most reliable mode (BENCHMARKS.md, "The navigator").
     ///
     /// Exit status 0 when the episode ran (whether or not it reached the goal: see
     /// `success` in --json), 1 for an unusable map or policy.

@@ -41,9 +41,11 @@ pub struct Args {
     /// `exact` or `astar`: give the policy the next waypoint (the carrot, at most
     /// --lookahead ahead) of an exact shortest path or a grid A* path as its goal, a global
     /// plan with learned control; `replan`: the carrot on the exact path of the current
-    /// snapshot (movers as obstacles), planned again every step; `none` (default): the
-    /// goal itself.
-    #[arg(long, default_value = "none", value_parser = ["none", "astar", "exact", "replan"])]
+    /// snapshot (movers as obstacles), planned again every step; `sensed`: the carrot on
+    /// an A* path through what the robot's own range scans have shown of the map so far
+    /// (unseen space taken as free), for a map not known in advance; `none` (default):
+    /// the goal itself.
+    #[arg(long, default_value = "none", value_parser = ["none", "astar", "exact", "replan", "sensed"])]
     pub subgoals: String,
     /// With subgoals: how far ahead on the path the policy's goal (the carrot) may be,
     /// in world units.

@@ -471,3 +471,44 @@ fn the_baselines_among_movers_run_at_each_speed_and_draw_the_measures_by_speed()
         .code(2)
         .stderr(predicate::str::contains("--mover-speeds"));
 }
+
+#[test]
+fn on_mazes_never_seen_the_sensed_plan_finds_the_way_the_policy_alone_does_not() {
+    // 30 maze maps of the test split, the bundled navigator with the shield: alone it
+    // wanders in the corridors (34 % of 200 maps); with carrots on a plan through what its
+    // own scans have shown (the map not given to it), it reaches the goal on most (91 %).
+    let table: Value = rlpath()
+        .args(["benchmark", "--json", "--suite", "maze", "--count", "30"])
+        .args([
+            "--subgoals",
+            "none,sensed",
+            "--shield",
+            "only",
+            "--planners",
+            "none",
+        ])
+        .json();
+    let success = |method: &str| {
+        table
+            .as_array()
+            .and_then(|rows| {
+                rows.iter()
+                    .find(|r| r["method"] == method && r["group"] == "maze")
+            })
+            .and_then(|r| r["success_rate"].as_f64())
+            .unwrap_or_else(|| panic!("no {method} row in {table}"))
+    };
+    let (alone, sensed) = (
+        success("navigator+shield"),
+        success("navigator+sensed+shield"),
+    );
+    assert!(sensed >= 0.8, "sensed {sensed}");
+    assert!(sensed >= alone + 0.3, "sensed {sensed}, alone {alone}");
+    // `navigate --subgoals sensed` names its mode.
+    let v: Value = rlpath()
+        .args(["navigate", "--json", "--subgoals", "sensed", "--map"])
+        .arg(root().join("maps/map1.toml"))
+        .json();
+    assert_eq!(v["subgoals"], "sensed");
+    assert_eq!(v["success"], true, "{v}");
+}

@@ -288,6 +288,15 @@ impl ObservationConfig {
         }
     }
 
+    /// The range readings' cap (`None` without sensors).
+    pub fn max_range(&self) -> Option<f64> {
+        match self {
+            ObservationConfig::RangeSensors { max_range, .. }
+            | ObservationConfig::Ego { max_range, .. } => Some(*max_range),
+            _ => None,
+        }
+    }
+
     /// Length of the goal as the agent sees it (`(gx, gy)`, plus its Fourier features).
     pub fn goal_dim(&self) -> usize {
         match self {

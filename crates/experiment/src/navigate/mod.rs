@@ -1,6 +1,6 @@
 //! [`Navigator`]: a trained policy run on any map, from any start to any goal, alone or as
-//! the local controller under a global plan (`--subgoals exact` or `astar`), with or
-//! without the shield (`--shield`).
+//! the local controller under a global plan (`--subgoals exact` or `astar`, or `sensed`
+//! on what its scans have shown), with or without the shield (`--shield`).
 //!
 //! A policy is a run directory, or a policy directory laid out as one (`config.toml`,
 //! `map.toml`, `checkpoint.safetensors`): the bundled navigator under `policies/` is one.
@@ -13,6 +13,10 @@
 //! progress along the path, and the goal itself once that is in reach. The path is the
 //! exact shortest one (`exact`: the visibility graph) or a grid A* one (`astar`). The
 //! episode still ends at the real goal.
+//!
+//! With `sensed` the map is not known in advance: the path is planned on the robot's own
+//! occupancy grid, built from a range scan at every step, with unseen space taken as
+//! free, and planned again as the scans close it ([`sensed`]).
 //!
 //! With the *shield* ([`Control::shield`]), a move the policy chooses that would be
 //! blocked, or met by a mover during the step (the movers' courses are part of the map,
@@ -44,11 +48,18 @@ use rlpath_train::{RunConfig, SavedRun, Streams};
 
 use crate::error::ExperimentError;
 
+mod grid_search;
 mod lookahead;
+mod sensed;
 mod subgoals;
 
 use lookahead::{escapable, moves, step_free};
 pub use lookahead::{SHIELD_BUDGET, SHIELD_HORIZON};
+use sensed::SensedPlan;
+pub use sensed::{
+    JOIN_DISTANCE, NEAR_COST, SCAN_RAYS, SENSED_MARGIN, SENSED_RANGE, SENSED_RESOLUTION,
+    STRAY_DISTANCE,
+};
 use subgoals::{replan_carrot, subgoal_path, Carrot};
 pub use subgoals::{Subgoals, SUBGOAL_MARGIN};
 
@@ -205,7 +216,7 @@ impl Navigator {
         let t_plan = Instant::now();
         // The carrot, its lookahead and the grid's resolution (none: exact paths).
         let mut path = match control.subgoals {
-            Subgoals::None | Subgoals::Replan { .. } => None,
+            Subgoals::None | Subgoals::Replan { .. } | Subgoals::Sensed { .. } => None,
             Subgoals::Astar {
                 resolution,
                 lookahead,
@@ -219,6 +230,17 @@ impl Navigator {
                 lookahead,
                 None,
             )),
+        };
+        // The robot's own map, for `sensed`: scanning to the policy's range.
+        let mut sensed = match control.subgoals {
+            Subgoals::Sensed { lookahead } => Some((
+                SensedPlan::new(
+                    map,
+                    self.config.observation.max_range().unwrap_or(SENSED_RANGE),
+                ),
+                lookahead,
+            )),
+            _ => None,
         };
         let mut planning_seconds = t_plan.elapsed().as_secs_f64();
         let mut replanned_at = 0usize;
@@ -252,8 +274,28 @@ impl Navigator {
                     replanned_at = n;
                 }
             }
+            // The scan, and the carrot on the sensed map.
+            let sensed_target = match sensed.as_mut() {
+                Some((plan, lookahead)) => {
+                    let t_plan = Instant::now();
+                    if stalled && n >= replanned_at + STALL_STEPS {
+                        plan.invalidate();
+                        replanned_at = n;
+                    }
+                    plan.sense(map, env.position());
+                    let target = plan.carrot(env.position(), goal, *lookahead);
+                    planning_seconds += t_plan.elapsed().as_secs_f64();
+                    Some(target)
+                }
+                None => None,
+            };
             let t = Instant::now();
             match (path.as_mut(), control.subgoals) {
+                (None, Subgoals::Sensed { .. }) => {
+                    let target = sensed_target.unwrap_or(goal);
+                    env.write_observation(&mut obs[..od]);
+                    env.write_goal(env.position(), target, &mut obs[od..]);
+                }
                 (None, Subgoals::Replan { lookahead }) => {
                     let p = env.position();
                     let target = replan_carrot(map, p, goal, f64::from(env.steps()), lookahead);

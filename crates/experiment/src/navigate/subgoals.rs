@@ -20,6 +20,10 @@ pub enum Subgoals {
     /// planned again every step: the static obstacles and every mover's box over the step
     /// (`rlpath_planners::reactive::snapshot`); on a map without movers, the exact path.
     Replan { lookahead: f64 },
+    /// Carrots `lookahead` ahead on an A* path through what the robot's own scans have
+    /// shown of the map, unseen space taken as free, planned again as the scans close it
+    /// (`sensed`: for maps not known in advance; see [`super::sensed`]).
+    Sensed { lookahead: f64 },
 }
 
 impl Subgoals {
@@ -44,7 +48,8 @@ impl Subgoals {
         }
     }
 
-    /// `none`, `astar` or `exact` with the default resolution and this `lookahead`.
+    /// `none`, `astar`, `exact`, `replan` or `sensed`, with the default resolution and this
+    /// `lookahead`.
     ///
     /// # Errors
     /// Another name.
@@ -57,19 +62,21 @@ impl Subgoals {
             }),
             "exact" => Ok(Subgoals::Exact { lookahead }),
             "replan" => Ok(Subgoals::Replan { lookahead }),
+            "sensed" => Ok(Subgoals::Sensed { lookahead }),
             other => Err(format!(
-                "unknown subgoals `{other}`: expected none, astar, exact or replan"
+                "unknown subgoals `{other}`: expected none, astar, exact, replan or sensed"
             )),
         }
     }
 
-    /// `none`, `astar` or `exact`.
+    /// `none`, `astar`, `exact`, `replan` or `sensed`.
     pub fn name(self) -> &'static str {
         match self {
             Subgoals::None => "none",
             Subgoals::Astar { .. } => "astar",
             Subgoals::Exact { .. } => "exact",
             Subgoals::Replan { .. } => "replan",
+            Subgoals::Sensed { .. } => "sensed",
         }
     }
 }

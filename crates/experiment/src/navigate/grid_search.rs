@@ -1,0 +1,235 @@
+//! A* over the cells of an occupancy grid (the sensed map of [`super::sensed`]):
+//! 8-connected, steps of length `res` and `res sqrt 2`, no corner cutting, a step into a
+//! cell near an obstacle dearer, the octile heuristic; its buffers kept between searches.
+
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+use std::f64::consts::SQRT_2;
+
+use super::sensed::NEAR_COST;
+
+/// A* over the grid's cells, with its buffers kept between searches.
+pub(super) struct Search {
+    g: Vec<f64>,
+    parent: Vec<u32>,
+    /// The search a cell's `g` and `parent` belong to.
+    stamp: Vec<u32>,
+    closed: Vec<u32>,
+    id: u32,
+    heap: BinaryHeap<Node>,
+}
+
+#[derive(PartialEq)]
+struct Node {
+    f: f64,
+    g: f64,
+    cell: usize,
+}
+
+impl Eq for Node {}
+
+impl Ord for Node {
+    fn cmp(&self, other: &Self) -> Ordering {
+        // The smallest f first; among equal f the largest g (deepest) first; then by cell,
+        // so the order never depends on the heap's internals.
+        other
+            .f
+            .total_cmp(&self.f)
+            .then(self.g.total_cmp(&other.g))
+            .then(other.cell.cmp(&self.cell))
+    }
+}
+
+impl PartialOrd for Node {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+impl Search {
+    pub(super) fn new(cells: usize) -> Self {
+        Self {
+            g: vec![0.0; cells],
+            parent: vec![0; cells],
+            stamp: vec![0; cells],
+            closed: vec![0; cells],
+            id: 0,
+            heap: BinaryHeap::new(),
+        }
+    }
+
+    /// The cells of a shortest path from `s` to `t` (both ends included) over the cells
+    /// not `blocked` (`s` and `t` always usable), a step into a `near` cell costing
+    /// [`NEAR_COST`] times its length, or `None`.
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn run(
+        &mut self,
+        blocked: &[bool],
+        near: &[bool],
+        nx: usize,
+        ny: usize,
+        s: usize,
+        t: usize,
+        res: f64,
+    ) -> Option<Vec<usize>> {
+        self.id = self.id.wrapping_add(1);
+        if self.id == 0 {
+            self.stamp.iter_mut().for_each(|v| *v = 0);
+            self.closed.iter_mut().for_each(|v| *v = 0);
+            self.id = 1;
+        }
+        let id = self.id;
+        let (ti, tj) = ((t % nx) as i64, (t / nx) as i64);
+        let h = |c: usize| {
+            let dx = ((c % nx) as i64 - ti).unsigned_abs() as f64;
+            let dy = ((c / nx) as i64 - tj).unsigned_abs() as f64;
+            res * (dx.max(dy) + (SQRT_2 - 1.0) * dx.min(dy))
+        };
+        let free = |c: usize| c == s || c == t || !blocked[c];
+        self.heap.clear();
+        self.g[s] = 0.0;
+        self.stamp[s] = id;
+        self.parent[s] = s as u32;
+        self.heap.push(Node {
+            f: h(s),
+            g: 0.0,
+            cell: s,
+        });
+        while let Some(Node { g, cell, .. }) = self.heap.pop() {
+            if self.closed[cell] == id {
+                continue;
+            }
+            self.closed[cell] = id;
+            if cell == t {
+                let mut cells = vec![t];
+                let mut c = t;
+                while c != s {
+                    c = self.parent[c] as usize;
+                    cells.push(c);
+                }
+                cells.reverse();
+                return Some(cells);
+            }
+            let (i, j) = ((cell % nx) as i64, (cell / nx) as i64);
+            for (di, dj) in [
+                (1, 0),
+                (-1, 0),
+                (0, 1),
+                (0, -1),
+                (1, 1),
+                (1, -1),
+                (-1, 1),
+                (-1, -1),
+            ] {
+                let (a, b) = (i + di, j + dj);
+                if a < 0 || b < 0 || a >= nx as i64 || b >= ny as i64 {
+                    continue;
+                }
+                let n = b as usize * nx + a as usize;
+                if !free(n) || self.closed[n] == id {
+                    continue;
+                }
+                let diagonal = di != 0 && dj != 0;
+                if diagonal {
+                    // No corner cutting: both cells beside the diagonal usable.
+                    let side1 = j as usize * nx + a as usize;
+                    let side2 = b as usize * nx + i as usize;
+                    if !free(side1) || !free(side2) {
+                        continue;
+                    }
+                }
+                let step = if diagonal { res * SQRT_2 } else { res };
+                let ng = g + if near[n] { step * NEAR_COST } else { step };
+                if self.stamp[n] != id || ng < self.g[n] {
+                    self.stamp[n] = id;
+                    self.g[n] = ng;
+                    self.parent[n] = cell as u32;
+                    self.heap.push(Node {
+                        f: ng + h(n),
+                        g: ng,
+                        cell: n,
+                    });
+                }
+            }
+        }
+        None
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_search_finds_shortest_octile_paths_without_cutting_corners() {
+        // 5 x 5 cells, a blocked cell at (2, 2) on the diagonal from (0, 0) to (4, 4): the
+        // path goes round it, never past its corners, as short as a brute force finds.
+        let (nx, ny) = (5, 5);
+        let mut blocked = vec![false; nx * ny];
+        blocked[2 * nx + 2] = true;
+        let mut s = Search::new(nx * ny);
+        let none = vec![false; nx * ny];
+        let cells = s.run(&blocked, &none, nx, ny, 0, 4 * nx + 4, 1.0).unwrap();
+        assert_eq!(cells.first(), Some(&0));
+        assert_eq!(cells.last(), Some(&(4 * nx + 4)));
+        assert!(!cells.contains(&(2 * nx + 2)));
+        let mut len = 0.0;
+        for w in cells.windows(2) {
+            let (a, b) = (w[0], w[1]);
+            let (di, dj) = ((a % nx).abs_diff(b % nx), (a / nx).abs_diff(b / nx));
+            assert!(di <= 1 && dj <= 1);
+            if di == 1 && dj == 1 {
+                // Never past a blocked corner.
+                assert!(!blocked[(a / nx) * nx + b % nx] && !blocked[(b / nx) * nx + a % nx]);
+                len += SQRT_2;
+            } else {
+                len += 1.0;
+            }
+        }
+        assert!((len - brute_force(&blocked, nx, ny)).abs() < 1e-9, "{len}");
+        // Walled off: no path.
+        let mut wall = vec![false; nx * ny];
+        for j in 0..ny {
+            wall[j * nx + 2] = true;
+        }
+        assert!(s.run(&wall, &none, nx, ny, 0, 4, 1.0).is_none());
+    }
+
+    /// Bellman-Ford over the same moves: the shortest length from cell 0 to the last.
+    fn brute_force(blocked: &[bool], nx: usize, ny: usize) -> f64 {
+        let n = nx * ny;
+        let mut d = vec![f64::INFINITY; n];
+        d[0] = 0.0;
+        for _ in 0..n {
+            for c in 0..n {
+                if blocked[c] || !d[c].is_finite() {
+                    continue;
+                }
+                let (i, j) = ((c % nx) as i64, (c / nx) as i64);
+                for di in -1i64..=1 {
+                    for dj in -1i64..=1 {
+                        let (a, b) = (i + di, j + dj);
+                        if (di, dj) == (0, 0) || a < 0 || b < 0 || a >= nx as i64 || b >= ny as i64
+                        {
+                            continue;
+                        }
+                        let m = b as usize * nx + a as usize;
+                        if blocked[m] {
+                            continue;
+                        }
+                        let diag = di != 0 && dj != 0;
+                        if diag
+                            && (blocked[j as usize * nx + a as usize]
+                                || blocked[b as usize * nx + i as usize])
+                        {
+                            continue;
+                        }
+                        let w = if diag { SQRT_2 } else { 1.0 };
+                        d[m] = d[m].min(d[c] + w);
+                    }
+                }
+            }
+        }
+        d[n - 1]
+    }
+}
