@@ -30,6 +30,7 @@
 
 pub mod apf;
 pub mod astar;
+pub mod cell_search;
 mod check;
 mod cost;
 pub mod error;
@@ -48,6 +49,7 @@ pub mod visibility;
 
 pub use apf::{Apf, APF_STUCK_WINDOW};
 pub use astar::{GridAstar, MAX_GRID_CELLS};
+pub use cell_search::CellSearch;
 pub use error::{Error, ErrorKind};
 pub use exact::{exact_shortest_path, ExactPlanner};
 pub use geodesic::GoalDistance;

@@ -48,7 +48,6 @@ use rlpath_train::{RunConfig, SavedRun, Streams};
 
 use crate::error::ExperimentError;
 
-mod grid_search;
 mod lookahead;
 mod sensed;
 mod subgoals;

@@ -34,7 +34,7 @@
 
 use rlpath_map::{Map, Point};
 
-use super::grid_search::Search;
+use rlpath_planners::CellSearch;
 
 /// The scan's range for a policy without range readings.
 pub const SENSED_RANGE: f64 = 5.0;
@@ -78,7 +78,7 @@ pub(super) struct SensedPlan {
     progress: usize,
     /// A newly blocked cell lies on the plan, or there has been no plan yet.
     stale: bool,
-    search: Search,
+    search: CellSearch,
 }
 
 impl SensedPlan {
@@ -118,7 +118,7 @@ impl SensedPlan {
             plan_id: 0,
             progress: 0,
             stale: true,
-            search: Search::new(nx * ny),
+            search: CellSearch::new(nx * ny),
         }
     }
 
@@ -243,10 +243,15 @@ impl SensedPlan {
         }
         self.path.clear();
         let (s, g) = (self.cell(p), self.cell(goal));
-        let Some(cells) =
-            self.search
-                .run(&self.blocked, &self.near, self.nx, self.ny, s, g, self.res)
-        else {
+        let Some(cells) = self.search.run(
+            &self.blocked,
+            &self.near,
+            NEAR_COST,
+            (self.nx, self.ny),
+            s,
+            g,
+            self.res,
+        ) else {
             return;
         };
         self.path.push(p);

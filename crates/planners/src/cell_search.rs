@@ -1,53 +1,30 @@
-//! A* over the cells of an occupancy grid (the sensed map of [`super::sensed`]):
-//! 8-connected, steps of length `res` and `res sqrt 2`, no corner cutting, a step into a
-//! cell near an obstacle dearer, the octile heuristic; its buffers kept between searches.
+//! [`CellSearch`]: A* over the cells of an occupancy grid (the robot's own map of
+//! `rlpath navigate --subgoals sensed`): 8-connected, steps of length `res` and
+//! `res sqrt 2`, no corner cutting, a step into a cell marked *near* (an obstacle) dearer
+//! by a factor, the octile heuristic (admissible: costs only grow); its buffers kept
+//! between searches, so a search allocates nothing but its result.
 
-use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 use std::f64::consts::SQRT_2;
 
-use super::sensed::NEAR_COST;
+use crate::cost::Open;
 
-/// A* over the grid's cells, with its buffers kept between searches.
-pub(super) struct Search {
+/// A* over a grid's cells, with its buffers kept between searches. See the
+/// [module docs](self).
+#[derive(Clone, Debug)]
+pub struct CellSearch {
     g: Vec<f64>,
     parent: Vec<u32>,
     /// The search a cell's `g` and `parent` belong to.
     stamp: Vec<u32>,
     closed: Vec<u32>,
     id: u32,
-    heap: BinaryHeap<Node>,
+    heap: BinaryHeap<Open>,
 }
 
-#[derive(PartialEq)]
-struct Node {
-    f: f64,
-    g: f64,
-    cell: usize,
-}
-
-impl Eq for Node {}
-
-impl Ord for Node {
-    fn cmp(&self, other: &Self) -> Ordering {
-        // The smallest f first; among equal f the largest g (deepest) first; then by cell,
-        // so the order never depends on the heap's internals.
-        other
-            .f
-            .total_cmp(&self.f)
-            .then(self.g.total_cmp(&other.g))
-            .then(other.cell.cmp(&self.cell))
-    }
-}
-
-impl PartialOrd for Node {
-    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
-        Some(self.cmp(other))
-    }
-}
-
-impl Search {
-    pub(super) fn new(cells: usize) -> Self {
+impl CellSearch {
+    /// Buffers for grids of `cells` cells.
+    pub fn new(cells: usize) -> Self {
         Self {
             g: vec![0.0; cells],
             parent: vec![0; cells],
@@ -58,20 +35,30 @@ impl Search {
         }
     }
 
-    /// The cells of a shortest path from `s` to `t` (both ends included) over the cells
-    /// not `blocked` (`s` and `t` always usable), a step into a `near` cell costing
-    /// [`NEAR_COST`] times its length, or `None`.
+    /// The cells (row-major indices of an `nx x ny` grid) of a cheapest path from `s` to
+    /// `t`, both ends included, over the cells not `blocked` (`s` and `t` always usable),
+    /// a step into a `near` cell costing `near_cost` times its length (below 1 taken as 1,
+    /// which keeps the heuristic admissible); `None`
+    /// when no path joins them.
+    ///
+    /// # Panics
+    /// When `blocked` or `near` has not `nx * ny` cells, or `s` or `t` is not one of them.
     #[allow(clippy::too_many_arguments)]
-    pub(super) fn run(
+    pub fn run(
         &mut self,
         blocked: &[bool],
         near: &[bool],
-        nx: usize,
-        ny: usize,
+        near_cost: f64,
+        (nx, ny): (usize, usize),
         s: usize,
         t: usize,
         res: f64,
     ) -> Option<Vec<usize>> {
+        assert!(blocked.len() == nx * ny && near.len() == nx * ny && s < nx * ny && t < nx * ny);
+        if self.g.len() < nx * ny {
+            *self = CellSearch::new(nx * ny);
+        }
+        let near_cost = near_cost.max(1.0);
         self.id = self.id.wrapping_add(1);
         if self.id == 0 {
             self.stamp.iter_mut().for_each(|v| *v = 0);
@@ -90,12 +77,12 @@ impl Search {
         self.g[s] = 0.0;
         self.stamp[s] = id;
         self.parent[s] = s as u32;
-        self.heap.push(Node {
+        self.heap.push(Open {
             f: h(s),
             g: 0.0,
-            cell: s,
+            node: s,
         });
-        while let Some(Node { g, cell, .. }) = self.heap.pop() {
+        while let Some(Open { g, node: cell, .. }) = self.heap.pop() {
             if self.closed[cell] == id {
                 continue;
             }
@@ -139,15 +126,15 @@ impl Search {
                     }
                 }
                 let step = if diagonal { res * SQRT_2 } else { res };
-                let ng = g + if near[n] { step * NEAR_COST } else { step };
+                let ng = g + if near[n] { step * near_cost } else { step };
                 if self.stamp[n] != id || ng < self.g[n] {
                     self.stamp[n] = id;
                     self.g[n] = ng;
                     self.parent[n] = cell as u32;
-                    self.heap.push(Node {
+                    self.heap.push(Open {
                         f: ng + h(n),
                         g: ng,
-                        cell: n,
+                        node: n,
                     });
                 }
             }
@@ -167,9 +154,11 @@ mod tests {
         let (nx, ny) = (5, 5);
         let mut blocked = vec![false; nx * ny];
         blocked[2 * nx + 2] = true;
-        let mut s = Search::new(nx * ny);
+        let mut s = CellSearch::new(nx * ny);
         let none = vec![false; nx * ny];
-        let cells = s.run(&blocked, &none, nx, ny, 0, 4 * nx + 4, 1.0).unwrap();
+        let cells = s
+            .run(&blocked, &none, 1.0, (nx, ny), 0, 4 * nx + 4, 1.0)
+            .unwrap();
         assert_eq!(cells.first(), Some(&0));
         assert_eq!(cells.last(), Some(&(4 * nx + 4)));
         assert!(!cells.contains(&(2 * nx + 2)));
@@ -192,7 +181,37 @@ mod tests {
         for j in 0..ny {
             wall[j * nx + 2] = true;
         }
-        assert!(s.run(&wall, &none, nx, ny, 0, 4, 1.0).is_none());
+        assert!(s.run(&wall, &none, 1.0, (nx, ny), 0, 4, 1.0).is_none());
+    }
+
+    #[test]
+    fn near_cells_are_avoided_where_a_detour_is_cheaper_and_crossed_where_not() {
+        // A row of 9 cells x 3: the middle row is the straight way from (0, 1) to (8, 1).
+        let (nx, ny) = (9, 3);
+        let blocked = vec![false; nx * ny];
+        let mut near = vec![false; nx * ny];
+        for i in 2..7 {
+            near[nx + i] = true;
+        }
+        let mut s = CellSearch::new(nx * ny);
+        let (from, to) = (nx, nx + 8);
+        // Dear near cells: round them by the top or bottom row.
+        let cells = s
+            .run(&blocked, &near, 3.0, (nx, ny), from, to, 1.0)
+            .unwrap();
+        assert!(cells.iter().all(|&c| !near[c]), "{cells:?}");
+        // Cheap ones (a factor of 1): straight through.
+        let cells = s
+            .run(&blocked, &near, 1.0, (nx, ny), from, to, 1.0)
+            .unwrap();
+        assert_eq!(cells, (nx..nx + 9).collect::<Vec<_>>());
+        // The other rows blocked: through the near cells whatever they cost.
+        let mut walls = vec![true; nx * ny];
+        for i in 0..nx {
+            walls[nx + i] = false;
+        }
+        let cells = s.run(&walls, &near, 10.0, (nx, ny), from, to, 1.0).unwrap();
+        assert_eq!(cells.len(), 9);
     }
 
     /// Bellman-Ford over the same moves: the shortest length from cell 0 to the last.
