@@ -56,8 +56,8 @@ use lookahead::{escapable, moves, step_free};
 pub use lookahead::{SHIELD_BUDGET, SHIELD_HORIZON};
 use sensed::SensedPlan;
 pub use sensed::{
-    JOIN_DISTANCE, NEAR_COST, SCAN_RAYS, SENSED_MARGIN, SENSED_RANGE, SENSED_RESOLUTION,
-    STRAY_DISTANCE,
+    JOIN_DISTANCE, MAX_SENSED_CELLS, NEAR_COST, SCAN_RAYS, SENSED_MARGIN, SENSED_RANGE,
+    SENSED_RESOLUTION, STRAY_DISTANCE,
 };
 use subgoals::{replan_carrot, subgoal_path, Carrot};
 pub use subgoals::{Subgoals, SUBGOAL_MARGIN};

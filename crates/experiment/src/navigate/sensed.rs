@@ -12,7 +12,8 @@
 //!   and the world's border (the same free distances as the policy's readings: the
 //!   configuration space of the robot's centre). Movers are the policy's and the shield's
 //!   concern, as they are under `exact` and `astar`.
-//! - **The grid**: cells of [`SENSED_RESOLUTION`] over the shrunk world. A cell is blocked
+//! - **The grid**: cells of [`SENSED_RESOLUTION`] over the shrunk world (wider where that
+//!   would make more than [`MAX_SENSED_CELLS`]). A cell is blocked
 //!   once a ray has ended in it (the point just beyond the reading, on the obstacle's
 //!   side), and so is every cell on the segment between the ends of two neighbouring rays
 //!   that lie within [`JOIN_DISTANCE`] of each other (a wall seen from afar is a row of
@@ -43,6 +44,10 @@ pub const SCAN_RAYS: usize = 360;
 /// Side of a cell of the sensed grid, in world units (a door 0.8 wide leaves a robot of
 /// radius 0.25 a band of 0.3 for its centre: at least two cells).
 pub const SENSED_RESOLUTION: f64 = 0.1;
+/// The most cells of a sensed grid: on a world larger than this many cells of
+/// [`SENSED_RESOLUTION`] the cells are as much wider as it takes (a 1,024 x 1,024 game map:
+/// cells of 0.52; den312d, 65 x 81, keeps 0.1). About 22 bytes a cell.
+pub const MAX_SENSED_CELLS: usize = 4_000_000;
 /// Ends of neighbouring rays at most this far apart are joined into a wall.
 pub const JOIN_DISTANCE: f64 = 0.2;
 /// Clearance the plan keeps from what the scans have seen where it can, in world units
@@ -85,7 +90,9 @@ impl SensedPlan {
     /// An empty grid over `map`'s shrunk world, scanning to `range`.
     pub(super) fn new(map: &Map, range: f64) -> Self {
         let b = map.bounds();
-        let res = SENSED_RESOLUTION;
+        // Coarser on worlds so large that cells of SENSED_RESOLUTION would pass the cap.
+        let area = (b.max.x - b.min.x) * (b.max.y - b.min.y);
+        let res = SENSED_RESOLUTION.max((area / MAX_SENSED_CELLS as f64).sqrt());
         let nx = (((b.max.x - b.min.x) / res).ceil() as usize).max(1);
         let ny = (((b.max.y - b.min.y) / res).ceil() as usize).max(1);
         let dirs = (0..SCAN_RAYS)
@@ -351,6 +358,20 @@ mod tests {
             plan.path().iter().any(|r| r.x > 7.45),
             "round the seen part of the wall"
         );
+    }
+
+    #[test]
+    fn a_huge_world_gets_wider_cells_not_a_huge_grid() {
+        let map = rlpath_map::parse_map(
+            "width = 2000\nheight = 1000\nstart = [1, 1]\ngoal = [1999, 999]\n",
+            None,
+        )
+        .unwrap();
+        let plan = SensedPlan::new(&map, 5.0);
+        assert!(plan.nx * plan.ny <= MAX_SENSED_CELLS + plan.nx + plan.ny + 1);
+        assert!(plan.res > SENSED_RESOLUTION);
+        let small = SensedPlan::new(&wall_map(), 5.0);
+        assert_eq!(small.res, SENSED_RESOLUTION);
     }
 
     #[test]
