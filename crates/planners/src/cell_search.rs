@@ -8,6 +8,7 @@ use std::collections::BinaryHeap;
 use std::f64::consts::SQRT_2;
 
 use crate::cost::Open;
+use crate::octile::DIRECTIONS;
 
 /// A* over a grid's cells, with its buffers kept between searches. See the
 /// [module docs](self).
@@ -98,16 +99,8 @@ impl CellSearch {
                 return Some(cells);
             }
             let (i, j) = ((cell % nx) as i64, (cell / nx) as i64);
-            for (di, dj) in [
-                (1, 0),
-                (-1, 0),
-                (0, 1),
-                (0, -1),
-                (1, 1),
-                (1, -1),
-                (-1, 1),
-                (-1, -1),
-            ] {
+            for (di, dj) in DIRECTIONS {
+                let (di, dj) = (i64::from(di), i64::from(dj));
                 let (a, b) = (i + di, j + dj);
                 if a < 0 || b < 0 || a >= nx as i64 || b >= ny as i64 {
                     continue;

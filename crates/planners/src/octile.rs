@@ -49,7 +49,7 @@ pub struct OctilePath {
 }
 
 /// The 8 directions (dx, dy), straight ones first.
-const DIRECTIONS: [(i8, i8); 8] = [
+pub(crate) const DIRECTIONS: [(i8, i8); 8] = [
     (1, 0),
     (-1, 0),
     (0, 1),

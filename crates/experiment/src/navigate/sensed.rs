@@ -75,6 +75,8 @@ pub(super) struct SensedPlan {
     dirs: Vec<Point>,
     range: f64,
     readings: Vec<f64>,
+    /// Where each ray of the last scan ended, if it hit something within the range.
+    ends: Vec<Option<Point>>,
     /// The plan, robot's place (when planned) to goal; empty when there is none.
     path: Vec<Point>,
     /// The cells of the plan, marked with `plan_id` in `on_path`.
@@ -120,6 +122,7 @@ impl SensedPlan {
             dirs,
             range,
             readings: vec![0.0; SCAN_RAYS],
+            ends: vec![None; SCAN_RAYS],
             path: Vec::new(),
             on_path: vec![0; nx * ny],
             plan_id: 0,
@@ -176,16 +179,13 @@ impl SensedPlan {
         map.ray_distances(p, &self.dirs, self.range, &mut self.readings);
         // A hair beyond the reading: the cell on the obstacle's side of its boundary.
         let eps = 1e-6;
-        let ends: Vec<Option<Point>> = (0..SCAN_RAYS)
-            .map(|i| {
-                let d = self.readings[i];
-                (d < self.range).then(|| p + self.dirs[i] * (d + eps))
-            })
-            .collect();
+        for ((e, &d), &dir) in self.ends.iter_mut().zip(&self.readings).zip(&self.dirs) {
+            *e = (d < self.range).then(|| p + dir * (d + eps));
+        }
         for i in 0..SCAN_RAYS {
-            if let Some(a) = ends[i] {
+            if let Some(a) = self.ends[i] {
                 self.block(a);
-                if let Some(b) = ends[(i + 1) % SCAN_RAYS] {
+                if let Some(b) = self.ends[(i + 1) % SCAN_RAYS] {
                     if a.dist(b) <= JOIN_DISTANCE {
                         self.block_segment(a, b);
                     }
