@@ -289,24 +289,26 @@ impl Navigator {
                 None => None,
             };
             let t = Instant::now();
-            match (path.as_mut(), control.subgoals) {
-                (None, Subgoals::Sensed { .. }) => {
-                    let target = sensed_target.unwrap_or(goal);
-                    env.write_observation(&mut obs[..od]);
-                    env.write_goal(env.position(), target, &mut obs[od..]);
-                }
-                (None, Subgoals::Replan { lookahead }) => {
-                    let p = env.position();
-                    let target = replan_carrot(map, p, goal, f64::from(env.steps()), lookahead);
+            let p = env.position();
+            // What the policy is told to go to instead of the goal (none: the goal).
+            let target = match (sensed_target, path.as_mut(), control.subgoals) {
+                (Some(target), _, _) => Some(target),
+                (None, Some((carrot, lookahead, _)), _) => Some(carrot.next(map, p, *lookahead)),
+                (None, None, Subgoals::Replan { lookahead }) => Some(replan_carrot(
+                    map,
+                    p,
+                    goal,
+                    f64::from(env.steps()),
+                    lookahead,
+                )),
+                (None, None, _) => None,
+            };
+            match target {
+                Some(target) => {
                     env.write_observation(&mut obs[..od]);
                     env.write_goal(p, target, &mut obs[od..]);
                 }
-                (None, _) => env.write_obs(&mut obs),
-                (Some((carrot, lookahead, _)), _) => {
-                    let target = carrot.next(map, env.position(), *lookahead);
-                    env.write_observation(&mut obs[..od]);
-                    env.write_goal(env.position(), target, &mut obs[od..]);
-                }
+                None => env.write_obs(&mut obs),
             }
             self.agent.act(&obs, stalled, &mut self.rng, &mut a);
             for (o, &v) in action.iter_mut().zip(&a) {

@@ -37,6 +37,8 @@ use rlpath_map::{Map, Point};
 
 use rlpath_planners::CellSearch;
 
+use super::subgoals::{along, progress_from};
+
 /// The scan's range for a policy without range readings.
 pub const SENSED_RANGE: f64 = 5.0;
 /// Rays of the mapping scan (one per degree, as a planar lidar's).
@@ -203,7 +205,7 @@ impl SensedPlan {
     /// plan is stale or the robot has strayed from it.
     pub(super) fn carrot(&mut self, p: Point, goal: Point, lookahead: f64) -> Point {
         if !self.stale && !self.path.is_empty() {
-            self.advance(p);
+            self.progress = progress_from(&self.path, self.progress, p);
             if self.path[self.progress].dist(p) > STRAY_DISTANCE {
                 self.stale = true;
             }
@@ -214,30 +216,8 @@ impl SensedPlan {
         if self.path.is_empty() {
             return goal;
         }
-        // `lookahead` along the plan from the progress point.
-        let mut left = lookahead;
-        let mut at = p;
-        for &q in &self.path[self.progress + 1..] {
-            let d = at.dist(q);
-            if d >= left {
-                return at + (q - at) * (left / d);
-            }
-            left -= d;
-            at = q;
-        }
-        goal
-    }
-
-    /// Progress: the nearest plan point among the next stretch, never going back.
-    fn advance(&mut self, p: Point) {
-        let mut best = (f64::INFINITY, self.progress);
-        for i in (self.progress..self.path.len()).take(64) {
-            let d = self.path[i].dist(p);
-            if d < best.0 {
-                best = (d, i);
-            }
-        }
-        self.progress = best.1;
+        // `lookahead` along the plan from the robot, through the points after its progress.
+        along(p, &self.path[self.progress + 1..], lookahead).unwrap_or(goal)
     }
 
     fn replan(&mut self, p: Point, goal: Point) {

@@ -124,15 +124,41 @@ pub(super) fn replan_carrot(map: &Map, p: Point, goal: Point, t: f64, lookahead:
     let Some(path) = rlpath_planners::reactive::snapshot_path(map, p, goal, t) else {
         return goal;
     };
-    let mut left = lookahead;
-    for w in path.windows(2) {
-        let d = w[0].dist(w[1]);
+    match path.split_first() {
+        Some((&first, rest)) => {
+            along(first, rest, lookahead).unwrap_or_else(|| path.last().copied().unwrap_or(goal))
+        }
+        None => goal,
+    }
+}
+
+/// The point `dist` along the polyline from `start` through `rest`, or `None` when the
+/// polyline is shorter.
+pub(super) fn along(start: Point, rest: &[Point], dist: f64) -> Option<Point> {
+    let mut left = dist;
+    let mut at = start;
+    for &q in rest {
+        let d = at.dist(q);
         if d >= left {
-            return w[0] + (w[1] - w[0]) * (left / d);
+            return Some(at + (q - at) * (left / d));
         }
         left -= d;
+        at = q;
     }
-    path.last().copied().unwrap_or(goal)
+    None
+}
+
+/// The index of the point of `path` nearest `pos` among the 64 from `from` on (the first
+/// of equals): a robot's progress along a path, which never goes back.
+pub(super) fn progress_from(path: &[Point], from: usize, pos: Point) -> usize {
+    let mut best = (f64::INFINITY, from);
+    for (i, q) in path.iter().enumerate().skip(from).take(64) {
+        let d = q.dist(pos);
+        if d < best.0 {
+            best = (d, i);
+        }
+    }
+    best.1
 }
 
 /// The polyline with points at most `step` apart.
@@ -171,15 +197,7 @@ impl Carrot {
             return pos;
         };
         // Progress: the nearest path point among the next stretch of the path.
-        let window = (self.progress..self.path.len()).take(64);
-        let mut best = (f64::INFINITY, self.progress);
-        for i in window {
-            let d = self.path[i].dist(pos);
-            if d < best.0 {
-                best = (d, i);
-            }
-        }
-        self.progress = best.1;
+        self.progress = progress_from(&self.path, self.progress, pos);
         let mut carrot = self.path[self.progress];
         for &p in &self.path[self.progress..] {
             if p.dist(pos) > lookahead {
