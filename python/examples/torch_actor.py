@@ -5,7 +5,8 @@
 rlpath's SAC actor is an MLP (ReLU between layers) whose last layer gives the mean and
 log-std of a tanh-squashed Gaussian; the greedy action is tanh(mean) * max_action. Its
 tensors are named as PyTorch's nn.Sequential names them ("actor.0.weight", ...), so
-they load into one directly.
+they load into one directly. A run trained with `sac.policy_average` below 1 acts greedily
+with an averaged copy of the actor ("actor_average.*"), which is the one taken then.
 """
 
 import sys
@@ -16,17 +17,23 @@ import torch
 import rlpath
 
 
+def greedy_prefix(policy: rlpath.Policy) -> str:
+    """The network of the greedy action: the averaged actor when the run kept one."""
+    return "actor_average." if policy.tensors("actor_average.") else "actor."
+
+
 def torch_actor(policy: rlpath.Policy) -> torch.nn.Sequential:
-    tensors = dict(policy.tensors("actor."))
+    prefix = greedy_prefix(policy)
+    tensors = dict(policy.tensors(prefix))
     layers = sorted({int(n.split(".")[1]) for n in tensors})
     modules = []
     for k, i in enumerate(layers):
-        w = tensors[f"actor.{i}.weight"]
+        w = tensors[f"{prefix}{i}.weight"]
         modules.append(torch.nn.Linear(w.shape[1], w.shape[0]))
         if k + 1 < len(layers):
             modules.append(torch.nn.ReLU())
     net = torch.nn.Sequential(*modules)
-    state = {n[len("actor."):]: torch.from_numpy(np.ascontiguousarray(t)) for n, t in tensors.items()}
+    state = {n[len(prefix):]: torch.from_numpy(np.ascontiguousarray(t)) for n, t in tensors.items()}
     net.load_state_dict(state)
     return net
 

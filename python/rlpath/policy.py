@@ -85,7 +85,9 @@ class Policy:
         return _rlpath.env_sets(toml)
 
     def tensors(self, prefix: str = "actor.") -> List[Tuple[str, np.ndarray]]:
-        """The actor's tensors by name (float32), in order: see examples/torch_actor.py."""
+        """The actor's tensors by name (float32), in order: see examples/torch_actor.py.
+        With ``sac.policy_average`` below 1 the greedy action is the averaged actor's:
+        ``prefix="actor_average."``."""
         return self._p.tensors(prefix)
 
     def __repr__(self) -> str:

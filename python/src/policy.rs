@@ -185,7 +185,8 @@ impl Policy {
 
     /// The network tensors whose names start with `prefix` (by default the actor's:
     /// "actor."), as float32 arrays of their shapes, in the checkpoint's order: what
-    /// another framework loads (see python/examples/torch_actor.py).
+    /// another framework loads (see python/examples/torch_actor.py). A run with
+    /// `sac.policy_average` below 1 acts greedily with "actor_average.".
     #[pyo3(signature = (prefix="actor."))]
     fn tensors<'py>(
         &self,

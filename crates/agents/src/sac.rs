@@ -56,6 +56,8 @@ pub struct Sac {
     bounds: LogStdBounds,
     target_entropy: f64,
     actor: Trained,
+    /// The averaged actor of greedy actions (`SacConfig::policy_average`).
+    average: Option<Net>,
     critics: Critics,
     value: Option<ValueNets>,
     log_alpha: f32,
@@ -102,6 +104,8 @@ impl Sac {
             actor_net.reserve_spare();
         }
         let actor = Trained::new(actor_net, config.actor_lr);
+        // tau = 1 would copy the actor after every update: the actor itself, without the copy.
+        let average = (config.policy_average < 1.0).then(|| actor.net.duplicate(1));
         let modern = form == SacForm::Modern;
         let critics = Critics::new(
             2,
@@ -144,6 +148,7 @@ impl Sac {
             obs_dim,
             act_dim,
             actor,
+            average,
             critics,
             value,
             updates: 0,
@@ -381,6 +386,19 @@ impl Sac {
         self.head[..2 * a].copy_from_slice(head);
     }
 
+    /// The greedy policy's head for one input, into `self.head`: the averaged actor's when
+    /// there is one.
+    fn greedy_head(&mut self, obs: &[f32]) {
+        let a = self.act_dim;
+        match &mut self.average {
+            Some(avg) => {
+                let head = avg.forward(obs, 1);
+                self.head[..2 * a].copy_from_slice(head);
+            }
+            None => self.policy_head(obs),
+        }
+    }
+
     /// The squashed sample of the policy head in `self.head` with the draws in `self.eps`.
     fn sample_head(&mut self, out: &mut [f32]) {
         let a = self.act_dim;
@@ -413,13 +431,14 @@ impl Agent for Sac {
 
     fn act(&mut self, obs: &[f32], explore: bool, rng: &mut AgentRng, out: &mut [f32]) {
         let a = self.act_dim;
-        self.policy_head(obs);
         if explore {
+            self.policy_head(obs);
             for e in &mut self.eps[..a] {
                 *e = rng.sample(StandardNormal);
             }
             self.sample_head(out);
         } else {
+            self.greedy_head(obs);
             squash::mode(&self.head[..2 * a], a, &mut out[..a]);
         }
     }
@@ -438,6 +457,9 @@ impl Agent for Sac {
             SacForm::Paper => self.update_paper(batch, rng),
         }?;
         self.updates += 1;
+        if let Some(avg) = &mut self.average {
+            avg.track(&self.actor.net, self.config.policy_average as f32);
+        }
         if !self.log_alpha.is_finite() {
             return Err(AgentError::NonFinite {
                 network: "log_alpha",
@@ -469,6 +491,9 @@ impl Agent for Sac {
     fn tensors(&self) -> Vec<Tensor> {
         let mut out = Vec::new();
         save_trained("actor", &self.actor, &mut out);
+        if let Some(avg) = &self.average {
+            save_net("actor_average", avg, &mut out);
+        }
         self.critics.save(&mut out);
         if let Some(v) = &self.value {
             save_trained("v", &v.v, &mut out);
@@ -485,6 +510,9 @@ impl Agent for Sac {
 
     fn load_tensors(&mut self, t: &TensorMap) -> Result<(), NnError> {
         load_trained("actor", &mut self.actor, t)?;
+        if let Some(avg) = &mut self.average {
+            load_mlp(&mut avg.mlp, t, "actor_average")?;
+        }
         self.critics.load(t)?;
         if let Some(v) = &mut self.value {
             load_trained("v", &mut v.v, t)?;

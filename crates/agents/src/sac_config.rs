@@ -50,6 +50,19 @@ pub struct SacConfig {
     pub log_std_min: f64,
     /// Upper clamp of the policy's log standard deviation.
     pub log_std_max: f64,
+    /// Polyak coefficient of an averaged copy of the actor, moved towards it after every
+    /// update, whose greedy action the evaluations, the final episode and `navigate` take
+    /// (Polyak-Ruppert averaging of the policy). 1: no average, the actor itself acts
+    /// greedily (and the key is left out of a written `config.toml`, so that the hashes
+    /// of configurations from before the key stay theirs). Exploring actions always come
+    /// from the actor being trained.
+    #[serde(skip_serializing_if = "is_one")]
+    pub policy_average: f64,
+}
+
+/// The value of [`SacConfig::policy_average`] that means no average.
+fn is_one(v: &f64) -> bool {
+    *v == 1.0
 }
 
 impl Default for SacConfig {
@@ -75,6 +88,7 @@ impl Default for SacConfig {
             target_entropy: Some(-1.0),
             log_std_min: -20.0,
             log_std_max: 2.0,
+            policy_average: 1.0,
         }
     }
 }
@@ -103,6 +117,13 @@ impl SacConfig {
                     format!("must be finite, found {h}"),
                 ));
             }
+        }
+        let t = self.policy_average;
+        if !(t.is_finite() && t > 0.0 && t <= 1.0) {
+            return Err(FieldError::new(
+                "policy_average",
+                format!("must be in (0, 1] (1: no average), found {t}"),
+            ));
         }
         if !(self.log_std_min.is_finite()
             && self.log_std_max.is_finite()

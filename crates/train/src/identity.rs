@@ -14,11 +14,12 @@ use crate::algo::Algo;
 use crate::config::RunConfig;
 
 /// The version of the identity (and of the checkpoint layout) this rlpath writes: 2 adds
-/// the network shapes to format 1.
-pub const IDENTITY_FORMAT: u32 = 2;
+/// the network shapes to format 1; 3 comes with `sac.policy_average`, which the runs of
+/// formats 1 and 2 did not have ([`RunIdentity::settle`]).
+pub const IDENTITY_FORMAT: u32 = 3;
 
 /// The identity formats this rlpath reads (format 1, without network shapes, still loads).
-pub const READABLE_FORMATS: [u32; 2] = [1, 2];
+pub const READABLE_FORMATS: [u32; 3] = [1, 2, 3];
 
 /// Which run file an identity heads, for messages.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -118,6 +119,16 @@ impl RunIdentity {
         }
     }
 
+    /// Gives a run written before format 3 its own settings where a key added since reads
+    /// otherwise: such a run had no averaged actor (`sac.policy_average`), and its
+    /// `config.toml` has no key for it, which would read as today's default. With it set
+    /// back to 1 the run loads, evaluates and resumes as it trained, under its own hash.
+    pub fn settle(&self, config: &mut RunConfig) {
+        if self.format_version < 3 {
+            config.sac.policy_average = 1.0;
+        }
+    }
+
     /// This file was written by a run of `algo` under the configuration hash `hash`.
     pub fn is_of(&self, algo: Algo, hash: &str) -> bool {
         self.algo == algo.name() && self.config_hash == hash
@@ -133,7 +144,7 @@ impl RunIdentity {
             return Err(format!(
                 "{what} format {} is not supported (this rlpath reads formats {})",
                 self.format_version,
-                READABLE_FORMATS.map(|f| f.to_string()).join(" and ")
+                formats_text()
             ));
         }
         if self.algo != expected.algo.name() {
@@ -187,6 +198,15 @@ impl RunIdentity {
     }
 }
 
+/// "1, 2 and 3".
+fn formats_text() -> String {
+    let names: Vec<String> = READABLE_FORMATS.iter().map(u32::to_string).collect();
+    match names.split_last() {
+        Some((last, rest)) if !rest.is_empty() => format!("{} and {last}", rest.join(", ")),
+        _ => names.concat(),
+    }
+}
+
 /// Checks that every tensor of a `file` read back is finite.
 pub fn check_finite(file: RunFile, tensors: &[Tensor]) -> Result<(), String> {
     match first_non_finite(tensors) {
@@ -226,7 +246,7 @@ mod tests {
 
     fn id() -> RunIdentity {
         RunIdentity {
-            format_version: 2,
+            format_version: 3,
             algo: "her-sac".into(),
             config_hash: "00ff".into(),
             episode: 10,
@@ -234,6 +254,26 @@ mod tests {
             obs_dim: 12,
             act_dim: 2,
             networks: BTreeMap::from([("actor".to_string(), vec![12, 16, 4])]),
+        }
+    }
+
+    #[test]
+    fn a_run_from_before_format_3_keeps_its_greedy_actor() {
+        let mut config = RunConfig::new(Algo::HerSac)
+            .with_set("sac.policy_average=0.005")
+            .expect("a key");
+        id().settle(&mut config);
+        assert_eq!(config.sac.policy_average, 0.005, "format 3 keeps it");
+        for old in [1, 2] {
+            let mut c = config.clone();
+            RunIdentity {
+                format_version: old,
+                ..id()
+            }
+            .settle(&mut c);
+            assert_eq!(c.sac.policy_average, 1.0, "format {old}");
+            // Its hash is that of its config.toml, which has no such key.
+            assert!(!c.to_toml().contains("policy_average"));
         }
     }
 
@@ -257,7 +297,7 @@ mod tests {
                     ..id()
                 },
                 ok.clone(),
-                "state format 9 is not supported (this rlpath reads formats 1 and 2)",
+                "state format 9 is not supported (this rlpath reads formats 1, 2 and 3)",
             ),
             (
                 id(),

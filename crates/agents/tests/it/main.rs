@@ -2,4 +2,5 @@
 
 mod act_noise;
 mod nn_alloc;
+mod policy_average;
 mod threads;

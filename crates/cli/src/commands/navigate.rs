@@ -142,16 +142,18 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let map = Arc::new(map);
     let control = Control::new(subgoals, args.shield);
     let ep = nav.run(&map, start, goal, optimal.length, control)?;
+    // Labelled as the benchmark names the method: "navigator+sensed+shield", say.
+    let label = control.method_name();
     if let Some(out) = &args.plot {
         draw_paths(
             &map,
-            &[(PathKind::Learned("navigator"), ep.waypoints.clone())],
+            &[(PathKind::Learned(&label), ep.waypoints.clone())],
             Some(&optimal.waypoints),
             out,
         )?;
     }
     if let Some(out) = &args.animate {
-        animate(&map, &ep.trajectory, "navigator", out)?;
+        animate(&map, &ep.trajectory, &label, out)?;
     }
     if args.json {
         print_json(&json!({

@@ -504,11 +504,27 @@ fn on_mazes_never_seen_the_sensed_plan_finds_the_way_the_policy_alone_does_not()
     );
     assert!(sensed >= 0.8, "sensed {sensed}");
     assert!(sensed >= alone + 0.3, "sensed {sensed}, alone {alone}");
-    // `navigate --subgoals sensed` names its mode.
+    // `navigate --subgoals sensed` names its mode, in its output and on its plot.
+    let dir = tempfile::tempdir().expect("tempdir");
+    let plot = dir.path().join("nav.svg");
     let v: Value = rlpath()
-        .args(["navigate", "--json", "--subgoals", "sensed", "--map"])
+        .args([
+            "navigate",
+            "--json",
+            "--subgoals",
+            "sensed",
+            "--shield",
+            "--map",
+        ])
         .arg(root().join("maps/map1.toml"))
+        .arg("--plot")
+        .arg(&plot)
         .json();
     assert_eq!(v["subgoals"], "sensed");
     assert_eq!(v["success"], true, "{v}");
+    let svg = std::fs::read_to_string(&plot).expect("plot written");
+    assert!(
+        svg.contains("navigator+sensed+shield"),
+        "the legend names the mode"
+    );
 }

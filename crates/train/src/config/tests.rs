@@ -467,3 +467,30 @@ fn the_symmetry_and_visits_are_checked_before_a_run_begins_and_absent_when_off()
         "{plain}"
     );
 }
+
+#[test]
+fn the_policy_average_is_checked_and_absent_when_off() {
+    for bad in ["0.0", "-0.1", "1.5", "nan"] {
+        let c = RunConfig::new(Algo::HerSac)
+            .with_set(&format!("sac.policy_average={bad}"))
+            .unwrap();
+        let e = c.validate().unwrap_err();
+        assert_eq!(e.key.as_deref(), Some("sac.policy_average"), "{bad}: {e}");
+        assert!(e.to_string().contains("(0, 1]"), "{e}");
+    }
+    let on = RunConfig::new(Algo::HerSac)
+        .with_set("sac.policy_average=0.01")
+        .unwrap();
+    on.validate().unwrap();
+    assert!(on.to_toml().contains("policy_average = 0.01"));
+    assert_eq!(RunConfig::from_toml(&on.to_toml(), None).unwrap(), on);
+    // At 1 (no average) it is not written, so the hashes of runs without it stay theirs.
+    let off = RunConfig::new(Algo::HerSac)
+        .with_set("sac.policy_average=1.0")
+        .unwrap();
+    assert!(
+        !off.to_toml().contains("policy_average"),
+        "{}",
+        off.to_toml()
+    );
+}

@@ -186,7 +186,7 @@ impl RunDir {
             ));
         }
         let lock = DirLock::acquire(dir)?;
-        let config = read_run_config(dir)?;
+        let mut config = read_run_config(dir)?;
         let map = read_run_map(dir)?;
         let obs_dim = obs_dim_of(&config, &map)?;
         let finished = finished(dir);
@@ -197,6 +197,7 @@ impl RunDir {
             TrainState::load_if_exists(&state_path)?
         };
         if let Some(st) = &state {
+            st.identity.settle(&mut config);
             let hash = config.hash();
             let expected = Expected {
                 algo: config.algo,

@@ -68,12 +68,13 @@ impl SavedRun {
     /// another input or action length ([`RunIdentity::check`]; the configuration hash is
     /// not checked, so that an edited `config.toml` still evaluates).
     pub fn load(dir: &Path, map: Option<Map>) -> Result<Self, TrainError> {
-        let config = read_run_config(dir)?;
+        let mut config = read_run_config(dir)?;
         let map = match map {
             Some(m) => m,
             None => read_run_map(dir)?,
         };
         let (identity, tensors) = load_checkpoint(dir)?;
+        identity.settle(&mut config);
         let obs_dim = obs_dim_of(&config, &map)?;
         let expected = Expected {
             algo: config.algo,

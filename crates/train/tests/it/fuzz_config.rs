@@ -63,6 +63,7 @@ const KEYS: &[&str] = &[
     "sac.target_entropy",
     "sac.log_std_min",
     "sac.log_std_max",
+    "sac.policy_average",
     "td3.hidden",
     "td3.n_critics",
     "td3.policy_delay",
@@ -180,6 +181,7 @@ fn typed(key: &'static str) -> BoxedStrategy<String> {
             || k.ends_with("entropy")
             || k.ends_with("log_std_min")
             || k.ends_with("log_std_max")
+            || k.ends_with("average")
             || k.ends_with("max_range")
             || k.ends_with("max_action")
             || k.ends_with("utd_ratio") =>
