@@ -17,8 +17,9 @@ pub enum SacForm {
 }
 
 /// SAC hyperparameters. Defaults are rlpath's: the HER-SAC paper's protocol (PATHWORLD.md,
-/// "The paper's protocol") but for `tau` (0.01; the paper's 0.005) and `target_entropy`
-/// (-1; the paper's and the usual `-|A|`, -2), as `configs/paper/` restores.
+/// "The paper's protocol") but for `tau` (0.01; the paper's 0.005), `target_entropy` (-1;
+/// the paper's and the usual `-|A|`, -2) and `policy_average` (0.005; the paper's actor
+/// itself, 1), as `configs/paper/` restores.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct SacConfig {
@@ -53,16 +54,10 @@ pub struct SacConfig {
     /// Polyak coefficient of an averaged copy of the actor, moved towards it after every
     /// update, whose greedy action the evaluations, the final episode and `navigate` take
     /// (Polyak-Ruppert averaging of the policy). 1: no average, the actor itself acts
-    /// greedily (and the key is left out of a written `config.toml`, so that the hashes
+    /// greedily (and the run's configuration hash leaves the key out, so that the hashes
     /// of configurations from before the key stay theirs). Exploring actions always come
     /// from the actor being trained.
-    #[serde(skip_serializing_if = "is_one")]
     pub policy_average: f64,
-}
-
-/// The value of [`SacConfig::policy_average`] that means no average.
-fn is_one(v: &f64) -> bool {
-    *v == 1.0
 }
 
 impl Default for SacConfig {
@@ -88,7 +83,11 @@ impl Default for SacConfig {
             target_entropy: Some(-1.0),
             log_std_min: -20.0,
             log_std_max: 2.0,
-            policy_average: 1.0,
+            // The paper's SAC acts with its actor (1, configs/paper/). An average over the
+            // last ~200 updates steadies the greedy policy: on bench/hard/ clutter solved at
+            // a median 150 (280 without), robots 14 of 15 (12) (BENCHMARKS.md, "A Polyak
+            // average of the actor").
+            policy_average: 0.005,
         }
     }
 }

@@ -272,8 +272,9 @@ mod tests {
             }
             .settle(&mut c);
             assert_eq!(c.sac.policy_average, 1.0, "format {old}");
-            // Its hash is that of its config.toml, which has no such key.
-            assert!(!c.to_toml().contains("policy_average"));
+            // Its hash is that of a configuration without the key.
+            let legacy = c.to_toml().replacen("\npolicy_average = 1.0\n", "\n", 1);
+            assert_eq!(c.hash(), rlpath_core::fnv1a64_hex(legacy.as_bytes()));
         }
     }
 

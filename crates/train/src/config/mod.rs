@@ -261,7 +261,12 @@ impl RunConfig {
     pub fn hash(&self) -> String {
         let text = self.to_toml();
         let off = format!("\nshaping = \"{}\"\n", shaping_field::OFF);
-        fnv1a64_hex(text.replacen(&off, "\n", 1).as_bytes())
+        // Keys whose "off" is what configurations from before them did: left out, so that
+        // those hashes stay theirs.
+        let text = text
+            .replacen(&off, "\n", 1)
+            .replacen("\npolicy_average = 1.0\n", "\n", 1);
+        fnv1a64_hex(text.as_bytes())
     }
 
     /// The replay settings the run uses: the configured ones, with `k = 0` (real goals

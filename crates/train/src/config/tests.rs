@@ -74,6 +74,8 @@ fn bundled_paper_configs_are_valid_and_follow_the_protocol() {
         assert_eq!(c.ddpg.exploration_noise, 0.1);
         if stem.as_deref().is_some_and(|n| n.contains("sac")) {
             assert_eq!(c.sac.target_entropy, Some(-2.0), "-|A|: {}", path.display());
+            // The paper's SAC acts greedily with its actor, not an average of it.
+            assert_eq!(c.sac.policy_average, 1.0, "{}", path.display());
         }
         // The paper's task, not rlpath's defaults: its observation, its starts and
         // goals, its relabelling.
@@ -397,10 +399,13 @@ fn shaping_is_on_by_default_and_none_turns_it_off_in_files_and_sets() {
     assert_eq!(paper.train.shaping, None);
     let text = paper.to_toml();
     assert!(text.contains("\nshaping = \"none\"\n"), "{text}");
-    assert_eq!(
-        paper.hash(),
-        rlpath_core::fnv1a64_hex(text.replacen("\nshaping = \"none\"\n", "\n", 1).as_bytes())
+    let bare = text.replacen("\nshaping = \"none\"\n", "\n", 1).replacen(
+        "\npolicy_average = 1.0\n",
+        "\n",
+        1,
     );
+    assert_eq!(paper.hash(), rlpath_core::fnv1a64_hex(bare.as_bytes()));
+    // (`sac.policy_average = 1.0`, written since, is left out the same way.)
     assert_eq!(paper.hash(), "2ca1c5d40a9f80db");
     // Anything else is named.
     let e =
@@ -469,7 +474,7 @@ fn the_symmetry_and_visits_are_checked_before_a_run_begins_and_absent_when_off()
 }
 
 #[test]
-fn the_policy_average_is_checked_and_absent_when_off() {
+fn the_policy_average_is_checked_and_left_out_of_the_hash_when_off() {
     for bad in ["0.0", "-0.1", "1.5", "nan"] {
         let c = RunConfig::new(Algo::HerSac)
             .with_set(&format!("sac.policy_average={bad}"))
@@ -484,13 +489,14 @@ fn the_policy_average_is_checked_and_absent_when_off() {
     on.validate().unwrap();
     assert!(on.to_toml().contains("policy_average = 0.01"));
     assert_eq!(RunConfig::from_toml(&on.to_toml(), None).unwrap(), on);
-    // At 1 (no average) it is not written, so the hashes of runs without it stay theirs.
+    // At 1 (no average) it is written, so that config.toml reads back as it was, but the
+    // hash leaves it out: the hashes of runs from before the key stay theirs.
     let off = RunConfig::new(Algo::HerSac)
         .with_set("sac.policy_average=1.0")
         .unwrap();
-    assert!(
-        !off.to_toml().contains("policy_average"),
-        "{}",
-        off.to_toml()
-    );
+    assert!(off.to_toml().contains("\npolicy_average = 1.0\n"));
+    assert_eq!(RunConfig::from_toml(&off.to_toml(), None).unwrap(), off);
+    let legacy = off.to_toml().replacen("\npolicy_average = 1.0\n", "\n", 1);
+    assert_eq!(off.hash(), rlpath_core::fnv1a64_hex(legacy.as_bytes()));
+    assert_ne!(on.hash(), off.hash());
 }

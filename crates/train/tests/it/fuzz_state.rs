@@ -319,7 +319,7 @@ fn fuzz_state_saved_run_with_wrong_checkpoint_contents() {
     let info = meta["rlpath"].clone();
     let real: Vec<Tensor> = tensors.into_tensors();
     let fields = [
-        "\"format_version\":2",
+        "\"format_version\":3",
         "\"algo\":\"her-sac\"",
         "\"obs_dim\":12",
         "\"act_dim\":2",
