@@ -1,7 +1,7 @@
 //! `sac.policy_average`: greedy actions come from a Polyak average of the actor, moved after
 //! every update; exploring actions and the updates themselves stay the actor's.
 
-use rand::{Rng, SeedableRng};
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rlpath_agents::{Agent, Sac, SacConfig, SacForm};
 use rlpath_core::{Batch, TensorMap};
@@ -16,21 +16,7 @@ fn sac(form: SacForm, average: f64) -> Sac {
 }
 
 fn batch(rng: &mut ChaCha8Rng) -> Batch {
-    let mut b = Batch::new(32, 4, 2);
-    for v in b.obs.iter_mut().chain(b.next_obs.iter_mut()) {
-        *v = rng.random_range(-1.0..1.0);
-    }
-    for v in &mut b.action {
-        *v = rng.random_range(-1.0..1.0);
-    }
-    for (i, r) in b.reward.iter_mut().enumerate() {
-        *r = if i % 5 == 0 { 10.0 } else { -1.0 };
-    }
-    for (i, t) in b.terminated.iter_mut().enumerate() {
-        *t = if i % 5 == 0 { 1.0 } else { 0.0 };
-    }
-    b.horizon.fill(1.0);
-    b
+    crate::random_batch(rng, 32, 4, 2)
 }
 
 fn named(agent: &dyn Agent, prefix: &str) -> Vec<(String, Vec<f32>)> {

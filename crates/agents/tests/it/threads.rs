@@ -3,7 +3,7 @@
 //! Adam run side by side, each doing exactly what it does alone. (Hidden 64 at batch 64:
 //! large enough that these pieces are shared, `helper::WORTH_SHARING`.)
 
-use rand::{Rng, SeedableRng};
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rlpath_agents::{Agent, Sac, SacConfig, SacForm, Td3, Td3Config};
 use rlpath_core::Batch;
@@ -27,21 +27,7 @@ fn learner(kind: usize) -> Box<dyn Agent> {
 }
 
 fn batch(rng: &mut ChaCha8Rng) -> Batch {
-    let mut b = Batch::new(64, 6, 2);
-    for v in b.obs.iter_mut().chain(b.next_obs.iter_mut()) {
-        *v = rng.random_range(-1.0..1.0);
-    }
-    for v in &mut b.action {
-        *v = rng.random_range(-1.0..1.0);
-    }
-    for (i, r) in b.reward.iter_mut().enumerate() {
-        *r = if i % 7 == 0 { 10.0 } else { -1.0 };
-    }
-    for (i, t) in b.terminated.iter_mut().enumerate() {
-        *t = if i % 7 == 0 { 1.0 } else { 0.0 };
-    }
-    b.horizon.fill(1.0);
-    b
+    crate::random_batch(rng, 64, 6, 2)
 }
 
 #[test]
