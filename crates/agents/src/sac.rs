@@ -379,24 +379,15 @@ impl Sac {
 }
 
 impl Sac {
-    /// The actor's output (means and log-stds) for one input, into `self.head`.
-    fn policy_head(&mut self, obs: &[f32]) {
+    /// The actor's output (means and log-stds) for one input, into `self.head`: the
+    /// actor's being trained when exploring, else the averaged actor's when there is one.
+    fn policy_head(&mut self, obs: &[f32], explore: bool) {
         let a = self.act_dim;
-        let head = self.actor.net.forward(obs, 1);
-        self.head[..2 * a].copy_from_slice(head);
-    }
-
-    /// The greedy policy's head for one input, into `self.head`: the averaged actor's when
-    /// there is one.
-    fn greedy_head(&mut self, obs: &[f32]) {
-        let a = self.act_dim;
-        match &mut self.average {
-            Some(avg) => {
-                let head = avg.forward(obs, 1);
-                self.head[..2 * a].copy_from_slice(head);
-            }
-            None => self.policy_head(obs),
-        }
+        let net = match &mut self.average {
+            Some(avg) if !explore => avg,
+            _ => &mut self.actor.net,
+        };
+        self.head[..2 * a].copy_from_slice(net.forward(obs, 1));
     }
 
     /// The squashed sample of the policy head in `self.head` with the draws in `self.eps`.
@@ -431,21 +422,20 @@ impl Agent for Sac {
 
     fn act(&mut self, obs: &[f32], explore: bool, rng: &mut AgentRng, out: &mut [f32]) {
         let a = self.act_dim;
+        self.policy_head(obs, explore);
         if explore {
-            self.policy_head(obs);
             for e in &mut self.eps[..a] {
                 *e = rng.sample(StandardNormal);
             }
             self.sample_head(out);
         } else {
-            self.greedy_head(obs);
             squash::mode(&self.head[..2 * a], a, &mut out[..a]);
         }
     }
 
     fn act_with_noise(&mut self, obs: &[f32], noise: &[f32], out: &mut [f32]) {
         let a = self.act_dim;
-        self.policy_head(obs);
+        self.policy_head(obs, true);
         self.eps[..a].copy_from_slice(&noise[..a]);
         self.sample_head(out);
     }

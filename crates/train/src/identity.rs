@@ -273,7 +273,9 @@ mod tests {
             .settle(&mut c);
             assert_eq!(c.sac.policy_average, 1.0, "format {old}");
             // Its hash is that of a configuration without the key.
-            let legacy = c.to_toml().replacen("\npolicy_average = 1.0\n", "\n", 1);
+            let legacy = c
+                .to_toml()
+                .replacen(crate::config::NO_POLICY_AVERAGE, "\n", 1);
             assert_eq!(c.hash(), rlpath_core::fnv1a64_hex(legacy.as_bytes()));
         }
     }

@@ -229,6 +229,10 @@ pub struct RunConfig {
     pub maps: Option<MapsConfig>,
 }
 
+/// The line `config.toml` holds for `sac.policy_average = 1` (no average), which
+/// [`RunConfig::hash`] leaves out, as configurations from before the key had none.
+pub(crate) const NO_POLICY_AVERAGE: &str = "\npolicy_average = 1.0\n";
+
 impl RunConfig {
     /// rlpath's defaults for `algo`.
     pub fn new(algo: Algo) -> Self {
@@ -265,7 +269,7 @@ impl RunConfig {
         // those hashes stay theirs.
         let text = text
             .replacen(&off, "\n", 1)
-            .replacen("\npolicy_average = 1.0\n", "\n", 1);
+            .replacen(NO_POLICY_AVERAGE, "\n", 1);
         fnv1a64_hex(text.as_bytes())
     }
 

@@ -400,7 +400,7 @@ fn shaping_is_on_by_default_and_none_turns_it_off_in_files_and_sets() {
     let text = paper.to_toml();
     assert!(text.contains("\nshaping = \"none\"\n"), "{text}");
     let bare = text.replacen("\nshaping = \"none\"\n", "\n", 1).replacen(
-        "\npolicy_average = 1.0\n",
+        crate::config::NO_POLICY_AVERAGE,
         "\n",
         1,
     );
@@ -494,9 +494,11 @@ fn the_policy_average_is_checked_and_left_out_of_the_hash_when_off() {
     let off = RunConfig::new(Algo::HerSac)
         .with_set("sac.policy_average=1.0")
         .unwrap();
-    assert!(off.to_toml().contains("\npolicy_average = 1.0\n"));
+    assert!(off.to_toml().contains(crate::config::NO_POLICY_AVERAGE));
     assert_eq!(RunConfig::from_toml(&off.to_toml(), None).unwrap(), off);
-    let legacy = off.to_toml().replacen("\npolicy_average = 1.0\n", "\n", 1);
+    let legacy = off
+        .to_toml()
+        .replacen(crate::config::NO_POLICY_AVERAGE, "\n", 1);
     assert_eq!(off.hash(), rlpath_core::fnv1a64_hex(legacy.as_bytes()));
     assert_ne!(on.hash(), off.hash());
 }
