@@ -278,7 +278,7 @@ pub fn draw_run_figures(
         color: crate::figures::color(0),
         dashed: false,
     };
-    crate::figures::paths::render_with_exact(map, vec![overlay], Some(optimal), &plot)?;
+    crate::figures::paths::render_with_exact(map, vec![overlay], Some(optimal), None, &plot)?;
     let curves_png = rundir.path().join(CURVES_FIGURE);
     let returns: Vec<f64> = rundir.episodes().iter().map(|e| e.ret).collect();
     let steps: Vec<f64> = rundir

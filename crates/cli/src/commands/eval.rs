@@ -46,6 +46,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             &map,
             &[(PathKind::Learned(saved.algo.name()), r.waypoints.clone())],
             Some(&optimal.waypoints),
+            None,
             out,
         )?;
     }

@@ -9,11 +9,15 @@ use anyhow::Context;
 use rlpath_experiment::{Control, Navigator, Subgoals};
 use rlpath_map::Point;
 use rlpath_planners::load_validated_map;
+use rlpath_report::render::{Shading, SENSED_COLOR};
 use serde_json::json;
 
 use super::output::{map_json, print_json, waypoints_json};
 use super::paths::{animate, draw_paths, PathKind};
 use super::UsageError;
+
+/// The legend of the cells the robot's scans showed blocked (`--subgoals sensed`).
+pub const SENSED_LABEL: &str = "seen blocked (own scans)";
 
 /// The bundled navigator, relative to the working directory or beside the executable's
 /// repository.
@@ -59,7 +63,8 @@ pub struct Args {
     /// subgoal path from where the robot stands.
     #[arg(long)]
     pub shield: bool,
-    /// Draw the map with the path taken and the exact shortest path (.png or .svg).
+    /// Draw the map with the path taken and the exact shortest path (.png or .svg); under
+    /// `--subgoals sensed` also, in orange, the cells the robot's own scans showed blocked.
     #[arg(long, value_name = "OUT")]
     pub plot: Option<PathBuf>,
     /// Draw the episode step by step, movers included: an animated .gif (a frame a step)
@@ -145,10 +150,17 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     // Labelled as the benchmark names the method: "navigator+sensed+shield", say.
     let label = control.method_name();
     if let Some(out) = &args.plot {
+        // Under `sensed`, the robot's own map under its path: what its scans showed.
+        let shading = ep.sensed.as_ref().map(|grid| Shading {
+            label: SENSED_LABEL.into(),
+            cells: grid.rects(),
+            color: SENSED_COLOR,
+        });
         draw_paths(
             &map,
             &[(PathKind::Learned(&label), ep.waypoints.clone())],
             Some(&optimal.waypoints),
+            shading.as_ref(),
             out,
         )?;
     }
@@ -172,6 +184,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             "path_over_optimal": ep.success.then(|| ep.path_length / optimal.length),
             "decisions_per_second": ep.decisions_per_second(),
             "planning_seconds": ep.planning_seconds,
+            "sensed_blocked_cells": ep.sensed.as_ref().map(|g| g.blocked_count()),
             "waypoints": waypoints_json(&ep.waypoints),
             "plot": args.plot.as_ref().map(|p| p.display().to_string()),
             "animation": args.animate.as_ref().map(|p| p.display().to_string()),
@@ -216,6 +229,13 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             "  decisions       {:.0} per second",
             ep.decisions_per_second()
         );
+        if let Some(g) = &ep.sensed {
+            println!(
+                "  sensed map      {} cells of {} seen blocked",
+                g.blocked_count(),
+                g.resolution()
+            );
+        }
         if let Some(out) = &args.plot {
             println!("  plot            {}", out.display());
         }

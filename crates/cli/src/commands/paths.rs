@@ -4,7 +4,7 @@ use std::path::Path;
 
 use rlpath_map::{Map, Point};
 use rlpath_report::figures::{color, paths::render_with_exact};
-use rlpath_report::render::PathOverlay;
+use rlpath_report::render::{PathOverlay, Shading};
 
 /// What a drawn path is.
 pub enum PathKind<'a> {
@@ -12,11 +12,13 @@ pub enum PathKind<'a> {
     Learned(&'a str),
 }
 
-/// Draws `paths` over `map`, with the exact shortest path dashed when given.
+/// Draws `paths` over `map`, with the exact shortest path dashed when given, over
+/// `shading` when given.
 pub fn draw_paths(
     map: &Map,
     paths: &[(PathKind<'_>, Vec<Point>)],
     exact: Option<&[Point]>,
+    shading: Option<&Shading>,
     out: &Path,
 ) -> anyhow::Result<()> {
     let overlays = paths
@@ -31,7 +33,7 @@ pub fn draw_paths(
             dashed: false,
         })
         .collect();
-    render_with_exact(map, overlays, exact, out)?;
+    render_with_exact(map, overlays, exact, shading, out)?;
     Ok(())
 }
 

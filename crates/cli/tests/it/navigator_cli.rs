@@ -125,6 +125,7 @@ fn navigate_and_benchmark_run_a_policy_beside_the_planners() {
     }
     assert!(v["steps"].as_u64().is_some_and(|n| n >= 1));
     assert!(plot.is_file());
+    assert!(v["sensed_blocked_cells"].is_null(), "no sensed map: {v}");
     // The animation: the robot's x animated through a position per step (and the hold).
     let svg = std::fs::read_to_string(dir.path().join("nav.svg")).expect("animation written");
     assert_eq!(v["animation"].as_str(), dir.path().join("nav.svg").to_str());
@@ -526,5 +527,11 @@ fn on_mazes_never_seen_the_sensed_plan_finds_the_way_the_policy_alone_does_not()
     assert!(
         svg.contains("navigator+sensed+shield"),
         "the legend names the mode"
+    );
+    // The robot's own map is drawn under the path, with its legend line.
+    assert!(v["sensed_blocked_cells"].as_u64().unwrap_or(0) > 50, "{v}");
+    assert!(
+        svg.contains("seen blocked (own scans)"),
+        "the sensed cells' legend"
     );
 }

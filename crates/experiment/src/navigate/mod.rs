@@ -56,7 +56,7 @@ use lookahead::{escapable, moves, step_free};
 pub use lookahead::{SHIELD_BUDGET, SHIELD_HORIZON};
 use sensed::SensedPlan;
 pub use sensed::{
-    JOIN_DISTANCE, MAX_SENSED_CELLS, NEAR_COST, SCAN_RAYS, SENSED_MARGIN, SENSED_RANGE,
+    SensedGrid, JOIN_DISTANCE, MAX_SENSED_CELLS, NEAR_COST, SCAN_RAYS, SENSED_MARGIN, SENSED_RANGE,
     SENSED_RESOLUTION, STRAY_DISTANCE,
 };
 use subgoals::{replan_carrot, subgoal_path, Carrot};
@@ -121,6 +121,8 @@ pub struct NavEpisode {
     pub decision_seconds: f64,
     /// Seconds of the subgoal search (0 without subgoals).
     pub planning_seconds: f64,
+    /// Under `--subgoals sensed`, what the robot's scans showed blocked by the end.
+    pub sensed: Option<SensedGrid>,
 }
 
 impl NavEpisode {
@@ -337,6 +339,7 @@ impl Navigator {
                     trajectory,
                     decision_seconds,
                     planning_seconds,
+                    sensed: sensed.take().map(|(plan, _)| plan.into_grid()),
                 });
             }
         }

@@ -33,7 +33,7 @@
 //!   (the nearest plan point among the next stretch, never going back), or the goal once
 //!   that is nearer along the plan.
 
-use rlpath_map::{Map, Point};
+use rlpath_map::{GridMap, Map, Point, Rect};
 
 use rlpath_planners::CellSearch;
 
@@ -64,11 +64,7 @@ pub const STRAY_DISTANCE: f64 = 1.0;
 /// The sensed grid, the plan on it and the robot's progress along it. See the
 /// [module docs](self).
 pub(super) struct SensedPlan {
-    origin: Point,
-    res: f64,
-    nx: usize,
-    ny: usize,
-    blocked: Vec<bool>,
+    grid: SensedGrid,
     /// Cells within [`SENSED_MARGIN`] of a blocked one: usable, at [`NEAR_COST`] times
     /// the length.
     near: Vec<bool>,
@@ -114,11 +110,13 @@ impl SensedPlan {
             })
             .collect();
         Self {
-            origin: b.min,
-            res,
-            nx,
-            ny,
-            blocked: vec![false; nx * ny],
+            grid: SensedGrid {
+                origin: b.min,
+                res,
+                nx,
+                ny,
+                blocked: vec![false; nx * ny],
+            },
             near: vec![false; nx * ny],
             ring,
             dirs,
@@ -134,33 +132,18 @@ impl SensedPlan {
         }
     }
 
-    /// The cell holding `p` (clamped into the grid).
-    fn cell(&self, p: Point) -> usize {
-        let i = ((p.x - self.origin.x) / self.res).floor().max(0.0) as usize;
-        let j = ((p.y - self.origin.y) / self.res).floor().max(0.0) as usize;
-        j.min(self.ny - 1) * self.nx + i.min(self.nx - 1)
-    }
-
-    fn centre(&self, c: usize) -> Point {
-        let (i, j) = (c % self.nx, c / self.nx);
-        Point::new(
-            self.origin.x + (i as f64 + 0.5) * self.res,
-            self.origin.y + (j as f64 + 0.5) * self.res,
-        )
-    }
-
     fn block(&mut self, p: Point) {
-        let c = self.cell(p);
-        if !self.blocked[c] {
-            self.blocked[c] = true;
+        let c = self.grid.cell(p);
+        if !self.grid.blocked[c] {
+            self.grid.blocked[c] = true;
             if self.on_path[c] == self.plan_id && !self.path.is_empty() {
                 self.stale = true;
             }
-            let (i, j) = ((c % self.nx) as i64, (c / self.nx) as i64);
+            let (i, j) = ((c % self.grid.nx) as i64, (c / self.grid.nx) as i64);
             for &(di, dj) in &self.ring {
                 let (a, b) = (i + di, j + dj);
-                if a >= 0 && b >= 0 && a < self.nx as i64 && b < self.ny as i64 {
-                    self.near[b as usize * self.nx + a as usize] = true;
+                if a >= 0 && b >= 0 && a < self.grid.nx as i64 && b < self.grid.ny as i64 {
+                    self.near[b as usize * self.grid.nx + a as usize] = true;
                 }
             }
         }
@@ -168,7 +151,7 @@ impl SensedPlan {
 
     /// Every cell on the segment `p`-`q`, at steps of a third of a cell.
     fn block_segment(&mut self, p: Point, q: Point) {
-        let k = (p.dist(q) / (self.res / 3.0)).ceil().max(1.0) as usize;
+        let k = (p.dist(q) / (self.grid.res / 3.0)).ceil().max(1.0) as usize;
         for s in 0..=k {
             let t = s as f64 / k as f64;
             self.block(p + (q - p) * t);
@@ -229,15 +212,15 @@ impl SensedPlan {
             self.plan_id = 1;
         }
         self.path.clear();
-        let (s, g) = (self.cell(p), self.cell(goal));
+        let (s, g) = (self.grid.cell(p), self.grid.cell(goal));
         let Some(cells) = self.search.run(
-            &self.blocked,
+            &self.grid.blocked,
             &self.near,
             NEAR_COST,
-            (self.nx, self.ny),
+            (self.grid.nx, self.grid.ny),
             s,
             g,
-            self.res,
+            self.grid.res,
         ) else {
             return;
         };
@@ -247,7 +230,7 @@ impl SensedPlan {
         }
         let inner = cells.len().saturating_sub(1);
         for &c in cells.iter().take(inner).skip(1) {
-            let q = self.centre(c);
+            let q = self.grid.centre(c);
             self.path.push(q);
         }
         self.path.push(goal);
@@ -256,13 +239,84 @@ impl SensedPlan {
     /// Whether the cell holding `p` has been seen blocked (tests).
     #[cfg(test)]
     pub(super) fn is_blocked(&self, p: Point) -> bool {
-        self.blocked[self.cell(p)]
+        self.grid.is_blocked(p)
+    }
+
+    /// What the scans have shown, for the episode's record.
+    pub(super) fn into_grid(self) -> SensedGrid {
+        self.grid
     }
 
     /// The current plan (tests).
     #[cfg(test)]
     pub(super) fn path(&self) -> &[Point] {
         &self.path
+    }
+}
+
+/// The robot's own occupancy grid at the end of an episode under `--subgoals sensed`: the
+/// cells its scans showed blocked (see the [module docs](self)), over the world shrunk by
+/// the robot's clearance. What `rlpath navigate --plot` draws under the path.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SensedGrid {
+    origin: Point,
+    res: f64,
+    nx: usize,
+    ny: usize,
+    blocked: Vec<bool>,
+}
+
+impl SensedGrid {
+    /// The side of a cell, in world units.
+    pub fn resolution(&self) -> f64 {
+        self.res
+    }
+
+    /// How many cells were seen blocked.
+    pub fn blocked_count(&self) -> usize {
+        self.blocked.iter().filter(|&&b| b).count()
+    }
+
+    /// Whether the cell holding `p` was seen blocked (a point outside the grid: the
+    /// nearest cell's answer).
+    pub fn is_blocked(&self, p: Point) -> bool {
+        self.blocked[self.cell(p)]
+    }
+
+    /// The blocked cells as few rectangles in world coordinates (covering exactly the
+    /// blocked cells; the last row and column may pass the shrunk world's edge by less
+    /// than a cell).
+    pub fn rects(&self) -> Vec<Rect> {
+        let grid = GridMap::from_fn("sensed", self.nx, self.ny, |c| {
+            !self.blocked[c.y * self.nx + c.x]
+        });
+        let (o, r) = (self.origin, self.res);
+        grid.blocked_rects()
+            .into_iter()
+            .map(|c| {
+                Rect::new(
+                    o.x + c.x as f64 * r,
+                    o.y + c.y as f64 * r,
+                    o.x + (c.x + c.width) as f64 * r,
+                    o.y + (c.y + c.height) as f64 * r,
+                )
+            })
+            .collect()
+    }
+
+    /// The cell holding `p` (clamped into the grid).
+    fn cell(&self, p: Point) -> usize {
+        let i = ((p.x - self.origin.x) / self.res).floor().max(0.0) as usize;
+        let j = ((p.y - self.origin.y) / self.res).floor().max(0.0) as usize;
+        j.min(self.ny - 1) * self.nx + i.min(self.nx - 1)
+    }
+
+    fn centre(&self, c: usize) -> Point {
+        let (i, j) = (c % self.nx, c / self.nx);
+        Point::new(
+            self.origin.x + (i as f64 + 0.5) * self.res,
+            self.origin.y + (j as f64 + 0.5) * self.res,
+        )
     }
 }
 
@@ -341,6 +395,31 @@ mod tests {
     }
 
     #[test]
+    fn the_grid_s_rectangles_cover_exactly_the_blocked_cells() {
+        let map = wall_map();
+        let mut plan = SensedPlan::new(&map, 5.0);
+        plan.sense(&map, Point::new(14.0, 7.0));
+        plan.sense(&map, Point::new(3.0, 12.0));
+        let grid = plan.into_grid();
+        let rects = grid.rects();
+        assert!(grid.blocked_count() > 100, "{}", grid.blocked_count());
+        assert!(
+            rects.len() < grid.blocked_count() / 4,
+            "{} rectangles",
+            rects.len()
+        );
+        let mut covered = 0;
+        for c in 0..grid.nx * grid.ny {
+            let p = grid.centre(c);
+            let inside = rects.iter().filter(|r| r.contains_open(p)).count();
+            assert_eq!(inside > 0, grid.blocked[c], "cell {c} at {p:?}");
+            covered += inside;
+        }
+        // Disjoint: each blocked cell in one rectangle.
+        assert_eq!(covered, grid.blocked_count());
+    }
+
+    #[test]
     fn a_huge_world_gets_wider_cells_not_a_huge_grid() {
         let map = rlpath_map::parse_map(
             "width = 2000\nheight = 1000\nstart = [1, 1]\ngoal = [1999, 999]\n",
@@ -348,10 +427,10 @@ mod tests {
         )
         .unwrap();
         let plan = SensedPlan::new(&map, 5.0);
-        assert!(plan.nx * plan.ny <= MAX_SENSED_CELLS + plan.nx + plan.ny + 1);
-        assert!(plan.res > SENSED_RESOLUTION);
+        assert!(plan.grid.nx * plan.grid.ny <= MAX_SENSED_CELLS + plan.grid.nx + plan.grid.ny + 1);
+        assert!(plan.grid.res > SENSED_RESOLUTION);
         let small = SensedPlan::new(&wall_map(), 5.0);
-        assert_eq!(small.res, SENSED_RESOLUTION);
+        assert_eq!(small.grid.res, SENSED_RESOLUTION);
     }
 
     #[test]

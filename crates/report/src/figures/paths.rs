@@ -9,7 +9,7 @@ use plotters::style::RGBColor;
 use rlpath_map::{Map, Point};
 
 use super::display_name;
-use crate::render::{render_map, PathOverlay, RenderError};
+use crate::render::{render_map_shaded, PathOverlay, RenderError, Shading};
 
 /// The colour of the exact shortest path.
 pub const EXACT_COLOR: RGBColor = RGBColor(90, 90, 90);
@@ -80,15 +80,17 @@ pub fn render_paths(
     let planned = planners
         .iter()
         .map(|p| overlay(p.label(), &p.points, p.color, true));
-    render_with_exact(map, greedy.chain(planned).collect(), exact, out)
+    render_with_exact(map, greedy.chain(planned).collect(), exact, None, out)
 }
 
 /// Draws `overlays` over `map` and, when given, the exact shortest path dashed after them
-/// (`rlpath eval --plot`, `rlpath train`'s path.png and the comparison's paths figures).
+/// (`rlpath eval --plot`, `rlpath train`'s path.png and the comparison's paths figures),
+/// over `shading` when given (`rlpath navigate --subgoals sensed`: what the scans showed).
 pub fn render_with_exact(
     map: &Map,
     mut overlays: Vec<PathOverlay>,
     exact: Option<&[Point]>,
+    shading: Option<&Shading>,
     out: &Path,
 ) -> Result<(), RenderError> {
     if let Some(e) = exact {
@@ -99,7 +101,7 @@ pub fn render_with_exact(
             dashed: true,
         });
     }
-    render_map(map, &overlays, out)
+    render_map_shaded(map, &overlays, shading, out)
 }
 
 #[cfg(test)]

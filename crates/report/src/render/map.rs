@@ -10,7 +10,7 @@ use plotters::prelude::{DrawingArea, DrawingAreaErrorKind, DrawingBackend, Serie
 use plotters::series::DashedLineSeries;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::{Color, IntoFont, RGBColor, ShapeStyle, TextStyle, BLACK, WHITE};
-use rlpath_map::{polyline_length, Map, Point};
+use rlpath_map::{polyline_length, Map, Point, Rect};
 
 use super::layout::{clip, tick_label, Layout};
 use super::legend::choose_legend_position;
@@ -31,14 +31,39 @@ pub struct PathOverlay {
     pub dashed: bool,
 }
 
+/// Rectangles filled in one colour under the paths, with a legend entry of their own: the
+/// cells a robot's own scans showed blocked (`rlpath navigate --subgoals sensed`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Shading {
+    pub label: String,
+    /// In world coordinates; clipped to the world where they pass its border.
+    pub cells: Vec<Rect>,
+    pub color: RGBColor,
+}
+
 /// Renders `map` with `overlays` on top to `out`: PNG (800 x 800 px) or SVG, chosen by
 /// the extension of `out` (case-insensitive). The file appears atomically or not at all;
 /// an existing file at `out` is replaced. Movers are drawn where they are at step 0,
 /// over their courses.
 pub fn render_map(map: &Map, overlays: &[PathOverlay], out: &Path) -> Result<(), RenderError> {
+    render_map_shaded(map, overlays, None, out)
+}
+
+/// [`render_map`] with `shading` drawn over the free space and under the obstacles and
+/// paths.
+pub fn render_map_shaded(
+    map: &Map,
+    overlays: &[PathOverlay],
+    shading: Option<&Shading>,
+    out: &Path,
+) -> Result<(), RenderError> {
     Format::of(out)?;
     check_overlays(map, overlays)?;
-    render_figure(&Figure::new(map, overlays), IMAGE_SIZE, out)
+    render_figure(
+        &Figure::with_shading(map, overlays, shading),
+        IMAGE_SIZE,
+        out,
+    )
 }
 
 /// One instant of an episode on a map figure: the movers at `time` and the robot at
@@ -71,6 +96,8 @@ pub(crate) fn check_overlays(map: &Map, overlays: &[PathOverlay]) -> Result<(), 
 pub(crate) struct Figure<'a> {
     map: &'a Map,
     overlays: &'a [PathOverlay],
+    /// Drawn only when it has cells.
+    shading: Option<&'a Shading>,
     instant: Instant,
     /// Draw the static map only (no overlays, movers, robot or legend): the background of
     /// an animated SVG.
@@ -99,6 +126,15 @@ impl<'a> Figure<'a> {
     }
 
     pub(crate) fn new(map: &'a Map, overlays: &'a [PathOverlay]) -> Self {
+        Self::with_shading(map, overlays, None)
+    }
+
+    pub(crate) fn with_shading(
+        map: &'a Map,
+        overlays: &'a [PathOverlay],
+        shading: Option<&'a Shading>,
+    ) -> Self {
+        let shading = shading.filter(|s| !s.cells.is_empty());
         let layout = Layout::new(map.width(), map.height());
         let labels: Vec<String> = overlays
             .iter()
@@ -111,11 +147,26 @@ impl<'a> Figure<'a> {
                 }
             })
             .collect();
-        let paths: Vec<&[Point]> = overlays.iter().map(|o| o.points.as_slice()).collect();
-        let legend = choose_legend_position(map, &paths, &labels, &layout);
+        let mut paths: Vec<&[Point]> = overlays.iter().map(|o| o.points.as_slice()).collect();
+        // The shading's legend line counts, and its cells are kept clear as the paths are.
+        let centres: Vec<Point> = shading
+            .map(|s| {
+                s.cells
+                    .iter()
+                    .map(|r| Point::new((r.min.x + r.max.x) / 2.0, (r.min.y + r.max.y) / 2.0))
+                    .collect()
+            })
+            .unwrap_or_default();
+        let mut legend_labels = labels.clone();
+        if let Some(s) = shading {
+            paths.push(&centres);
+            legend_labels.push(s.label.clone());
+        }
+        let legend = choose_legend_position(map, &paths, &legend_labels, &layout);
         Self {
             map,
             overlays,
+            shading,
             instant: Instant {
                 time: 0.0,
                 robot: None,
@@ -173,6 +224,22 @@ impl<'a> Figure<'a> {
                 )
                 .map(|g| Rectangle::new([(g.min.x, g.min.y), (g.max.x, g.max.y)], thin_grey)),
         )?;
+        if let (Some(s), false) = (self.shading, self.background) {
+            let fill = s.color.mix(SHADING_ALPHA).filled();
+            let anno = chart.draw_series(
+                s.cells
+                    .iter()
+                    .filter_map(|r| clip(r, w, h))
+                    .map(|r| Rectangle::new([(r.min.x, r.min.y), (r.max.x, r.max.y)], fill)),
+            )?;
+            let half = MARKER_RADIUS * 2;
+            anno.label(s.label.as_str()).legend(move |(x, y)| {
+                Rectangle::new(
+                    [(x + 4, y - half), (x + LEGEND_SAMPLE as i32 - 4, y + half)],
+                    fill,
+                )
+            });
+        }
         chart.draw_series(
             map.obstacles()
                 .iter()
@@ -260,7 +327,8 @@ impl<'a> Figure<'a> {
             draw_robot(&mut chart, p, map.robot_radius())?;
         }
 
-        if overlays.iter().any(|o| !o.points.is_empty()) {
+        let shaded = self.shading.is_some() && !self.background;
+        if shaded || overlays.iter().any(|o| !o.points.is_empty()) {
             chart
                 .configure_series_labels()
                 .position(self.legend.clone())
@@ -336,5 +404,44 @@ mod tests {
             pixel(&img, lay.pixel_of(Point::new(10.5, 5.5))),
             [255, 255, 255]
         );
+    }
+
+    #[test]
+    fn a_shading_fills_its_cells_under_the_obstacles_and_has_a_legend_line() {
+        let map = map1();
+        let dir = tempfile::tempdir().unwrap();
+        // One cell in free space, one over an obstacle (drawn over: stays black).
+        let o = map.obstacles()[0];
+        let shading = Shading {
+            label: "seen by the scans".into(),
+            cells: vec![Rect::new(10.2, 5.2, 10.8, 5.8), o],
+            color: RGBColor(240, 140, 30),
+        };
+        let out = dir.path().join("shaded.png");
+        render_map_shaded(&map, &[], Some(&shading), &out).unwrap();
+        let img = decode(&out);
+        let lay = Layout::new(map.width(), map.height());
+        let [r, g, b] = pixel(&img, lay.pixel_of(Point::new(10.5, 5.5)));
+        assert!(
+            r > 230 && (150..230).contains(&g) && b < 170,
+            "shaded {:?}",
+            [r, g, b]
+        );
+        let c = Point::new((o.min.x + o.max.x) / 2.0, (o.min.y + o.max.y) / 2.0);
+        assert_eq!(pixel(&img, lay.pixel_of(c)), [0, 0, 0]);
+        let svg = dir.path().join("shaded.svg");
+        render_map_shaded(&map, &[], Some(&shading), &svg).unwrap();
+        assert!(std::fs::read_to_string(&svg)
+            .unwrap()
+            .contains("seen by the scans"));
+        // No cells: the plain figure, byte for byte.
+        let (a, b) = (dir.path().join("a.svg"), dir.path().join("b.svg"));
+        let empty = Shading {
+            cells: Vec::new(),
+            ..shading
+        };
+        render_map_shaded(&map, &[], Some(&empty), &a).unwrap();
+        render_map(&map, &[], &b).unwrap();
+        assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
     }
 }

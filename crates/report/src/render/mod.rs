@@ -14,6 +14,7 @@ pub mod pipeline;
 pub mod style;
 
 pub use animate::{render_animation, render_frame_rgb};
-pub use map::{render_map, Instant, PathOverlay};
+pub use map::{render_map, render_map_shaded, Instant, PathOverlay, Shading};
 pub use markup::escape;
 pub use pipeline::{render_figure, Drawable, RenderError, ALLOWED_EXTENSIONS};
+pub use style::SENSED_COLOR;

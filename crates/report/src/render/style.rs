@@ -34,3 +34,7 @@ pub(crate) const START_COLOR: RGBColor = RGBColor(255, 215, 0);
 pub(crate) const GOAL_COLOR: RGBColor = RGBColor(220, 20, 20);
 pub(crate) const CLEARANCE_COLOR: RGBColor = RGBColor(150, 150, 150);
 pub(crate) const GRID_COLOR: RGBColor = RGBColor(228, 228, 228);
+/// Opacity of a [`super::map::Shading`]'s fill.
+pub(crate) const SHADING_ALPHA: f64 = 0.55;
+/// The colour of the cells a robot's scans showed blocked.
+pub const SENSED_COLOR: RGBColor = RGBColor(240, 140, 30);
