@@ -192,6 +192,8 @@ trait Simd {
     type T: Scalar;
     type V: Copy;
     const LANES: usize;
+    /// Vector registers of the instruction set (what a register tile may hold).
+    const REGISTERS: usize;
     /// `a * b + c` on scalars (fused where the instruction set has FMA).
     unsafe fn fma1(a: Self::T, b: Self::T, c: Self::T) -> Self::T;
     unsafe fn zero() -> Self::V;
@@ -211,6 +213,7 @@ impl<T: Scalar, const F: bool> Simd for Lane1<T, F> {
     type T = T;
     type V = T;
     const LANES: usize = 1;
+    const REGISTERS: usize = 16;
     #[inline(always)]
     unsafe fn fma1(a: T, b: T, c: T) -> T {
         a.mul_add_fast::<F>(b, c)
@@ -258,7 +261,7 @@ mod x86 {
 
     /// Sums `N` lanes stored in `buf` pairwise (a fixed order, independent of `k`).
     #[inline(always)]
-    fn tree_sum<T: super::Scalar, const N: usize>(mut buf: [T; N]) -> T {
+    pub(super) fn tree_sum<T: super::Scalar, const N: usize>(mut buf: [T; N]) -> T {
         let mut h = N / 2;
         while h > 0 {
             for l in 0..h {
@@ -270,15 +273,69 @@ mod x86 {
         buf[0]
     }
 
+    /// The four lanes of `s` summed in [`tree_sum`]'s order: `(s0 + s2) + (s1 + s3)`.
+    #[inline(always)]
+    unsafe fn hsum_sse_f32(s: __m128) -> f32 {
+        // SAFETY: SSE is part of x86-64.
+        unsafe {
+            let s = _mm_add_ps(s, _mm_movehl_ps(s, s));
+            let s = _mm_add_ss(s, _mm_shuffle_ps::<0b01>(s, s));
+            _mm_cvtss_f32(s)
+        }
+    }
+
+    /// The eight lanes in [`tree_sum`]'s order with shuffles: lanes `l + (l + 4)` first
+    /// (the two halves), then as [`hsum_sse_f32`]. The same bits as storing the register
+    /// and summing the buffer (tested), without the round trip through memory, which was
+    /// most of a narrow dot product's time at `k = 128`.
+    #[inline(always)]
+    unsafe fn hsum_avx2_f32(v: __m256) -> f32 {
+        // SAFETY: the caller runs inside a function compiled for AVX2.
+        unsafe {
+            hsum_sse_f32(_mm_add_ps(
+                _mm256_castps256_ps128(v),
+                _mm256_extractf128_ps::<1>(v),
+            ))
+        }
+    }
+
+    /// The sixteen lanes in [`tree_sum`]'s order: the two 256-bit halves, then as
+    /// [`hsum_avx2_f32`].
+    #[inline(always)]
+    unsafe fn hsum_avx512_f32(v: __m512) -> f32 {
+        // SAFETY: the caller runs inside a function compiled for AVX-512F.
+        unsafe {
+            let hi = _mm256_castpd_ps(_mm512_extractf64x4_pd::<1>(_mm512_castps_pd(v)));
+            hsum_avx2_f32(_mm256_add_ps(_mm512_castps512_ps256(v), hi))
+        }
+    }
+
+    #[inline(always)]
+    unsafe fn hsum_avx2_f64(v: __m256d) -> f64 {
+        let mut buf = [0.0f64; 4];
+        // SAFETY: `buf` holds exactly four lanes; the caller runs inside AVX2 code.
+        unsafe { _mm256_storeu_pd(buf.as_mut_ptr(), v) };
+        tree_sum(buf)
+    }
+
+    #[inline(always)]
+    unsafe fn hsum_avx512_f64(v: __m512d) -> f64 {
+        let mut buf = [0.0f64; 8];
+        // SAFETY: `buf` holds exactly eight lanes; the caller runs inside AVX-512 code.
+        unsafe { _mm512_storeu_pd(buf.as_mut_ptr(), v) };
+        tree_sum(buf)
+    }
+
     macro_rules! simd_impl {
-        ($name:ident, $t:ty, $v:ty, $lanes:expr, $zero:ident, $set1:ident, $loadu:ident,
-         $storeu:ident, $fmadd:ident, $add:ident) => {
+        ($name:ident, $t:ty, $v:ty, $lanes:expr, $regs:expr, $zero:ident, $set1:ident, $loadu:ident,
+         $storeu:ident, $fmadd:ident, $add:ident, $hsum:ident) => {
             /// SIMD register type (see [`Simd`]).
             pub(super) struct $name;
             impl Simd for $name {
                 type T = $t;
                 type V = $v;
                 const LANES: usize = $lanes;
+                const REGISTERS: usize = $regs;
                 #[inline(always)]
                 unsafe fn fma1(a: $t, b: $t, c: $t) -> $t {
                     a.mul_add(b, c)
@@ -315,10 +372,8 @@ mod x86 {
                 }
                 #[inline(always)]
                 unsafe fn sum(v: $v) -> $t {
-                    let mut buf = [0.0 as $t; $lanes];
-                    // SAFETY: `buf` holds exactly `LANES` elements.
-                    unsafe { $storeu(buf.as_mut_ptr(), v) };
-                    tree_sum(buf)
+                    // SAFETY: as for `zero`.
+                    unsafe { $hsum(v) }
                 }
             }
         };
@@ -329,48 +384,56 @@ mod x86 {
         f32,
         __m512,
         16,
+        32,
         _mm512_setzero_ps,
         _mm512_set1_ps,
         _mm512_loadu_ps,
         _mm512_storeu_ps,
         _mm512_fmadd_ps,
-        _mm512_add_ps
+        _mm512_add_ps,
+        hsum_avx512_f32
     );
     simd_impl!(
         Avx512F64,
         f64,
         __m512d,
         8,
+        32,
         _mm512_setzero_pd,
         _mm512_set1_pd,
         _mm512_loadu_pd,
         _mm512_storeu_pd,
         _mm512_fmadd_pd,
-        _mm512_add_pd
+        _mm512_add_pd,
+        hsum_avx512_f64
     );
     simd_impl!(
         Avx2F32,
         f32,
         __m256,
         8,
+        16,
         _mm256_setzero_ps,
         _mm256_set1_ps,
         _mm256_loadu_ps,
         _mm256_storeu_ps,
         _mm256_fmadd_ps,
-        _mm256_add_ps
+        _mm256_add_ps,
+        hsum_avx2_f32
     );
     simd_impl!(
         Avx2F64,
         f64,
         __m256d,
         4,
+        16,
         _mm256_setzero_pd,
         _mm256_set1_pd,
         _mm256_loadu_pd,
         _mm256_storeu_pd,
         _mm256_fmadd_pd,
-        _mm256_add_pd
+        _mm256_add_pd,
+        hsum_avx2_f64
     );
 }
 
@@ -547,8 +610,12 @@ unsafe fn bcast_all<S: Simd, S1: Simd<T = S::T>, const NV: usize>(p: &Args<S::T>
 // dot: C (+)= A B^T, rows of A and B contiguous.
 // ---------------------------------------------------------------------------------------
 
-/// Rows of `A` per register tile of [`dot`].
+/// Rows of `A` per register tile of [`dot`] with 32 vector registers: a 4 x 4 tile holds
+/// 16 accumulators and 8 operands. With 16 registers (AVX2) that tile spilled its
+/// accumulators to the stack inside the loop over `k`; there the tile has 2 rows (8
+/// accumulators and 6 operands). Each result is the same sum in the same order either way.
 const DOT_MR: usize = 4;
+const DOT_MR_16: usize = 2;
 
 /// One `MR x NR` tile of dot products at `(i0, j0)`, `LANES` lanes along `k`.
 #[inline(always)]
@@ -603,6 +670,12 @@ unsafe fn dot_rows<S: Simd, const NR: usize>(p: &Args<S::T>, j0: usize) {
     let mut i0 = 0;
     // SAFETY: tiles stay inside m x n.
     unsafe {
+        if S::REGISTERS < 32 {
+            while i0 + DOT_MR_16 <= p.m {
+                dot_tile::<S, DOT_MR_16, NR>(p, i0, j0);
+                i0 += DOT_MR_16;
+            }
+        }
         while i0 + DOT_MR <= p.m {
             dot_tile::<S, DOT_MR, NR>(p, i0, j0);
             i0 += DOT_MR;
@@ -1167,5 +1240,51 @@ mod tests {
             ViewMut::rows(&mut c, 2),
             false,
         );
+    }
+
+    /// The lanes at `p` loaded into one register and summed by `S::sum`.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f,avx2,fma")]
+    unsafe fn sum512(p: &[f32; 16]) -> f32 {
+        // SAFETY: 16 lanes at p; the caller checked AVX-512F.
+        unsafe { x86::Avx512F32::sum(x86::Avx512F32::load(p.as_ptr())) }
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn sum256(p: &[f32; 8]) -> f32 {
+        // SAFETY: 8 lanes at p; the caller checked AVX2.
+        unsafe { x86::Avx2F32::sum(x86::Avx2F32::load(p.as_ptr())) }
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn register_sums_keep_the_tree_order_bit_for_bit() {
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        // Magnitudes over six decades and both signs: any other order of the additions
+        // rounds differently on some of them.
+        let mut value = || {
+            let m: f32 = 10f32.powf(rng.random_range(-3.0..3.0));
+            if rng.random_bool(0.5) {
+                m
+            } else {
+                -m
+            }
+        };
+        let isa = Isa::detect();
+        for _ in 0..2000 {
+            let v8: [f32; 8] = std::array::from_fn(|_| value());
+            let v16: [f32; 16] = std::array::from_fn(|_| value());
+            if matches!(isa, Isa::Avx2 | Isa::Avx512) {
+                // SAFETY: AVX2 detected.
+                let got = unsafe { sum256(&v8) };
+                assert_eq!(got.to_bits(), x86::tree_sum(v8).to_bits(), "{v8:?}");
+            }
+            if matches!(isa, Isa::Avx512) {
+                // SAFETY: AVX-512F detected.
+                let got = unsafe { sum512(&v16) };
+                assert_eq!(got.to_bits(), x86::tree_sum(v16).to_bits(), "{v16:?}");
+            }
+        }
     }
 }
