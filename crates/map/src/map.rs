@@ -493,7 +493,7 @@ mod tests {
             })
             .collect();
         for g in &map.grown {
-            let c = Point::new(0.5 * (g.min.x + g.max.x), 0.5 * (g.min.y + g.max.y));
+            let c = g.centre();
             for (x, y) in [
                 (g.min.x, g.min.y),
                 (g.max.x, g.max.y),

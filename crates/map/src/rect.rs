@@ -40,6 +40,14 @@ impl Rect {
         self.max.y - self.min.y
     }
 
+    /// The middle of the rectangle.
+    pub fn centre(&self) -> Point {
+        Point::new(
+            0.5 * (self.min.x + self.max.x),
+            0.5 * (self.min.y + self.max.y),
+        )
+    }
+
     /// `p` lies strictly inside (the boundary is not inside). Branch-free, so it vectorises.
     pub fn contains_open(&self, p: Point) -> bool {
         (p.x > self.min.x) & (p.x < self.max.x) & (p.y > self.min.y) & (p.y < self.max.y)

@@ -150,12 +150,7 @@ impl<'a> Figure<'a> {
         let mut paths: Vec<&[Point]> = overlays.iter().map(|o| o.points.as_slice()).collect();
         // The shading's legend line counts, and its cells are kept clear as the paths are.
         let centres: Vec<Point> = shading
-            .map(|s| {
-                s.cells
-                    .iter()
-                    .map(|r| Point::new((r.min.x + r.max.x) / 2.0, (r.min.y + r.max.y) / 2.0))
-                    .collect()
-            })
+            .map(|s| s.cells.iter().map(Rect::centre).collect())
             .unwrap_or_default();
         let mut legend_labels = labels.clone();
         if let Some(s) = shading {
@@ -389,7 +384,7 @@ mod tests {
         assert_eq!((img.0, img.1), IMAGE_SIZE);
         let lay = Layout::new(map.width(), map.height());
         for o in map.obstacles() {
-            let c = Point::new((o.min.x + o.max.x) / 2.0, (o.min.y + o.max.y) / 2.0);
+            let c = o.centre();
             assert_eq!(pixel(&img, lay.pixel_of(c)), [0, 0, 0], "obstacle at {c:?}");
         }
         let [r, g, b] = pixel(&img, lay.pixel_of(map.goal()));
@@ -427,7 +422,7 @@ mod tests {
             "shaded {:?}",
             [r, g, b]
         );
-        let c = Point::new((o.min.x + o.max.x) / 2.0, (o.min.y + o.max.y) / 2.0);
+        let c = o.centre();
         assert_eq!(pixel(&img, lay.pixel_of(c)), [0, 0, 0]);
         let svg = dir.path().join("shaded.svg");
         render_map_shaded(&map, &[], Some(&shading), &svg).unwrap();
