@@ -13,6 +13,10 @@
 //! * [`gemm_general`]: the `gemm` family's kernels (`gemm-f32`, `gemm-f64`; one thread), for
 //!   everything of size 128 and up.
 //!
+//! Both hand-written kernels can finish a dense layer's forward pass as they store `C`
+//! ([`Write`]): the bias added and ReLU applied in the registers, instead of a second pass
+//! over the output, with the same bits as that pass.
+//!
 //! Both kernels are generic over [`Scalar`] and compiled three times: for AVX-512, for
 //! AVX2 + FMA and portably, chosen at run time ([`Isa::detect`]). The `f64` finite-difference
 //! tests therefore run the same source as `f32` training. They never allocate.
@@ -203,6 +207,9 @@ trait Simd {
     /// `a * b + c`.
     unsafe fn fma(a: Self::V, b: Self::V, c: Self::V) -> Self::V;
     unsafe fn add(a: Self::V, b: Self::V) -> Self::V;
+    /// `if v < 0 { 0 } else { v }` in each lane, the select of `layer_ops::bias_activation`
+    /// (so `-0.0` and NaN pass through unchanged).
+    unsafe fn relu(v: Self::V) -> Self::V;
     unsafe fn sum(v: Self::V) -> Self::T;
 }
 
@@ -243,6 +250,14 @@ impl<T: Scalar, const F: bool> Simd for Lane1<T, F> {
     #[inline(always)]
     unsafe fn add(a: T, b: T) -> T {
         a + b
+    }
+    #[inline(always)]
+    unsafe fn relu(v: T) -> T {
+        if v < T::ZERO {
+            T::ZERO
+        } else {
+            v
+        }
     }
     #[inline(always)]
     unsafe fn sum(v: T) -> T {
@@ -328,7 +343,7 @@ mod x86 {
 
     macro_rules! simd_impl {
         ($name:ident, $t:ty, $v:ty, $lanes:expr, $regs:expr, $zero:ident, $set1:ident, $loadu:ident,
-         $storeu:ident, $fmadd:ident, $add:ident, $hsum:ident) => {
+         $storeu:ident, $fmadd:ident, $add:ident, $max:ident, $hsum:ident) => {
             /// SIMD register type (see [`Simd`]).
             pub(super) struct $name;
             impl Simd for $name {
@@ -371,6 +386,12 @@ mod x86 {
                     unsafe { $add(a, b) }
                 }
                 #[inline(always)]
+                unsafe fn relu(v: $v) -> $v {
+                    // SAFETY: as for `zero`. `max(0, v)` returns its second operand when
+                    // either is NaN or both are zeros: `v` itself, as the select does.
+                    unsafe { $max($zero(), v) }
+                }
+                #[inline(always)]
                 unsafe fn sum(v: $v) -> $t {
                     // SAFETY: as for `zero`.
                     unsafe { $hsum(v) }
@@ -391,6 +412,7 @@ mod x86 {
         _mm512_storeu_ps,
         _mm512_fmadd_ps,
         _mm512_add_ps,
+        _mm512_max_ps,
         hsum_avx512_f32
     );
     simd_impl!(
@@ -405,6 +427,7 @@ mod x86 {
         _mm512_storeu_pd,
         _mm512_fmadd_pd,
         _mm512_add_pd,
+        _mm512_max_pd,
         hsum_avx512_f64
     );
     simd_impl!(
@@ -419,6 +442,7 @@ mod x86 {
         _mm256_storeu_ps,
         _mm256_fmadd_ps,
         _mm256_add_ps,
+        _mm256_max_ps,
         hsum_avx2_f32
     );
     simd_impl!(
@@ -433,6 +457,7 @@ mod x86 {
         _mm256_storeu_pd,
         _mm256_fmadd_pd,
         _mm256_add_pd,
+        _mm256_max_pd,
         hsum_avx2_f64
     );
 }
@@ -451,7 +476,96 @@ struct Args<T> {
     c: *mut T,
     c_rs: usize,
     c_cs: usize,
-    accumulate: bool,
+    out: Out,
+    /// `n` biases when `out` adds them, else dangling (never read).
+    bias: *const T,
+}
+
+/// How a kernel writes each result `s` to its element `c` of `C` in column `j`.
+///
+/// The two forward forms do the operations of `layer_ops::bias_activation` in its order
+/// (`s + bias[j]`, then ReLU's select), so they give its bits, without a second pass over
+/// `C`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Out {
+    /// `c = s`.
+    Store,
+    /// `c = c + s`.
+    Add,
+    /// `c = s + bias[j]`.
+    Bias,
+    /// `c = relu(s + bias[j])`.
+    BiasRelu,
+}
+
+/// How a product's results are written to `C`, as the public entry points take it: [`Out`]
+/// with the biases its forward forms add (`n` of them, one per column of `C`).
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum Write<'a, T> {
+    /// `C = A B`.
+    Store,
+    /// `C += A B`.
+    Add,
+    /// `C = A B + bias` (row by row).
+    Bias(&'a [T]),
+    /// `C = relu(A B + bias)`.
+    BiasRelu(&'a [T]),
+}
+
+impl<'a, T> Write<'a, T> {
+    /// `Add` when `accumulate`, else `Store`.
+    pub fn accumulate(accumulate: bool) -> Self {
+        if accumulate {
+            Write::Add
+        } else {
+            Write::Store
+        }
+    }
+
+    /// The mode and the biases' first element (dangling when there are none), checked to
+    /// hold `n` of them.
+    ///
+    /// # Panics
+    /// If fewer than `n` biases are given.
+    fn parts(self, what: &str, n: usize) -> (Out, *const T) {
+        let (out, bias) = match self {
+            Write::Store => (Out::Store, None),
+            Write::Add => (Out::Add, None),
+            Write::Bias(b) => (Out::Bias, Some(b)),
+            Write::BiasRelu(b) => (Out::BiasRelu, Some(b)),
+        };
+        match bias {
+            Some(b) => {
+                assert!(
+                    b.len() >= n,
+                    "nn kernel {what}: {} biases for {n} columns",
+                    b.len()
+                );
+                (out, b.as_ptr())
+            }
+            None => (out, std::ptr::NonNull::dangling().as_ptr()),
+        }
+    }
+}
+
+impl Out {
+    /// `s` finished for column `j`, on any register type (`c` read only for `Add`).
+    ///
+    /// # Safety
+    /// `c` is readable (for `Add`); `bias` holds `j + LANES` elements (for the bias forms);
+    /// the caller runs inside code compiled for `S`'s instruction set.
+    #[inline(always)]
+    unsafe fn finish<S: Simd>(self, s: S::V, c: *const S::T, bias: *const S::T, j: usize) -> S::V {
+        // SAFETY: the caller's contract.
+        unsafe {
+            match self {
+                Out::Store => s,
+                Out::Add => S::add(S::load(c), s),
+                Out::Bias => S::add(s, S::load(bias.add(j))),
+                Out::BiasRelu => S::relu(S::add(s, S::load(bias.add(j)))),
+            }
+        }
+    }
 }
 
 impl<T> Args<T> {
@@ -469,7 +583,8 @@ impl<T> Args<T> {
             c: self.c.cast(),
             c_rs: self.c_rs,
             c_cs: self.c_cs,
-            accumulate: self.accumulate,
+            out: self.out,
+            bias: self.bias.cast(),
         }
     }
 }
@@ -485,23 +600,18 @@ unsafe fn store_tile<S: Simd, const MR: usize, const NV: usize>(
     c: *mut S::T,
     c_rs: usize,
     c_cs: usize,
-    accumulate: bool,
+    out: Out,
+    bias: *const S::T,
 ) {
-    // SAFETY: the caller guarantees that C holds the whole block at these strides.
+    // SAFETY: the caller guarantees that C holds the whole block at these strides, and
+    // that `bias` (already at the block's first column) holds its columns when `out`
+    // reads it.
     unsafe {
         if c_cs == 1 {
-            if accumulate {
-                for r in 0..MR {
-                    for j in 0..NV {
-                        let dst = c.add(r * c_rs + j * S::LANES);
-                        S::store(dst, S::add(S::load(dst), acc[r][j]));
-                    }
-                }
-            } else {
-                for r in 0..MR {
-                    for j in 0..NV {
-                        S::store(c.add(r * c_rs + j * S::LANES), acc[r][j]);
-                    }
+            for r in 0..MR {
+                for j in 0..NV {
+                    let dst = c.add(r * c_rs + j * S::LANES);
+                    S::store(dst, out.finish::<S>(acc[r][j], dst, bias, j * S::LANES));
                 }
             }
         } else {
@@ -516,8 +626,9 @@ unsafe fn store_tile<S: Simd, const MR: usize, const NV: usize>(
             for (r, row) in buf.iter().enumerate() {
                 for (j, regs) in row.iter().enumerate() {
                     for (l, &x) in regs[..S::LANES].iter().enumerate() {
-                        let d = c.add(r * c_rs + (j * S::LANES + l) * c_cs);
-                        *d = if accumulate { *d + x } else { x };
+                        let col = j * S::LANES + l;
+                        let d = c.add(r * c_rs + col * c_cs);
+                        *d = out.finish::<Lane1<S::T, false>>(x, d, bias, col);
                     }
                 }
             }
@@ -560,7 +671,7 @@ unsafe fn bcast_tile<S: Simd, const MR: usize, const NV: usize>(
             }
         }
         let c = p.c.add(i0 * p.c_rs + j0 * p.c_cs);
-        store_tile::<S, MR, NV>(&acc, c, p.c_rs, p.c_cs, p.accumulate);
+        store_tile::<S, MR, NV>(&acc, c, p.c_rs, p.c_cs, p.out, p.bias.wrapping_add(j0));
     }
 }
 
@@ -658,7 +769,9 @@ unsafe fn dot_tile<S: Simd, const MR: usize, const NR: usize>(
                     s = S::fma1(*arow.add(t), *brow.add(t), s);
                 }
                 let dst = p.c.add((i0 + r) * p.c_rs + (j0 + cidx) * p.c_cs);
-                *dst = if p.accumulate { *dst + s } else { s };
+                *dst = p
+                    .out
+                    .finish::<Lane1<S::T, false>>(s, dst, p.bias, j0 + cidx);
             }
         }
     }
@@ -815,22 +928,27 @@ pub(crate) fn bcast<T: Scalar>(
     c: ViewMut<'_, T>,
     accumulate: bool,
 ) {
-    bcast_with(Isa::detect(), d, a, b, c, accumulate)
+    bcast_with(Isa::detect(), d, a, b, c, Write::accumulate(accumulate))
 }
 
-/// [`bcast`] on a given instruction set (capped at what the CPU has).
+/// [`bcast`] written as `write` says, on a given instruction set (capped at what the CPU
+/// has).
+///
+/// # Panics
+/// As [`bcast`], and if `write` has fewer than `n` biases.
 pub(crate) fn bcast_with<T: Scalar>(
     isa: Isa,
     d: Dims,
     a: View<'_, T>,
     b: View<'_, T>,
     c: ViewMut<'_, T>,
-    accumulate: bool,
+    write: Write<'_, T>,
 ) {
     assert_eq!(b.cs, 1, "nn kernel bcast: rows of B must be contiguous");
     check_bounds("bcast A", a.data.len(), d.m, d.k, a.rs, a.cs);
     check_bounds("bcast B", b.data.len(), d.k, d.n, b.rs, 1);
     check_bounds("bcast C", c.data.len(), d.m, d.n, c.rs, c.cs);
+    let (out, bias) = write.parts("bcast", d.n);
     if d.m == 0 || d.n == 0 {
         return;
     }
@@ -846,7 +964,8 @@ pub(crate) fn bcast_with<T: Scalar>(
         c: c.data.as_mut_ptr(),
         c_rs: c.rs,
         c_cs: c.cs,
-        accumulate,
+        out,
+        bias,
     };
     run(Kernel::Bcast, isa, p)
 }
@@ -863,17 +982,21 @@ pub(crate) fn dot<T: Scalar>(
     c: ViewMut<'_, T>,
     accumulate: bool,
 ) {
-    dot_with(Isa::detect(), d, a, b, c, accumulate)
+    dot_with(Isa::detect(), d, a, b, c, Write::accumulate(accumulate))
 }
 
-/// [`dot`] on a given instruction set (capped at what the CPU has).
+/// [`dot`] written as `write` says, on a given instruction set (capped at what the CPU
+/// has).
+///
+/// # Panics
+/// As [`dot`], and if `write` has fewer than `n` biases.
 pub(crate) fn dot_with<T: Scalar>(
     isa: Isa,
     d: Dims,
     a: View<'_, T>,
     b: View<'_, T>,
     c: ViewMut<'_, T>,
-    accumulate: bool,
+    write: Write<'_, T>,
 ) {
     assert!(
         a.cs == 1 && b.cs == 1,
@@ -882,6 +1005,7 @@ pub(crate) fn dot_with<T: Scalar>(
     check_bounds("dot A", a.data.len(), d.m, d.k, a.rs, 1);
     check_bounds("dot B", b.data.len(), d.n, d.k, b.rs, 1);
     check_bounds("dot C", c.data.len(), d.m, d.n, c.rs, c.cs);
+    let (out, bias) = write.parts("dot", d.n);
     if d.m == 0 || d.n == 0 {
         return;
     }
@@ -897,7 +1021,8 @@ pub(crate) fn dot_with<T: Scalar>(
         c: c.data.as_mut_ptr(),
         c_rs: c.rs,
         c_cs: c.cs,
-        accumulate,
+        out,
+        bias,
     };
     run(Kernel::Dot, isa, p)
 }
@@ -1167,7 +1292,7 @@ mod tests {
                             rs: 1,
                             cs: m,
                         },
-                        acc,
+                        Write::accumulate(acc),
                     );
                     close(
                         &got,
@@ -1189,7 +1314,7 @@ mod tests {
                         View::rows(&at, k + 1),
                         View::rows(&bt, k + 2),
                         ViewMut::rows(&mut got, n),
-                        acc,
+                        Write::accumulate(acc),
                     );
                     close(
                         &got,
@@ -1225,6 +1350,80 @@ mod tests {
     #[test]
     fn kernels_match_naive_f32() {
         check_kernels::<f32>(1e-4);
+    }
+
+    /// The forward epilogues against the product stored plainly, then the separate pass
+    /// (`layer_ops::bias_activation`), bit for bit: every instruction set, both kernels,
+    /// shapes with and without tails, and sums that come out negative, zero of either sign
+    /// and NaN.
+    #[test]
+    fn fused_bias_and_relu_give_the_separate_pass_bit_for_bit() {
+        use super::super::layer_ops::bias_activation;
+        use super::super::spec::Activation;
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
+        let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        for &(m, n, k) in &[
+            (256, 128, 6),
+            (7, 13, 3),
+            (5, 4, 128),
+            (1, 128, 11),
+            (9, 3, 1),
+        ] {
+            let d = Dims { m, n, k };
+            let mut a: Vec<f32> = (0..m * k).map(|_| rng.random_range(-1.0..1.0)).collect();
+            // A zero row gives sums of +0.0; a NaN in another, NaN sums.
+            a[..k].iter_mut().for_each(|x| *x = 0.0);
+            if m > 2 {
+                a[2 * k] = f32::NAN;
+            }
+            let b: Vec<f32> = (0..k * n).map(|_| rng.random_range(-1.0..1.0)).collect();
+            let mut bias: Vec<f32> = (0..n).map(|_| rng.random_range(-0.5..0.5)).collect();
+            bias[0] = -0.0;
+            for isa in Isa::available() {
+                for act in [Activation::Identity, Activation::Relu] {
+                    let write = |bias| match act {
+                        Activation::Relu => Write::BiasRelu(bias),
+                        _ => Write::Bias(bias),
+                    };
+                    // bcast: A row-major m x k, B row-major k x n.
+                    let mut want = vec![7.0f32; m * n];
+                    let (av, bv) = (View::rows(&a, k), View::rows(&b, n));
+                    bcast_with(isa, d, av, bv, ViewMut::rows(&mut want, n), Write::Store);
+                    bias_activation(&mut want, &bias, act);
+                    let mut got = vec![7.0f32; m * n];
+                    bcast_with(isa, d, av, bv, ViewMut::rows(&mut got, n), write(&bias));
+                    assert_eq!(bits(&got), bits(&want), "bcast {isa:?} {m}x{n}x{k} {act:?}");
+                    // dot: B as n x k rows.
+                    let bt: Vec<f32> = (0..n * k).map(|i| b[(i % k) * n + i / k]).collect();
+                    let btv = View::rows(&bt, k);
+                    let mut want = vec![7.0f32; m * n];
+                    dot_with(isa, d, av, btv, ViewMut::rows(&mut want, n), Write::Store);
+                    bias_activation(&mut want, &bias, act);
+                    let mut got = vec![7.0f32; m * n];
+                    dot_with(isa, d, av, btv, ViewMut::rows(&mut got, n), write(&bias));
+                    assert_eq!(bits(&got), bits(&want), "dot {isa:?} {m}x{n}x{k} {act:?}");
+                    if act == Activation::Relu {
+                        assert!(got.iter().any(|x| x.is_nan()) == (m > 2));
+                        assert!(got.iter().all(|x| x.is_nan() || *x >= 0.0));
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    #[should_panic(expected = "2 biases for 3 columns")]
+    fn too_few_biases_are_refused() {
+        let (a, b) = ([0.0f32; 6], [0.0f32; 9]);
+        let mut c = [0.0f32; 6];
+        bcast_with(
+            Isa::detect(),
+            Dims { m: 2, n: 3, k: 3 },
+            View::rows(&a, 3),
+            View::rows(&b, 3),
+            ViewMut::rows(&mut c, 3),
+            Write::Bias(&[0.0; 2]),
+        );
     }
 
     #[test]

@@ -2,7 +2,7 @@
 //! input, backward to the weight) on the narrow-shape kernels or `gemm`, and the bias and
 //! activation with their backward, in one pass each.
 
-use super::kernels::{self, multiversion, Dims, View, ViewMut};
+use super::kernels::{self, multiversion, Dims, View, ViewMut, Write};
 use super::scalar::Scalar;
 use super::spec::{Activation, Layer};
 
@@ -19,15 +19,22 @@ fn transpose<T: Scalar>(w: &[T], rows: usize, cols: usize, wt: &mut [T]) {
     }
 }
 
-/// `z = x W^T` for `x` `[batch, in]`, `W` `[out, in]`.
+/// `z = x W^T` for `x` `[batch, in]`, `W` `[out, in]`; with the bias `b` and the
+/// activation `act` too where the product's kernel can apply them as it stores `z` (the
+/// hand-written kernels, for the identity and ReLU: the same bits as
+/// [`bias_activation`] after the product). Returns whether it did; if not, the caller
+/// runs [`bias_activation`].
+#[allow(clippy::too_many_arguments)]
 pub(super) fn linear_forward<T: Scalar>(
     batch: usize,
     l: Layer,
     x: &[T],
     w: &[T],
+    b: &[T],
+    act: Activation,
     wt: &mut [T],
     z: &mut [T],
-) {
+) -> bool {
     let d = Dims {
         m: batch,
         n: l.out,
@@ -35,14 +42,23 @@ pub(super) fn linear_forward<T: Scalar>(
     };
     let x = View::rows(x, l.inp);
     let z = ViewMut::rows(z, l.out);
+    let (write, fused) = match act {
+        Activation::Identity => (Write::Bias(b), true),
+        Activation::Relu => (Write::BiasRelu(b), true),
+        Activation::Tanh => (Write::Store, false),
+    };
+    let isa = kernels::Isa::detect();
     if l.inp <= NARROW {
         let wt = &mut wt[..l.inp * l.out];
         transpose(w, l.out, l.inp, wt);
-        kernels::bcast(d, x, View::rows(wt, l.out), z, false);
+        kernels::bcast_with(isa, d, x, View::rows(wt, l.out), z, write);
+        fused
     } else if l.out <= NARROW || batch <= NARROW {
-        kernels::dot(d, x, View::rows(w, l.inp), z, false);
+        kernels::dot_with(isa, d, x, View::rows(w, l.inp), z, write);
+        fused
     } else {
         kernels::gemm_general(d, x, View::cols(w, l.inp), z, false);
+        false
     }
 }
 

@@ -203,13 +203,15 @@ impl<T: Scalar> Mlp<T> {
             let (left, right) = acts.split_at_mut(act_off[l + 1]);
             let x = &left[act_off[l]..act_off[l] + batch * layer.inp];
             let z = &mut right[..batch * layer.out];
-            linear_forward(batch, *layer, x, &self.params[layer.w_range()], wt, z);
             let act = if l + 1 == n_layers {
                 self.spec.output
             } else {
                 self.spec.hidden
             };
-            bias_activation(z, &self.params[layer.b_range()], act);
+            let (w, b) = (&self.params[layer.w_range()], &self.params[layer.b_range()]);
+            if !linear_forward(batch, *layer, x, w, b, act, wt, z) {
+                bias_activation(z, b, act);
+            }
         }
         *done = Some(batch);
         let start = act_off[n_layers];
