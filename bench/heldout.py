@@ -14,12 +14,17 @@ seconds; then the count of solved runs. `--maps` takes map files and directories
 set door). A second table gives per set: runs, solved fraction, median solved_at over the
 solved runs, median and largest path / optimal over the runs whose final evaluation
 succeeded, and how many of those are more than 1.15 x the optimum; then a line over all
-runs. `--summary-json` writes those figures and every run's row as JSON, `--svg` a figure
-of them (three panels of bars, one bar a set: solved fraction, median solved_at, median
-path / optimal). Standard library only; needs the release binary (`cargo build --release`).
+runs, the median path of the final path after shortcut smoothing, and the median and
+largest path of each run's best evaluated policy (`best.safetensors`: its shortest
+successful evaluation; from `evals.csv` for runs of binaries before it was kept).
+`--summary-json` writes those figures and every run's row as JSON, `--svg` a figure of them
+(three panels of bars, one bar a set: solved fraction, median solved_at, median path /
+optimal). `--tabulate` trains nothing and tabulates the runs a previous call left under
+`--out`. Standard library only; needs the release binary (`cargo build --release`).
 """
 
 import argparse
+import csv
 import glob
 import json
 import os
@@ -65,6 +70,19 @@ def run(rlpath, algo, map_path, seed, out, run_dir, extra):
         return None, f"unreadable summary: {e}"
 
 
+def saved(out, run_dir, seed):
+    """The summary of the run already under `out` for `run_dir` and `seed` (`--tabulate`):
+    the newest run directory there, with its path as `run_dir`."""
+    found = sorted(glob.glob(os.path.join(out, run_dir, str(seed), "*", "summary.json")),
+                   key=os.path.getmtime)
+    if not found:
+        return None, f"no run under {os.path.join(out, run_dir, str(seed))}"
+    with open(found[-1]) as f:
+        s = json.load(f)
+    s["run_dir"] = os.path.dirname(found[-1])
+    return s, None
+
+
 def ratio_of(s):
     if s is None or not s.get("final_success") or not s.get("optimal_path_length"):
         return None
@@ -79,11 +97,32 @@ def shortcut_ratio_of(s):
     return s["final_shortcut_length"] / s["optimal_path_length"]
 
 
+def best_ratio_of(s):
+    """The best evaluated policy's path over the optimum (`best.safetensors`): the summary's
+    figure, or, from a binary before it kept one, the same selection from the run's
+    `evals.csv` (the first evaluation of the highest SPL above 0)."""
+    if s is None or not s.get("optimal_path_length"):
+        return None
+    if "best_path_length_over_optimal" in s:
+        return s["best_path_length_over_optimal"]
+    run_dir = s.get("run_dir")
+    if not run_dir or not os.path.exists(os.path.join(run_dir, "evals.csv")):
+        return None
+    best = None
+    with open(os.path.join(run_dir, "evals.csv")) as f:
+        for row in csv.DictReader(f):
+            spl = float(row["spl"])
+            if spl > 0 and (best is None or spl > best[0]):
+                best = (spl, float(row["path_length"]))
+    return None if best is None else best[1] / s["optimal_path_length"]
+
+
 def figures(rows):
     """The per-set figures of a list of run rows."""
     solved = [r["solved_at"] for r in rows if r["solved_at"] is not None]
     ratios = [r["path_over_optimal"] for r in rows if r["path_over_optimal"] is not None]
     cuts = [r["shortcut_over_optimal"] for r in rows if r.get("shortcut_over_optimal") is not None]
+    bests = [r["best_over_optimal"] for r in rows if r.get("best_over_optimal") is not None]
     return {
         "runs": len(rows),
         "errors": sum(r["error"] is not None for r in rows),
@@ -95,6 +134,10 @@ def figures(rows):
         "max_path_over_optimal": max(ratios) if ratios else None,
         "over_1_15": sum(x > SLOW for x in ratios),
         "median_shortcut_over_optimal": statistics.median(cuts) if cuts else None,
+        "best_policies": len(bests),
+        "median_best_over_optimal": statistics.median(bests) if bests else None,
+        "max_best_over_optimal": max(bests) if bests else None,
+        "best_over_1_15": sum(x > SLOW for x in bests),
     }
 
 
@@ -168,6 +211,8 @@ def main():
     ap.add_argument("--rlpath", default=os.path.join(HERE, "..", "target", "release", "rlpath"))
     ap.add_argument("--summary-json", metavar="FILE", help="write the per-set figures and per-run rows as JSON")
     ap.add_argument("--svg", metavar="FILE", help="write a figure of the per-set figures (SVG)")
+    ap.add_argument("--tabulate", action="store_true",
+                    help="train nothing: tabulate the runs a previous call left under --out")
     args = ap.parse_args(argv)
     if args.jobs < 1:
         ap.error("--jobs must be at least 1")
@@ -181,8 +226,11 @@ def main():
     jobs = [(m, label, s) for m, label in zip(maps, labels) for s in args.seeds]
     results = [None] * len(jobs)
     with ThreadPoolExecutor(args.jobs) as pool:
-        futures = {pool.submit(run, args.rlpath, args.algo, m, s, args.out, label, extra): i
-                   for i, (m, label, s) in enumerate(jobs)}
+        if args.tabulate:
+            futures = {pool.submit(saved, args.out, label, s): i for i, (m, label, s) in enumerate(jobs)}
+        else:
+            futures = {pool.submit(run, args.rlpath, args.algo, m, s, args.out, label, extra): i
+                       for i, (m, label, s) in enumerate(jobs)}
         for done, f in enumerate(as_completed(futures), 1):
             i = futures[f]
             results[i] = summary, err = f.result()
@@ -206,6 +254,7 @@ def main():
             row[key] = s.get(key)
         row["path_over_optimal"] = ratio_of(s)
         row["shortcut_over_optimal"] = shortcut_ratio_of(s)
+        row["best_over_optimal"] = best_ratio_of(s)
         ok = s["final_success"]
         solved += s["solved_at"] is not None
         ratio = f"{row['path_over_optimal']:.3f}" if row["path_over_optimal"] is not None else "-"
@@ -219,14 +268,16 @@ def main():
         sets.setdefault(row["set"], []).append(row)
     per_set = {name: figures(rs) for name, rs in sets.items()}
     overall = figures(rows)
-    print(f"\n| set | runs | solved | median solved_at | median path/optimal | max path/optimal | path/optimal > {SLOW} | median shortcut/optimal |")
-    print("|---|---|---|---|---|---|---|---|")
+    print(f"\n| set | runs | solved | median solved_at | median path/optimal | max path/optimal | path/optimal > {SLOW} | median shortcut/optimal | best policy: median path/optimal | max | > {SLOW} |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     for name, f in [*per_set.items(), ("**all**", overall)]:
         errors = f" ({f['errors']} error{'s' if f['errors'] > 1 else ''})" if f["errors"] else ""
         print(f"| {name} | {f['runs']}{errors} | {f['solved']} ({fmt(f['solved_fraction'], '.0%')}) | "
               f"{fmt(f['median_solved_at'], 'g')} | {fmt(f['median_path_over_optimal'], '.3f')} | "
               f"{fmt(f['max_path_over_optimal'], '.3f')} | {f['over_1_15']} of {f['final_success']} | "
-              f"{fmt(f['median_shortcut_over_optimal'], '.3f')} |")
+              f"{fmt(f['median_shortcut_over_optimal'], '.3f')} | "
+              f"{fmt(f['median_best_over_optimal'], '.3f')} | {fmt(f['max_best_over_optimal'], '.3f')} | "
+              f"{f['best_over_1_15']} of {f['best_policies']} |")
     print(f"\noverall: {overall['solved']} of {overall['runs']} runs solved ({fmt(overall['solved_fraction'], '.0%')}), "
           f"median solved_at {fmt(overall['median_solved_at'], 'g')}, path/optimal median "
           f"{fmt(overall['median_path_over_optimal'], '.3f')} max {fmt(overall['max_path_over_optimal'], '.3f')}, "

@@ -254,8 +254,9 @@ fn draw_figures(
             else {
                 continue;
             };
-            let loaded = SavedRun::load(&run.dir, None)
-                .and_then(|saved| saved_run_rollout(&saved).map(|r| (saved, r)));
+            let loaded = SavedRun::load(&run.dir, None).and_then(|saved| {
+                saved_run_rollout(&saved, run.summary.optimal_path_length).map(|r| (saved, r))
+            });
             match loaded {
                 Ok((saved, rollout)) => {
                     animations.push(animate(

@@ -8,7 +8,7 @@ use rlpath_core::Tensor;
 
 use crate::error::TrainError;
 use crate::records::{EpisodeRecord, EvalRecord, History, Summary, UpdateInfo};
-use crate::state::TrainState;
+use crate::state::{BestPolicy, TrainState};
 
 /// Facts about a run, given once at its start.
 #[derive(Clone, Debug)]
@@ -31,6 +31,8 @@ pub struct Snapshot<'a> {
     pub tensors: &'a [Tensor],
     /// What `rlpath train --resume` goes on from.
     pub state: &'a TrainState<'a>,
+    /// The best evaluated policy so far (also in `state.best`).
+    pub best: Option<&'a BestPolicy>,
 }
 
 /// Receives what the trainer produces. Every method has a default that does nothing.

@@ -89,14 +89,23 @@ pub fn greedy_rollout(
 }
 
 /// The greedy episode of a saved run's checkpoint on its map (`saved.map`), with the run's
-/// environment and observation settings and its seed's action stream: what `rlpath eval`
-/// shows.
-pub fn saved_run_rollout(saved: &SavedRun) -> Result<Rollout, TrainError> {
+/// environment and observation settings, its seed's action stream and the step limit of
+/// its evaluations (with `env.max_steps = "auto"`, from `optimal_length`, the exact
+/// shortest path's length on the map): what `rlpath eval` shows.
+pub fn saved_run_rollout(saved: &SavedRun, optimal_length: f64) -> Result<Rollout, TrainError> {
     let mut env = PathWorld::with_observation(
         Arc::new(saved.map.clone()),
         saved.config.env.clone(),
         saved.config.observation.clone(),
     )?;
+    // As in training: not the 100 steps the environment starts with under "auto", which
+    // would cut a long map's episode short.
+    let limit = saved
+        .config
+        .env
+        .max_steps
+        .limit(optimal_length, env.max_action());
+    env.set_step_limit(limit);
     let mut agent = saved.agent()?;
     let mut rng = Streams::new(saved.config.seed).act;
     greedy_rollout(agent.as_mut(), &mut env, &mut rng)

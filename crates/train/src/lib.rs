@@ -47,6 +47,6 @@ pub use files::{finished, timestamp, Resume, RunDir, SavedRun, StateError, STATE
 pub use identity::{RunFile, RunIdentity};
 pub use lock::{DirLock, LOCK_FILE};
 pub use records::{EpisodeRecord, EvalRecord, History, Summary, UpdateInfo};
-pub use state::TrainState;
+pub use state::{BestPolicy, TrainState};
 pub use streams::Streams;
 pub use trainer::{Outcome, Trainer};

@@ -139,6 +139,20 @@ pub struct Summary {
     /// One map, the final greedy episode failed: why, and what to try.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub diagnosis: Option<Diagnosis>,
+    /// The evaluation of the best policy (`best.safetensors`, [`crate::BestPolicy`]): the
+    /// highest SPL, on one map the shortest successful greedy path (absent when no
+    /// evaluation succeeded).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub best_episode: Option<usize>,
+    /// Its (mean) path length.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub best_path_length: Option<f64>,
+    /// One map: its path length over the exact optimum.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub best_path_length_over_optimal: Option<f64>,
+    /// Its SPL.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub best_spl: Option<f64>,
     pub config_hash: String,
     pub rlpath_version: String,
     /// Why the run stopped early, if it did.

@@ -55,6 +55,30 @@ pub struct TrainState<'a> {
     /// The reverse curriculum's radius and window (absent without one).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub curriculum: Option<CurriculumState>,
+    /// The best evaluated policy so far (absent before an evaluation succeeded, and in
+    /// states saved before it was kept).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub best: Option<Cow<'a, BestPolicy>>,
+}
+
+/// The best greedy policy a run's evaluations have seen: the agent's tensors right after
+/// the evaluation with the highest SPL (on one map the shortest successful greedy path
+/// from the map's start; over many maps the highest mean SPL of the evaluation episodes),
+/// the first of equals. A run directory saves it as `best.safetensors`; `rlpath eval RUN
+/// --best` evaluates it, and its greedy episode is that evaluation's, bit for bit.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BestPolicy {
+    /// Training episodes done at that evaluation.
+    pub episode: usize,
+    /// Gradient updates done then.
+    pub updates: u64,
+    /// The evaluation's SPL (above 0: at least one success).
+    pub spl: f64,
+    /// The evaluation's (mean) path length.
+    pub path_length: f64,
+    /// Every tensor of the agent then ([`rlpath_agents::Agent::tensors`]).
+    pub tensors: Vec<Tensor>,
 }
 
 impl TrainState<'_> {

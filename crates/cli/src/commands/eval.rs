@@ -6,6 +6,7 @@ use std::sync::Arc;
 
 use anyhow::Context;
 use rlpath_planners::{load_validated_map, validate_reachable};
+use rlpath_train::files::Which;
 use rlpath_train::{saved_run_rollout, SavedRun};
 use serde_json::json;
 
@@ -26,6 +27,11 @@ pub struct Args {
     /// or .svg (which browsers play).
     #[arg(long, value_name = "OUT")]
     pub animate: Option<PathBuf>,
+    /// Evaluate the run's best policy (`best.safetensors`: the evaluation with the shortest
+    /// successful greedy path, or over many maps the highest SPL) instead of its last
+    /// checkpoint.
+    #[arg(long)]
+    pub best: bool,
     /// Print one JSON object on stdout instead of the human table.
     #[arg(long)]
     pub json: bool,
@@ -36,11 +42,12 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         Some(p) => Some(load_validated_map(p)?.0),
         None => None,
     };
-    let saved = SavedRun::load(&args.run_dir, other)
+    let which = if args.best { Which::Best } else { Which::Last };
+    let saved = SavedRun::load_which(&args.run_dir, other, which)
         .with_context(|| format!("loading the run {}", args.run_dir.display()))?;
     let optimal = validate_reachable(&saved.map)?;
     let map = Arc::new(saved.map.clone());
-    let r = saved_run_rollout(&saved)?;
+    let r = saved_run_rollout(&saved, optimal.length)?;
     if let Some(out) = &args.plot {
         draw_paths(
             &map,
@@ -59,6 +66,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             "algo": saved.algo.name(),
             "map": map.name(),
             "episode": saved.identity.episode,
+            "checkpoint": if args.best { "best" } else { "last" },
             "success": r.success(),
             "reached": r.reached,
             "collisions": r.collisions,
@@ -72,9 +80,14 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         }));
     } else {
         println!(
-            "{} on {} (checkpoint after episode {})",
+            "{} on {} ({} after episode {})",
             saved.algo,
             map.name(),
+            if args.best {
+                "best policy, evaluated"
+            } else {
+                "checkpoint"
+            },
             saved.identity.episode
         );
         println!("  success      {}", if r.success() { "yes" } else { "no" });

@@ -285,4 +285,20 @@ pub fn print_summary(s: &Summary, dir: &std::path::Path) {
             cut / s.optimal_path_length
         );
     }
+    print_best(s, dir);
+}
+
+/// The best evaluated policy's line, when the run has one.
+fn print_best(s: &Summary, dir: &std::path::Path) {
+    let (Some(episode), Some(length)) = (s.best_episode, s.best_path_length) else {
+        return;
+    };
+    let ratio = s
+        .best_path_length_over_optimal
+        .map_or(String::new(), |r| format!(", ratio {r:.4}"));
+    println!(
+        "  best policy        evaluated after episode {episode}: path length {length:.3}{ratio} \
+         (best.safetensors; `rlpath eval {} --best`)",
+        dir.display()
+    );
 }

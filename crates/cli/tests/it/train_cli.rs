@@ -225,3 +225,38 @@ fn eval_of_a_damaged_run_directory_is_a_clear_error() {
         .code(1)
         .stderr(predicate::str::contains("no/such/run"));
 }
+
+#[test]
+fn eval_best_gives_the_best_evaluations_path() {
+    let out = tempfile::tempdir().expect("tempdir");
+    let s = rlpath()
+        .args(["train", "--algo", "her-sac", "--episodes", "40", "--json"])
+        .arg("--map")
+        .arg(open_map())
+        .arg("--out")
+        .arg(out.path())
+        .args(["--set", "train.eval_every=2", "--set", "train.n_train=30"])
+        .args(["--set", "sac.hidden=[64, 64]"])
+        .json();
+    let dir = PathBuf::from(s["run_dir"].as_str().expect("run_dir"));
+    let best = s["best_path_length"].as_f64().expect("a best policy");
+    assert!(best <= s["final_path_length"].as_f64().expect("final") + 1e-12);
+    let v = rlpath()
+        .arg("eval")
+        .arg(&dir)
+        .args(["--best", "--json"])
+        .json();
+    assert_eq!(v["checkpoint"], "best");
+    assert_eq!(v["episode"], s["best_episode"]);
+    assert_eq!(v["success"], true);
+    assert_eq!(v["path_length"].as_f64(), Some(best));
+    // Without the file, it says so.
+    std::fs::remove_file(dir.join("best.safetensors")).expect("remove");
+    rlpath()
+        .arg("eval")
+        .arg(&dir)
+        .arg("--best")
+        .assert()
+        .code(1)
+        .stderr(predicate::str::contains("best.safetensors: no best policy"));
+}

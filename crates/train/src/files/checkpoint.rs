@@ -1,7 +1,9 @@
 //! `checkpoint.safetensors`: the agent's tensors, with the run's [`RunIdentity`] in the
 //! file's metadata (entry `rlpath`, under the file's checksum, the one trusted) and in the
 //! sidecar `checkpoint.json` (for people and tools; read only for a file without the
-//! entry).
+//! entry). `best.safetensors` and `best.json` are the same for the run's best evaluated
+//! policy ([`crate::BestPolicy`]), the identity's episode and updates those of its
+//! evaluation.
 
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -19,6 +21,30 @@ pub const CHECKPOINT_FILE: &str = "checkpoint.safetensors";
 pub const CHECKPOINT_SIDECAR: &str = "checkpoint.json";
 /// The metadata entry of the checkpoint that holds the identity.
 pub const IDENTITY_KEY: &str = "rlpath";
+/// The best evaluated policy's checkpoint in a run directory.
+pub const BEST_FILE: &str = "best.safetensors";
+/// Its sidecar.
+pub const BEST_SIDECAR: &str = "best.json";
+
+/// Which of a run directory's two checkpoints.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Which {
+    /// `checkpoint.safetensors`: the agent at the run's last checkpoint.
+    #[default]
+    Last,
+    /// `best.safetensors`: the best evaluated policy.
+    Best,
+}
+
+impl Which {
+    /// The file and its sidecar.
+    pub fn files(self) -> (&'static str, &'static str) {
+        match self {
+            Which::Last => (CHECKPOINT_FILE, CHECKPOINT_SIDECAR),
+            Which::Best => (BEST_FILE, BEST_SIDECAR),
+        }
+    }
+}
 
 /// Saves `tensors` with `identity` as the checkpoint of the run directory `dir`
 /// (atomically; both files). A tensor that is not finite is refused and the last good
@@ -28,7 +54,18 @@ pub fn save_checkpoint(
     identity: &RunIdentity,
     tensors: &[Tensor],
 ) -> Result<(), TrainError> {
-    let p = dir.join(CHECKPOINT_FILE);
+    save_as(dir, Which::Last, identity, tensors)
+}
+
+/// As [`save_checkpoint`], into the checkpoint `which` names.
+pub fn save_as(
+    dir: &Path,
+    which: Which,
+    identity: &RunIdentity,
+    tensors: &[Tensor],
+) -> Result<(), TrainError> {
+    let (file, sidecar) = which.files();
+    let p = dir.join(file);
     if let Some(name) = first_non_finite(tensors) {
         return Err(TrainError::Checkpoint {
             path: p,
@@ -47,7 +84,7 @@ pub fn save_checkpoint(
         path: p.clone(),
         message: e.reason(),
     })?;
-    let side = dir.join(CHECKPOINT_SIDECAR);
+    let side = dir.join(sidecar);
     let text = serde_json::to_string_pretty(identity).unwrap_or_default();
     write_atomic(&side, text.as_bytes()).map_err(io(&side))
 }
@@ -56,7 +93,13 @@ pub fn save_checkpoint(
 /// (checksum, every value finite). What run it belongs to is for the caller to check
 /// ([`RunIdentity::check`]).
 pub fn load_checkpoint(dir: &Path) -> Result<(RunIdentity, TensorMap), TrainError> {
-    let ck = dir.join(CHECKPOINT_FILE);
+    load_from(dir, Which::Last)
+}
+
+/// As [`load_checkpoint`], from the checkpoint `which` names.
+pub fn load_from(dir: &Path, which: Which) -> Result<(RunIdentity, TensorMap), TrainError> {
+    let (file, sidecar) = which.files();
+    let ck = dir.join(file);
     let bad = |message: String| TrainError::Checkpoint {
         path: ck.clone(),
         message,
@@ -69,7 +112,7 @@ pub fn load_checkpoint(dir: &Path) -> Result<(RunIdentity, TensorMap), TrainErro
         Some(text) => serde_json::from_str(text)
             .map_err(|e| bad(format!("its `rlpath` metadata is not an identity: {e}")))?,
         None => {
-            let side = dir.join(CHECKPOINT_SIDECAR);
+            let side = dir.join(sidecar);
             serde_json::from_str(&read_text(&side)?).map_err(|e| TrainError::Checkpoint {
                 path: side.clone(),
                 message: format!("not a checkpoint sidecar: {e}"),

@@ -34,7 +34,7 @@ use rlpath_core::is_atomic_temp;
 use crate::error::TrainError;
 use crate::records::Summary;
 
-pub use checkpoint::{CHECKPOINT_FILE, CHECKPOINT_SIDECAR};
+pub use checkpoint::{Which, BEST_FILE, BEST_SIDECAR, CHECKPOINT_FILE, CHECKPOINT_SIDECAR};
 pub use rundir::{Resume, RunDir};
 pub use saved::SavedRun;
 pub use state_file::{StateError, STATE_FILE, STATE_FORMAT};
@@ -58,13 +58,15 @@ pub const CURVES_FIGURE: &str = "curves.png";
 
 /// What a run directory holds, besides `config.toml`, `map.toml` and the lock: cleared when
 /// a run starts afresh in an existing directory.
-pub(crate) const OUTPUTS: [&str; 9] = [
+pub(crate) const OUTPUTS: [&str; 11] = [
     EPISODES_FILE,
     EVALS_FILE,
     METRICS_FILE,
     SUMMARY_FILE,
     CHECKPOINT_FILE,
     CHECKPOINT_SIDECAR,
+    BEST_FILE,
+    BEST_SIDECAR,
     STATE_FILE,
     PATH_FIGURE,
     CURVES_FIGURE,

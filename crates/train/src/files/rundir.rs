@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use rlpath_core::write_atomic;
 use rlpath_map::Map;
 
-use super::checkpoint::save_checkpoint;
+use super::checkpoint::{save_as, save_checkpoint, Which};
 use super::records_io::write_records;
 use super::saved::{obs_dim_of, read_run_config, read_run_map};
 use super::state_file::STATE_FILE;
@@ -40,6 +40,8 @@ pub struct RunDir {
     updates: Vec<UpdateInfo>,
     evals: Vec<EvalRecord>,
     last_checkpoint: Option<usize>,
+    /// The episode of the best policy last written to `best.safetensors`.
+    best_written: Option<usize>,
     /// The first write error; the run is stopped when one happens.
     error: Option<TrainError>,
     _lock: DirLock,
@@ -126,6 +128,7 @@ impl RunDir {
             updates: Vec::new(),
             evals: Vec::new(),
             last_checkpoint: None,
+            best_written: None,
             error: None,
             _lock: lock,
         }
@@ -261,6 +264,15 @@ impl RunDir {
     fn checkpoint(&mut self, snapshot: &Snapshot<'_>) -> Result<(), TrainError> {
         self.write_records()?;
         save_checkpoint(&self.dir, &snapshot.state.identity, snapshot.tensors)?;
+        if let Some(best) = snapshot.best {
+            if self.best_written != Some(best.episode) {
+                let mut identity = snapshot.state.identity.clone();
+                identity.episode = best.episode;
+                identity.updates = best.updates;
+                save_as(&self.dir, Which::Best, &identity, &best.tensors)?;
+                self.best_written = Some(best.episode);
+            }
+        }
         snapshot.state.save(&self.dir.join(STATE_FILE))?;
         self.last_checkpoint = Some(snapshot.episode);
         Ok(())

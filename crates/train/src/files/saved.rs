@@ -10,7 +10,7 @@ use rlpath_core::TensorMap;
 use rlpath_env::{Env, PathWorld};
 use rlpath_map::{parse_map, Map};
 
-use super::checkpoint::{load_checkpoint, CHECKPOINT_FILE};
+use super::checkpoint::{load_from, Which, BEST_FILE};
 use super::{read_text, CONFIG_FILE, MAP_FILE};
 use crate::algo::Algo;
 use crate::config::RunConfig;
@@ -56,6 +56,8 @@ pub struct SavedRun {
     /// Whose checkpoint it is, and when in the run it was saved.
     pub identity: RunIdentity,
     pub tensors: TensorMap,
+    /// Which of the run's checkpoints this is.
+    pub which: Which,
 }
 
 impl SavedRun {
@@ -68,12 +70,31 @@ impl SavedRun {
     /// another input or action length ([`RunIdentity::check`]; the configuration hash is
     /// not checked, so that an edited `config.toml` still evaluates).
     pub fn load(dir: &Path, map: Option<Map>) -> Result<Self, TrainError> {
+        Self::load_which(dir, map, Which::Last)
+    }
+
+    /// As [`SavedRun::load`], with the checkpoint `which` names: `Which::Best` is the run's
+    /// best evaluated policy (`best.safetensors`).
+    ///
+    /// # Errors
+    /// Those of [`SavedRun::load`], and for `Which::Best` a run without the file (its
+    /// evaluations never succeeded, or it was trained before rlpath kept the best policy).
+    pub fn load_which(dir: &Path, map: Option<Map>, which: Which) -> Result<Self, TrainError> {
         let mut config = read_run_config(dir)?;
         let map = match map {
             Some(m) => m,
             None => read_run_map(dir)?,
         };
-        let (identity, tensors) = load_checkpoint(dir)?;
+        let best = dir.join(BEST_FILE);
+        if which == Which::Best && !best.is_file() {
+            return Err(TrainError::Checkpoint {
+                path: best,
+                message: "no best policy here: none of the run's evaluations succeeded, or \
+                          it was trained before rlpath kept one"
+                    .into(),
+            });
+        }
+        let (identity, tensors) = load_from(dir, which)?;
         identity.settle(&mut config);
         let obs_dim = obs_dim_of(&config, &map)?;
         let expected = Expected {
@@ -87,7 +108,7 @@ impl SavedRun {
         identity
             .check(RunFile::Checkpoint, &expected)
             .map_err(|message| TrainError::Checkpoint {
-                path: dir.join(CHECKPOINT_FILE),
+                path: dir.join(which.files().0),
                 message,
             })?;
         Ok(Self {
@@ -97,6 +118,7 @@ impl SavedRun {
             map,
             identity,
             tensors,
+            which,
         })
     }
 
@@ -107,7 +129,7 @@ impl SavedRun {
     /// naming the network and both shapes); a tensor missing, misshapen, or one the agent
     /// does not have.
     pub fn agent(&self) -> Result<Box<dyn Agent>, TrainError> {
-        let path = self.dir.join(CHECKPOINT_FILE);
+        let path = self.dir.join(self.which.files().0);
         let mut streams = Streams::new(self.config.seed);
         // The discount does not act: `"auto"` need not be resolved on the run's map.
         let mut agent = build_agent(&self.config, self.identity.obs_dim, None, &mut streams.init);

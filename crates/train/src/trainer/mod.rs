@@ -40,8 +40,8 @@ use crate::config::{RunConfig, Schedule};
 use crate::error::TrainError;
 use crate::eval::Rollout;
 use crate::identity::RunIdentity;
-use crate::records::{History, Summary, UpdateInfo};
-use crate::state::TrainState;
+use crate::records::{EvalRecord, History, Summary, UpdateInfo};
+use crate::state::{BestPolicy, TrainState};
 use crate::streams::{StreamStates, Streams};
 
 use collect::Acting;
@@ -100,6 +100,8 @@ struct Session<'t> {
     t0: Instant,
     /// The first episode this process trains.
     first: usize,
+    /// The best evaluated policy so far.
+    best: Option<BestPolicy>,
 }
 
 impl Session<'_> {
@@ -149,9 +151,25 @@ impl Session<'_> {
             for c in callbacks.iter_mut() {
                 c.on_eval(&rec);
             }
+            self.note_best(&rec);
             self.history.evals.push(rec);
         }
         Ok(stop)
+    }
+
+    /// Keeps the agent as the best policy when the evaluation `rec` (just made of it) beat
+    /// every one before: a higher SPL, so on one map a success with a shorter path.
+    fn note_best(&mut self, rec: &EvalRecord) {
+        let better = rec.spl > 0.0 && self.best.as_ref().is_none_or(|b| rec.spl > b.spl);
+        if better {
+            self.best = Some(BestPolicy {
+                episode: rec.episode,
+                updates: self.agent.updates(),
+                spl: rec.spl,
+                path_length: rec.path_length,
+                tensors: self.agent.tensors(),
+            });
+        }
     }
 
     /// The checkpoint step: the agent and the whole training state after `episode`
@@ -179,12 +197,14 @@ impl Session<'_> {
             replay: Cow::Borrowed(self.buffer.store()),
             priorities: self.buffer.priority_state(),
             curriculum: self.curriculum.as_ref().map(|c| c.state().clone()),
+            best: self.best.as_ref().map(Cow::Borrowed),
         };
         let snapshot = Snapshot {
             agent: self.agent.as_ref(),
             episode,
             tensors: &tensors,
             state: &state,
+            best: self.best.as_ref(),
         };
         for c in callbacks.iter_mut() {
             c.on_checkpoint(&snapshot);

@@ -17,7 +17,7 @@ use crate::files::STATE_FILE;
 use crate::identity::{check_finite, check_tensor_names, Expected, RunFile};
 use crate::learner::{build_agent, discount};
 use crate::records::History;
-use crate::state::TrainState;
+use crate::state::{BestPolicy, TrainState};
 use crate::streams::Streams;
 
 fn bad(message: String) -> TrainError {
@@ -104,6 +104,7 @@ impl<'t> Session<'t> {
             wall_before: 0.0,
             t0,
             first: 1,
+            best: None,
         };
         if let Some(st) = state {
             session.resume_from(st)?;
@@ -187,6 +188,10 @@ impl<'t> Session<'t> {
                 return Err(bad("the state has a curriculum, this run has none".into()))
             }
         };
+        self.best = match st.best {
+            Some(b) => Some(self.checked_best(b.into_owned(), &built, st.identity.episode)?),
+            None => None,
+        };
         self.rng = st.rng.streams();
         self.history = st.history.into_owned();
         self.env_steps = st.env_steps;
@@ -196,6 +201,28 @@ impl<'t> Session<'t> {
         self.wall_before = st.wall_seconds;
         self.first = st.identity.episode + 1;
         Ok(())
+    }
+
+    /// The state's best policy, checked: its tensors are the agent's (names and finite
+    /// values), from an evaluation at or before the state's `episode`.
+    fn checked_best(
+        &self,
+        best: BestPolicy,
+        built: &[rlpath_core::Tensor],
+        episode: usize,
+    ) -> Result<BestPolicy, TrainError> {
+        check_finite(RunFile::State, &best.tensors).map_err(bad)?;
+        let tensors: TensorMap = best.tensors.iter().cloned().collect();
+        check_tensor_names(RunFile::State, &tensors, built)
+            .map_err(|m| bad(format!("its best policy: {m}")))?;
+        if best.episode > episode || !(best.spl > 0.0 && best.spl <= 1.0) {
+            return Err(bad(format!(
+                "its best policy is of episode {} with SPL {}, the state is after episode \
+                 {episode}",
+                best.episode, best.spl
+            )));
+        }
+        Ok(best)
     }
 
     /// Checks that `state` belongs to this run, whose agent builds `networks`, before

@@ -81,6 +81,14 @@ impl Session<'_> {
                     self.eval_env.step_limit(),
                 )
             }),
+            best_episode: self.best.as_ref().map(|b| b.episode),
+            best_path_length: self.best.as_ref().map(|b| b.path_length),
+            best_path_length_over_optimal: self
+                .best
+                .as_ref()
+                .filter(|_| !many)
+                .map(|b| b.path_length / optimal),
+            best_spl: self.best.as_ref().map(|b| b.spl),
             config_hash: self.config_hash.clone(),
             rlpath_version: env!("CARGO_PKG_VERSION").to_string(),
             error: None,

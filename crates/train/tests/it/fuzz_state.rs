@@ -387,7 +387,7 @@ fn fuzz_state_saved_run_with_wrong_checkpoint_contents() {
                 Err(e) => prop_assert!(e.to_string().contains("checkpoint"), "{e}"),
                 Ok(saved) => {
                     if saved.agent().is_ok() {
-                        let _ = saved_run_rollout(&saved);
+                        let _ = saved_run_rollout(&saved, 10.0);
                     }
                 }
             }

@@ -3,6 +3,7 @@
 #[path = "../../../../tests/fuzz/harness.rs"]
 mod harness;
 
+mod best_policy;
 mod discount;
 mod fuzz_checkpoint;
 mod fuzz_config;

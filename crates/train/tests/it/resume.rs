@@ -135,6 +135,11 @@ fn assert_same_run(a: &Path, b: &Path) {
             "{f} differs"
         );
     }
+    // The best policy, when the runs have one: in both or neither, byte for byte.
+    for f in ["best.json", "best.safetensors"] {
+        let (x, y) = (std::fs::read(a.join(f)).ok(), std::fs::read(b.join(f)).ok());
+        assert!(x == y, "{f} differs, or is in one run only");
+    }
     let strip = |mut v: Value| {
         let o = v.as_object_mut().expect("object");
         o.remove("wall_seconds");
