@@ -27,11 +27,14 @@ class Policy:
         self._p = native
 
     @classmethod
-    def load(cls, run_or_policy_dir: PathLike) -> "Policy":
+    def load(cls, run_or_policy_dir: PathLike, best: bool = False) -> "Policy":
+        """The actor of the directory's checkpoint; with ``best=True``, of the run's best
+        evaluated policy (``best.safetensors``: its shortest successful greedy path, which
+        the summary's ``best_path_length`` gives)."""
         path = os.fspath(run_or_policy_dir)
         if not os.path.isdir(path):
             raise _rlpath.RunError(f"{path}: not a run or policy directory (no such directory)")
-        return cls(_rlpath.Policy.load(path))
+        return cls(_rlpath.Policy.load(path, best))
 
     @classmethod
     def navigator(cls, name: str = "static") -> "Policy":

@@ -8,6 +8,7 @@ use numpy::{PyArray1, PyArrayMethods};
 use pyo3::prelude::*;
 
 use rlpath_agents::{Agent, AgentRng};
+use rlpath_train::files::Which;
 use rlpath_train::{RunConfig, SavedRun, Streams};
 
 use crate::convert;
@@ -64,8 +65,8 @@ pub struct Policy {
 }
 
 impl Policy {
-    fn from_dir(dir: &Path, shown: Option<PathBuf>) -> PyResult<Self> {
-        let saved = SavedRun::load(dir, None).map_err(errors::run)?;
+    fn from_dir(dir: &Path, shown: Option<PathBuf>, which: Which) -> PyResult<Self> {
+        let saved = SavedRun::load_which(dir, None, which).map_err(errors::run)?;
         let agent = saved.agent().map_err(errors::run)?;
         let rng = Streams::new(saved.config.seed).act;
         Ok(Self {
@@ -80,10 +81,13 @@ impl Policy {
 
 #[pymethods]
 impl Policy {
-    /// The policy of a run directory (`rlpath train`'s) or a policy directory.
+    /// The policy of a run directory (`rlpath train`'s) or a policy directory; with
+    /// `best`, the run's best evaluated policy (`best.safetensors`).
     #[staticmethod]
-    fn load(dir: PathBuf) -> PyResult<Self> {
-        Self::from_dir(&dir, Some(dir.clone()))
+    #[pyo3(signature = (dir, best=false))]
+    fn load(dir: PathBuf, best: bool) -> PyResult<Self> {
+        let which = if best { Which::Best } else { Which::Last };
+        Self::from_dir(&dir, Some(dir.clone()), which)
     }
 
     /// A bundled navigator: "static" (policies/navigator, trained over map families with
@@ -105,7 +109,7 @@ impl Policy {
         for (name, bytes) in files {
             std::fs::write(tmp.path().join(name), bytes).map_err(errors::run)?;
         }
-        Self::from_dir(tmp.path(), None)
+        Self::from_dir(tmp.path(), None, Which::Last)
     }
 
     /// Actions for `obs`, shape (obs_dim,) or (n, obs_dim): the greedy policy, or with

@@ -78,6 +78,16 @@ def test_policy_load_reproduces_the_runs_greedy_episode(map1, tmp_path):
         policy.act(np.zeros(policy.obs_dim + 1))
     names = [n for n, _ in policy.tensors()]
     assert names and all(n.startswith("actor.") for n in names)
+    # The best evaluated policy's episode is the one its evaluation ran.
+    best = Policy.load(s["run_dir"], best=True)
+    obs, _ = env.reset(seed=0)
+    while True:
+        obs, r, te, tr, info = env.step(best.act(obs))
+        if te or tr:
+            break
+    assert info["is_success"]
+    assert info["path_length"] == pytest.approx(s["best_path_length"], abs=1e-9)
+    assert s["best_path_length"] <= s["final_path_length"] + 1e-9
 
 
 def test_the_bundled_navigator_loads_and_drives_on_an_unseen_map(map2):
