@@ -20,6 +20,7 @@ use super::navigate::{policy_dir, positive_length};
 use super::output::print_json;
 use super::progress::Bar;
 use super::UsageError;
+use rlpath_train::files::Which;
 
 #[derive(Debug, clap::Args)]
 #[command(after_help = "Examples:\n  \
@@ -39,6 +40,10 @@ pub struct Args {
     /// `--policy none`, planners only.
     #[arg(long, value_name = "DIR")]
     pub policy: Option<PathBuf>,
+    /// With a run directory as --policy: its best evaluated policy (`best.safetensors`)
+    /// instead of its last checkpoint.
+    #[arg(long)]
+    pub best: bool,
     /// How the policy is told where to go, comma-separated, one method each: `none` (the
     /// goal itself), `exact` (carrots on the exact shortest path), `astar` (carrots on a
     /// grid A* path), `replan` (carrots on the exact path of the current snapshot, the
@@ -165,8 +170,9 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     };
     let mut policy = if with_policy {
         let dir = policy_dir(args.policy.as_deref())?;
+        let which = if args.best { Which::Best } else { Which::Last };
         Some(
-            Navigator::load(&dir)
+            Navigator::load_which(&dir, which)
                 .with_context(|| format!("loading the policy {}", dir.display()))?,
         )
     } else {

@@ -15,6 +15,7 @@ use serde_json::json;
 use super::output::{map_json, print_json, waypoints_json};
 use super::paths::{animate, draw_paths, PathKind};
 use super::UsageError;
+use rlpath_train::files::Which;
 
 /// The legend of the cells the robot's scans showed blocked (`--subgoals sensed`).
 pub const SENSED_LABEL: &str = "seen blocked (own scans)";
@@ -42,6 +43,10 @@ pub struct Args {
     /// policies/navigator).
     #[arg(long, value_name = "DIR")]
     pub policy: Option<PathBuf>,
+    /// With a run directory as --policy: its best evaluated policy (`best.safetensors`)
+    /// instead of its last checkpoint.
+    #[arg(long)]
+    pub best: bool,
     /// `exact` or `astar`: give the policy the next waypoint (the carrot, at most
     /// --lookahead ahead) of an exact shortest path or a grid A* path as its goal, a global
     /// plan with learned control; `replan`: the carrot on the exact path of the current
@@ -134,8 +139,9 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         .with_context(|| format!("--start/--goal on {}", args.map.display()))?;
     let optimal = rlpath_planners::validate_reachable(&map)?;
     let dir = policy_dir(args.policy.as_deref())?;
-    let mut nav =
-        Navigator::load(&dir).with_context(|| format!("loading the policy {}", dir.display()))?;
+    let which = if args.best { Which::Best } else { Which::Last };
+    let mut nav = Navigator::load_which(&dir, which)
+        .with_context(|| format!("loading the policy {}", dir.display()))?;
     if !nav.is_transferable() {
         eprintln!(
             "warning: {} observes absolute positions (observation kind is not \"ego\"): it \

@@ -250,6 +250,17 @@ fn eval_best_gives_the_best_evaluations_path() {
     assert_eq!(v["episode"], s["best_episode"]);
     assert_eq!(v["success"], true);
     assert_eq!(v["path_length"].as_f64(), Some(best));
+    // `navigate` runs the same policy on the run's map from its start: the same episode.
+    let n = rlpath()
+        .arg("navigate")
+        .arg("--map")
+        .arg(open_map())
+        .arg("--policy")
+        .arg(&dir)
+        .args(["--best", "--json"])
+        .json();
+    assert_eq!(n["success"], true);
+    assert_eq!(n["path_length"].as_f64(), Some(best));
     // Without the file, it says so.
     std::fs::remove_file(dir.join("best.safetensors")).expect("remove");
     rlpath()

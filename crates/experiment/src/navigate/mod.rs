@@ -44,6 +44,7 @@ use std::time::Instant;
 use rlpath_agents::Agent;
 use rlpath_env::{Env, GoalEnv, PathWorld};
 use rlpath_map::{Map, Point};
+use rlpath_train::files::Which;
 use rlpath_train::{RunConfig, SavedRun, Streams};
 
 use crate::error::ExperimentError;
@@ -160,7 +161,17 @@ impl Navigator {
     /// # Errors
     /// A missing or damaged `config.toml`, `map.toml` or checkpoint, named.
     pub fn load(dir: &Path) -> Result<Self, ExperimentError> {
-        let saved = SavedRun::load(dir, None)?;
+        Self::load_which(dir, Which::Last)
+    }
+
+    /// As [`Navigator::load`], from the checkpoint `which` names: `Which::Best` is a run's
+    /// best evaluated policy (`best.safetensors`; over many maps, the highest SPL of its
+    /// evaluation episodes).
+    ///
+    /// # Errors
+    /// Those of [`Navigator::load`]; for `Which::Best`, a directory without the file.
+    pub fn load_which(dir: &Path, which: Which) -> Result<Self, ExperimentError> {
+        let saved = SavedRun::load_which(dir, None, which)?;
         let agent = saved.agent()?;
         let rng = Streams::new(saved.config.seed).act;
         Ok(Self {
