@@ -8,7 +8,7 @@ use rlpath_core::Tensor;
 
 use crate::error::TrainError;
 use crate::records::{EpisodeRecord, EvalRecord, History, Summary, UpdateInfo};
-use crate::state::{BestPolicy, TrainState};
+use crate::state::TrainState;
 
 /// Facts about a run, given once at its start.
 #[derive(Clone, Debug)]
@@ -29,10 +29,9 @@ pub struct Snapshot<'a> {
     pub episode: usize,
     /// `agent.tensors()` (also in `state.agent`).
     pub tensors: &'a [Tensor],
-    /// What `rlpath train --resume` goes on from.
+    /// What `rlpath train --resume` goes on from (with the best evaluated policy so far,
+    /// `state.best`).
     pub state: &'a TrainState<'a>,
-    /// The best evaluated policy so far (also in `state.best`).
-    pub best: Option<&'a BestPolicy>,
 }
 
 /// Receives what the trainer produces. Every method has a default that does nothing.

@@ -487,7 +487,7 @@ struct Args<T> {
 /// (`s + bias[j]`, then ReLU's select), so they give its bits, without a second pass over
 /// `C`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) enum Out {
+enum Out {
     /// `c = s`.
     Store,
     /// `c = c + s`.

@@ -264,7 +264,7 @@ impl RunDir {
     fn checkpoint(&mut self, snapshot: &Snapshot<'_>) -> Result<(), TrainError> {
         self.write_records()?;
         save_checkpoint(&self.dir, &snapshot.state.identity, snapshot.tensors)?;
-        if let Some(best) = snapshot.best {
+        if let Some(best) = snapshot.state.best.as_deref() {
             if self.best_written != Some(best.episode) {
                 let mut identity = snapshot.state.identity.clone();
                 identity.episode = best.episode;

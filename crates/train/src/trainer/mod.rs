@@ -204,7 +204,6 @@ impl Session<'_> {
             episode,
             tensors: &tensors,
             state: &state,
-            best: self.best.as_ref(),
         };
         for c in callbacks.iter_mut() {
             c.on_checkpoint(&snapshot);

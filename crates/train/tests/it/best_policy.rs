@@ -11,6 +11,8 @@ use rlpath_planners::validate_reachable;
 use rlpath_train::files::Which;
 use rlpath_train::{saved_run_rollout, Algo, Callback, RunConfig, RunDir, SavedRun, Trainer};
 
+use crate::resume::{resume_in, StopAt};
+
 /// A 10 x 10 map with one small block near the straight line.
 fn map() -> Arc<Map> {
     Arc::new(
@@ -49,14 +51,44 @@ fn config(episodes: usize) -> RunConfig {
 }
 
 fn train_in(dir: &Path, config: &RunConfig) -> f64 {
+    train_with(dir, config, None)
+}
+
+/// [`train_in`], stopped after episode `stop` when given.
+fn train_with(dir: &Path, config: &RunConfig, stop: Option<usize>) -> f64 {
     let map = map();
     let optimal = validate_reachable(&map).expect("reachable").length;
     let mut rd = RunDir::open(dir.to_path_buf(), config, &map).expect("run dir");
     let t = Trainer::new(config.clone(), map, optimal).expect("trainer");
-    let mut cbs: [&mut dyn Callback; 1] = [&mut rd];
+    let mut stopper = StopAt(stop.unwrap_or(usize::MAX));
+    let mut cbs: [&mut dyn Callback; 2] = [&mut rd, &mut stopper];
     t.run(&mut cbs).expect("trains");
     assert!(rd.take_error().is_none());
     optimal
+}
+
+#[test]
+fn a_resumed_run_keeps_the_best_policy_of_its_state() {
+    let root = tempfile::tempdir().expect("tempdir");
+    let (whole, parts) = (root.path().join("whole"), root.path().join("parts"));
+    train_in(&whole, &config(60));
+    // Stopped after episode 45: its state (of episode 40) holds a best policy.
+    train_with(&parts, &config(60), Some(45));
+    let side = std::fs::read_to_string(parts.join("best.json")).expect("a best policy by 40");
+    assert!(side.contains("\"episode\""), "{side}");
+    resume_in(&parts);
+    for f in ["best.json", "best.safetensors"] {
+        let (a, b) = (std::fs::read(whole.join(f)), std::fs::read(parts.join(f)));
+        assert!(a.expect("whole") == b.expect("parts"), "{f} differs");
+    }
+    let best = |d: &Path| {
+        let s: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(d.join("summary.json")).expect("s"))
+                .expect("JSON");
+        (s["best_episode"].clone(), s["best_path_length"].clone())
+    };
+    assert_eq!(best(&whole), best(&parts));
+    assert!(best(&whole).0.is_u64());
 }
 
 #[test]

@@ -52,7 +52,7 @@ fn config(episodes: usize, extra: &[&str]) -> RunConfig {
 }
 
 /// Stops the run after episode `at`.
-struct StopAt(usize);
+pub(crate) struct StopAt(pub usize);
 
 impl Callback for StopAt {
     fn on_episode(&mut self, r: &EpisodeRecord, _: &UpdateInfo) -> ControlFlow<()> {
@@ -102,7 +102,7 @@ fn run_in(dir: &Path, algo: Algo, config: &RunConfig, extra: &mut [&mut dyn Call
 }
 
 /// `rlpath train --resume` in-process.
-fn resume_in(dir: &Path) {
+pub(crate) fn resume_in(dir: &Path) {
     let (mut rd, resume) = RunDir::resume(dir).expect("resumable");
     assert!(resume.finished.is_none());
     let t = trainer(resume.config.algo, resume.config, Arc::new(resume.map));
