@@ -65,6 +65,10 @@ pub trait Agent: Send {
     /// piece does the arithmetic it does alone, so every result is the same bit for bit
     /// whatever the count; only the time changes.
     fn set_threads(&mut self, threads: usize);
+    /// How far the run is: the fraction of its episodes begun, in `[0, 1]`, told before
+    /// each episode, for what a configuration schedules over the run (SAC's
+    /// `entropy_anneal`). Nothing by default.
+    fn set_progress(&mut self, _progress: f64) {}
     /// `|Q - y|` of the first critic per row of the last update's batch, when it was
     /// weighted (prioritised replay: `Batch::weight`); empty otherwise.
     fn td_errors(&self) -> &[f32];

@@ -37,5 +37,5 @@ pub mod tensors;
 pub use agent::{Agent, AgentError, AgentRng, UpdateStats};
 pub use critics::Critics;
 pub use discount::Discount;
-pub use sac::{Sac, SacConfig, SacForm};
+pub use sac::{EntropyAnneal, Sac, SacConfig, SacForm};
 pub use td3::{Td3, Td3Config};

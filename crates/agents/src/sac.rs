@@ -32,7 +32,7 @@ use crate::squash::{self, LogStdBounds};
 use crate::tensors::{count, load_mlp, load_trained, save_net, save_trained, tensor};
 use rlpath_core::{Batch, Tensor, TensorMap};
 
-pub use crate::sac_config::{SacConfig, SacForm};
+pub use crate::sac_config::{EntropyAnneal, SacConfig, SacForm};
 
 /// Fills `out` with standard normal draws, in order.
 fn draw_normal(out: &mut [f32], rng: &mut AgentRng) {
@@ -54,7 +54,10 @@ pub struct Sac {
     obs_dim: usize,
     act_dim: usize,
     bounds: LogStdBounds,
+    /// The configured target entropy (`-|A|` when none is given) ...
     target_entropy: f64,
+    /// ... and the one in force now (`SacConfig::entropy_anneal`, by `set_progress`).
+    target_now: f64,
     actor: Trained,
     /// The averaged actor of greedy actions (`SacConfig::policy_average`).
     average: Option<Net>,
@@ -136,6 +139,7 @@ impl Sac {
                 max: config.log_std_max,
             },
             target_entropy: config.target_entropy.unwrap_or(-(act_dim as f64)),
+            target_now: config.target_entropy.unwrap_or(-(act_dim as f64)),
             log_alpha: config.alpha.ln() as f32,
             alpha_adam: Adam::new(
                 AdamConfig {
@@ -217,11 +221,7 @@ impl Sac {
         if !self.config.learn_alpha {
             return;
         }
-        let (_, grad) = temperature(
-            self.log_alpha,
-            &self.logp[..batch],
-            self.target_entropy as f32,
-        );
+        let (_, grad) = temperature(self.log_alpha, &self.logp[..batch], self.target_now as f32);
         let mut p = [self.log_alpha];
         self.alpha_adam.step(&mut p, &[grad]);
         self.log_alpha = p[0];
@@ -468,6 +468,12 @@ impl Agent for Sac {
 
     fn set_threads(&mut self, threads: usize) {
         self.critics.set_threads(threads);
+    }
+
+    fn set_progress(&mut self, progress: f64) {
+        if let Some(a) = self.config.entropy_anneal {
+            self.target_now = a.target(self.target_entropy, progress);
+        }
     }
 
     fn td_errors(&self) -> &[f32] {

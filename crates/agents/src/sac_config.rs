@@ -47,6 +47,10 @@ pub struct SacConfig {
     pub learn_alpha: bool,
     /// Target entropy; `None` means `-|A|`.
     pub target_entropy: Option<f64>,
+    /// Lowers the target entropy over the last part of the run ([`EntropyAnneal`]);
+    /// `None` (the default, and absent from `config.toml`): the target stays where it is.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub entropy_anneal: Option<EntropyAnneal>,
     /// Lower clamp of the policy's log standard deviation.
     pub log_std_min: f64,
     /// Upper clamp of the policy's log standard deviation.
@@ -58,6 +62,34 @@ pub struct SacConfig {
     /// of configurations from before the key stay theirs). Exploring actions always come
     /// from the actor being trained.
     pub policy_average: f64,
+}
+
+/// `sac.entropy_anneal = { to = T, after = F }`: the target entropy stays at
+/// `target_entropy` for the first fraction `F` of the run's episodes, then moves linearly
+/// to `T` at the last one. A lower target narrows the policy: the temperature follows it
+/// down, the sampled actions spread less, and the greedy path no longer keeps the margin
+/// from the walls that a wide policy needs (BENCHMARKS.md, "Annealing the target
+/// entropy").
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EntropyAnneal {
+    /// The target entropy at the run's last episode.
+    pub to: f64,
+    /// The fraction of the run's episodes, in `[0, 1)`, before the target starts to move.
+    pub after: f64,
+}
+
+impl EntropyAnneal {
+    /// The target entropy at `progress` (the fraction of the run's episodes begun, in
+    /// `[0, 1]`), starting from `from`.
+    pub fn target(&self, from: f64, progress: f64) -> f64 {
+        let f = ((progress - self.after) / (1.0 - self.after)).clamp(0.0, 1.0);
+        if f == 0.0 {
+            from
+        } else {
+            from + (self.to - from) * f
+        }
+    }
 }
 
 impl Default for SacConfig {
@@ -81,6 +113,7 @@ impl Default for SacConfig {
             // for longer: on 58 runs over map1, map2 and 14 held-out maps it solved all
             // (57 with -2), with paths as close (BENCHMARKS.md, "Learning").
             target_entropy: Some(-1.0),
+            entropy_anneal: None,
             log_std_min: -20.0,
             log_std_max: 2.0,
             // The paper's SAC acts with its actor (1, configs/paper/). An average over the
@@ -114,6 +147,28 @@ impl SacConfig {
                 return Err(FieldError::new(
                     "target_entropy",
                     format!("must be finite, found {h}"),
+                ));
+            }
+        }
+        if let Some(a) = self.entropy_anneal {
+            if !self.learn_alpha {
+                return Err(FieldError::new(
+                    "entropy_anneal",
+                    "moves the target the temperature is learned towards: it needs \
+                     `learn_alpha = true`"
+                        .to_string(),
+                ));
+            }
+            if !a.to.is_finite() {
+                return Err(FieldError::new(
+                    "entropy_anneal.to",
+                    format!("must be finite, found {}", a.to),
+                ));
+            }
+            if !(a.after.is_finite() && (0.0..1.0).contains(&a.after)) {
+                return Err(FieldError::new(
+                    "entropy_anneal.after",
+                    format!("must be a fraction of the run in [0, 1), found {}", a.after),
                 ));
             }
         }
@@ -163,4 +218,28 @@ pub(crate) fn check_common(hidden: &[usize], gamma: Discount, tau: f64) -> Resul
         ));
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_annealed_target_holds_then_moves_linearly_to_its_end() {
+        let a = EntropyAnneal {
+            to: -5.0,
+            after: 0.5,
+        };
+        for p in [0.0, 0.25, 0.5] {
+            assert_eq!(a.target(-1.0, p).to_bits(), (-1.0f64).to_bits(), "{p}");
+        }
+        assert!((a.target(-1.0, 0.75) - -3.0).abs() < 1e-12);
+        assert_eq!(a.target(-1.0, 1.0), -5.0);
+        // From the start of the run.
+        let b = EntropyAnneal {
+            to: -3.0,
+            after: 0.0,
+        };
+        assert!((b.target(-1.0, 0.5) - -2.0).abs() < 1e-12);
+    }
 }

@@ -137,6 +137,8 @@ impl Session<'_> {
         episode: usize,
         callbacks: &mut [&mut dyn Callback],
     ) -> Result<bool, TrainError> {
+        let progress = (episode - 1) as f64 / self.config.episodes.max(1) as f64;
+        self.agent.set_progress(progress);
         let record = self.collect_episode(episode)?;
         let info = self.learn_after_episode(episode)?;
         let mut stop = false;

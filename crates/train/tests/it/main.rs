@@ -5,6 +5,7 @@ mod harness;
 
 mod best_policy;
 mod discount;
+mod entropy_anneal;
 mod fuzz_checkpoint;
 mod fuzz_config;
 mod fuzz_state;

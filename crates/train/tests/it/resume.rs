@@ -196,6 +196,11 @@ fn stopped_and_resumed_runs_end_as_uninterrupted_ones_for_every_learner() {
                 "train.curriculum={ fraction = 0.6, window = 2, success = 0.5, start_radius = 1.0 }",
             ][..],
         ),
+        // The target entropy lowered from episode 5 on: told again after the resume.
+        (
+            Algo::HerSac,
+            &["sac.entropy_anneal={ to = -4.0, after = 0.3 }"][..],
+        ),
         (
             Algo::HerDdpg,
             &[
