@@ -3,11 +3,11 @@
 //! plain one's exactly until the target starts to move, and its temperature ends lower.
 
 use std::ops::ControlFlow;
-use std::sync::Arc;
 
-use rlpath_map::{Map, MapSpec};
 use rlpath_planners::validate_reachable;
 use rlpath_train::{Algo, Callback, EpisodeRecord, RunConfig, Trainer, UpdateInfo};
+
+use crate::resume::open_map;
 
 /// The temperature after each episode's updates.
 #[derive(Default)]
@@ -21,20 +21,7 @@ impl Callback for Alphas {
 }
 
 fn alphas(extra: &[&str]) -> Vec<f64> {
-    let map = Arc::new(
-        Map::new(MapSpec {
-            name: "open".into(),
-            width: 10.0,
-            height: 10.0,
-            robot_radius: 0.25,
-            start: [1.0, 1.0],
-            goal: [8.0, 8.0],
-            goal_tolerance: 0.5,
-            obstacles: vec![],
-            movers: Vec::new(),
-        })
-        .expect("valid test map"),
-    );
+    let map = open_map();
     let mut sets: Vec<String> = [
         "episodes=20",
         "train.minimal_episodes=2",

@@ -15,7 +15,7 @@ use rlpath_train::{
 };
 use serde_json::Value;
 
-fn open_map() -> Arc<Map> {
+pub(crate) fn open_map() -> Arc<Map> {
     Arc::new(
         Map::new(MapSpec {
             name: "open".into(),
