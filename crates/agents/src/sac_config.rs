@@ -66,14 +66,15 @@ pub struct SacConfig {
 
 /// `sac.entropy_anneal = { to = T, after = F }`: the target entropy stays at
 /// `target_entropy` for the first fraction `F` of the run's episodes, then moves linearly
-/// to `T` at the last one. A lower target narrows the policy: the temperature follows it
+/// towards `T`, which it reaches as the run ends (the target is set before each episode,
+/// from the fraction of the episodes begun). A lower target narrows the policy: the temperature follows it
 /// down, the sampled actions spread less, and the greedy path no longer keeps the margin
 /// from the walls that a wide policy needs (BENCHMARKS.md, "Annealing the target
 /// entropy").
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct EntropyAnneal {
-    /// The target entropy at the run's last episode.
+    /// The target entropy at the run's end.
     pub to: f64,
     /// The fraction of the run's episodes, in `[0, 1)`, before the target starts to move.
     pub after: f64,
