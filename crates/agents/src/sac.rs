@@ -132,14 +132,15 @@ impl Sac {
             ValueNets { v, v_target }
         });
         let b = max_batch;
+        let target_entropy = config.target_entropy.unwrap_or(-(act_dim as f64));
         Self {
             form,
             bounds: LogStdBounds {
                 min: config.log_std_min,
                 max: config.log_std_max,
             },
-            target_entropy: config.target_entropy.unwrap_or(-(act_dim as f64)),
-            target_now: config.target_entropy.unwrap_or(-(act_dim as f64)),
+            target_entropy,
+            target_now: target_entropy,
             log_alpha: config.alpha.ln() as f32,
             alpha_adam: Adam::new(
                 AdamConfig {
