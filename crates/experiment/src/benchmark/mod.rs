@@ -13,14 +13,18 @@
 //!   reach the goal in their step limit (a planner that returns no path times out);
 //! - SPL (Anderson et al. 2018): the mean of `S_i L_i / max(L_i, P_i)`, `L_i` the exact
 //!   shortest length to the goal region, `P_i` the length of the path taken up to the
-//!   goal region (a planner's polyline is cut where it first enters the region);
-//! - mean path over optimal on the successes (`P_i` over the exact length to the goal);
+//!   goal region, the same for every method: a planner's polyline is cut where it first
+//!   enters the region, a stepped method's (the policy's, a baseline's) last step where
+//!   it enters it ([`stepped_length_to_region`]); the step's rest, inside the region,
+//!   is not counted, as the rest of a planner's polyline is not;
+//! - mean path over optimal on the successes (`P_i / L_i`, both to the goal region);
 //! - time per decision: a policy's mean time per step (observation and network), a
 //!   planner's time for its whole plan (its one decision).
 //!
 //! [`run_benchmark_with_examples`] also keeps a few episodes ([`choose_examples`]) with
 //! every method's path ([`Example`]), for the figures; `episodes.csv` holds no paths.
 
+mod lengths;
 pub mod output;
 pub mod reactive;
 pub mod suite;
@@ -35,6 +39,7 @@ use serde::{Deserialize, Serialize};
 use crate::error::ExperimentError;
 use crate::navigate::{Control, Navigator};
 
+pub use lengths::{length_to_region, stepped_length_to_region};
 pub use output::{table_markdown, write_benchmark};
 pub use suite::{BenchEpisode, Suite, SuiteOptions, SuiteSpec};
 
@@ -81,8 +86,13 @@ pub struct EpisodeResult {
     pub struck: bool,
     /// The episode ran out of steps (or a planner found no path).
     pub timed_out: bool,
-    /// The path taken (a policy's to where it stopped; a planner's to the goal region).
+    /// The path taken: a stepped method's to where it stopped, a planner's polyline whole
+    /// (to the goal).
     pub path_length: f64,
+    /// The path taken up to where it enters the goal region (`path_length` when it never
+    /// does): what SPL and the path ratio measure, for every method alike.
+    #[serde(default)]
+    pub path_to_region: f64,
     /// The exact shortest path's length to the goal.
     pub optimal_length: f64,
     /// The exact shortest length to the goal region.
@@ -267,6 +277,7 @@ pub(crate) fn base(ep: &BenchEpisode, index: usize, method: &str) -> EpisodeResu
         struck: false,
         timed_out: false,
         path_length: 0.0,
+        path_to_region: 0.0,
         optimal_length: ep.optimal_length,
         optimal_to_region: region_optimum(&ep.map, ep.goal, ep.optimal_length),
         published_length: ep.published_length,
@@ -302,8 +313,15 @@ fn run_policy(
     r.struck = e.struck;
     r.timed_out = !e.reached && !e.struck;
     r.path_length = e.path_length;
+    r.path_to_region = stepped_length_to_region(
+        e.path_length,
+        &e.trajectory,
+        ep.goal,
+        ep.map.goal_tolerance(),
+        e.reached,
+    );
     r.steps = e.steps;
-    r.spl = spl_term(e.success, r.optimal_to_region, e.path_length);
+    r.spl = spl_term(e.success, r.optimal_to_region, r.path_to_region);
     r.seconds_per_decision = if e.steps > 0 {
         e.decision_seconds / f64::from(e.steps)
     } else {
@@ -329,8 +347,9 @@ fn run_one_planner(
     let waypoints = match plan {
         Ok(p) if p.is_valid_on(&map) => {
             r.success = true;
-            r.path_length = length_to_region(&p.waypoints, ep.goal, map.goal_tolerance());
-            r.spl = spl_term(true, r.optimal_to_region, r.path_length);
+            r.path_length = p.length;
+            r.path_to_region = length_to_region(&p.waypoints, ep.goal, map.goal_tolerance());
+            r.spl = spl_term(true, r.optimal_to_region, r.path_to_region);
             p.waypoints
         }
         Ok(_) => {
@@ -343,33 +362,6 @@ fn run_one_planner(
         }
     };
     Ok((r, waypoints))
-}
-
-/// The length of `points` up to where it first comes within `tolerance` of `goal`.
-pub fn length_to_region(points: &[Point], goal: Point, tolerance: f64) -> f64 {
-    let mut length = 0.0;
-    for w in points.windows(2) {
-        let (p, q) = (w[0], w[1]);
-        if p.dist(goal) <= tolerance {
-            return length;
-        }
-        let d = p.dist(q);
-        // The first t in [0, 1] with |p + t (q - p) - goal| = tolerance, if any.
-        let (dx, dy) = (q.x - p.x, q.y - p.y);
-        let (fx, fy) = (p.x - goal.x, p.y - goal.y);
-        let a = dx * dx + dy * dy;
-        let b = 2.0 * (fx * dx + fy * dy);
-        let c = fx * fx + fy * fy - tolerance * tolerance;
-        let disc = b * b - 4.0 * a * c;
-        if a > 0.0 && disc >= 0.0 {
-            let t = (-b - disc.sqrt()) / (2.0 * a);
-            if (0.0..=1.0).contains(&t) {
-                return length + t * d;
-            }
-        }
-        length += d;
-    }
-    length
 }
 
 /// The measures per (method, group), then per method over all groups (group `all`), in
@@ -419,7 +411,7 @@ fn summary_of(method: &str, group: &str, rs: &[&EpisodeResult]) -> MethodSummary
     let ratios: Vec<f64> = rs
         .iter()
         .filter(|r| r.success && r.optimal_to_region > 0.0)
-        .map(|r| r.path_length / r.optimal_to_region)
+        .map(|r| r.path_to_region / r.optimal_to_region)
         .collect();
     MethodSummary {
         method: method.to_string(),
@@ -440,22 +432,6 @@ fn summary_of(method: &str, group: &str, rs: &[&EpisodeResult]) -> MethodSummary
 mod tests {
     use super::*;
 
-    #[test]
-    fn a_path_is_cut_where_it_enters_the_goal_region() {
-        let pts = [Point::new(0.0, 0.0), Point::new(10.0, 0.0)];
-        let l = length_to_region(&pts, Point::new(10.0, 0.0), 0.5);
-        assert!((l - 9.5).abs() < 1e-12, "{l}");
-        let bent = [
-            Point::new(0.0, 0.0),
-            Point::new(4.0, 0.0),
-            Point::new(4.0, 4.0),
-        ];
-        let l = length_to_region(&bent, Point::new(4.0, 4.0), 1.0);
-        assert!((l - 7.0).abs() < 1e-12, "{l}");
-        // Never entering: the whole length.
-        assert_eq!(length_to_region(&pts, Point::new(5.0, 5.0), 0.5), 10.0);
-    }
-
     fn result(method: &str, group: &str, success: bool, collided: bool, spl: f64) -> EpisodeResult {
         EpisodeResult {
             method: method.into(),
@@ -471,6 +447,7 @@ mod tests {
             struck: false,
             timed_out: !success && !collided,
             path_length: 12.0,
+            path_to_region: 12.0,
             optimal_length: 10.0,
             optimal_to_region: 10.0,
             published_length: None,

@@ -28,6 +28,7 @@ fn result(method: &str, group: &str, index: usize, success: bool) -> EpisodeResu
         collided: !success && index.is_multiple_of(2),
         timed_out: !success && !index.is_multiple_of(2),
         path_length: optimal * 1.2,
+        path_to_region: optimal * 1.2 - 0.5,
         optimal_length: optimal,
         optimal_to_region: optimal - 0.5,
         published_length: None,
