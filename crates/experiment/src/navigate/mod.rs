@@ -8,11 +8,13 @@
 //! limit follows the map when the policy was trained with `max_steps = "auto"`.
 //!
 //! With subgoals, the policy is not given the goal but a *carrot* on a path to it planned
-//! with [`SUBGOAL_MARGIN`] more clearance than the robot needs: the farthest point of the
-//! path within `lookahead` of the robot and in its line of sight, at or after the robot's
-//! progress along the path, and the goal itself once that is in reach. The path is the
-//! exact shortest one (`exact`: the visibility graph) or a grid A* one (`astar`). The
-//! episode still ends at the real goal.
+//! with more clearance than the robot needs ([`SUBGOAL_MARGINS`]: the widest that finds a
+//! way; under the shield, at first, the widest whose path keeps the way of the path at
+//! the robot's own clearance, within [`SUBGOAL_DETOUR`] of its length): the farthest point
+//! of the path within `lookahead` of the robot and in its line of sight, at or after the
+//! robot's progress along the path, and the goal itself once that is in reach. The path
+//! is the exact shortest one (`exact`: the visibility graph) or a grid A* one (`astar`).
+//! The episode still ends at the real goal.
 //!
 //! With `sensed` the map is not known in advance: the path is planned on the robot's own
 //! occupancy grid, built from a range scan at every step, with unseen space taken as
@@ -35,7 +37,9 @@
 //! `STALL_STEPS` (8) positions all lie within `STALL_RADIUS` (1) of the one before them,
 //! the policy acts with its exploring (sampled) actions until it moves on, where a greedy
 //! policy would dither in front of a narrow door for ever, and the subgoal path (if any)
-//! is planned again from where the robot stands, at most once per `STALL_STEPS` steps.
+//! is planned again from where the robot stands, at most once per `STALL_STEPS` steps
+//! (with the widest margin that finds a way, however long: a gap the margins close,
+//! which the first plan may have taken, is not taken again).
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -61,7 +65,7 @@ pub use sensed::{
     SENSED_RESOLUTION, STRAY_DISTANCE,
 };
 use subgoals::{replan_carrot, subgoal_path, Carrot};
-pub use subgoals::{Subgoals, SUBGOAL_MARGIN};
+pub use subgoals::{Subgoals, SUBGOAL_DETOUR, SUBGOAL_MARGIN, SUBGOAL_MARGINS};
 
 /// How a policy is run: what it is told of the goal, and whether the shield checks its
 /// moves (see the [module docs](self)).
@@ -233,12 +237,18 @@ impl Navigator {
                 resolution,
                 lookahead,
             } => Some((
-                Carrot::new(subgoal_path(map, start, goal, Some(resolution))?),
+                Carrot::new(subgoal_path(
+                    map,
+                    start,
+                    goal,
+                    Some(resolution),
+                    control.shield,
+                )?),
                 lookahead,
                 Some(resolution),
             )),
             Subgoals::Exact { lookahead } => Some((
-                Carrot::new(subgoal_path(map, start, goal, None)?),
+                Carrot::new(subgoal_path(map, start, goal, None, control.shield)?),
                 lookahead,
                 None,
             )),
@@ -279,7 +289,7 @@ impl Navigator {
             if let Some((carrot, _, resolution)) = path.as_mut() {
                 if stalled && n >= replanned_at + STALL_STEPS {
                     let t_plan = Instant::now();
-                    if let Ok(p) = subgoal_path(map, env.position(), goal, *resolution) {
+                    if let Ok(p) = subgoal_path(map, env.position(), goal, *resolution, false) {
                         *carrot = Carrot::new(p);
                     }
                     planning_seconds += t_plan.elapsed().as_secs_f64();

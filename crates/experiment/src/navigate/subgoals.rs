@@ -86,30 +86,54 @@ impl Subgoals {
 /// margin makes detours (0.15 chosen on the families' validation split, BENCHMARKS.md).
 pub const SUBGOAL_MARGIN: f64 = 0.15;
 
-/// The path the subgoals follow, start to goal: planned with [`SUBGOAL_MARGIN`] more
-/// clearance than the robot's (keeping the start and goal free of it), or with the
-/// robot's own clearance where the wider one finds no way; by the exact planner, or by a
-/// grid A* of `resolution` (which falls back on the exact planner where a passage is too
-/// narrow for the grid's cells).
+/// The margins tried for the subgoal path, widest first: [`SUBGOAL_MARGIN`], then a thin
+/// one for passages too narrow for it.
+pub const SUBGOAL_MARGINS: [f64; 2] = [SUBGOAL_MARGIN, 0.05];
+
+/// How much longer than the path at the robot's own clearance a path with a margin may
+/// be and still be taken, in world units. Round the same obstacles a margin `m` adds
+/// about `m` times the path's total turn (0.15 x pi = 0.47 for half a circle); more, and
+/// the margin has closed a gap the robot fits through and sends it the long way round
+/// (BENCHMARKS.md, "Subgoal paths that keep their way").
+pub const SUBGOAL_DETOUR: f64 = 0.6;
+
+/// The path the subgoals follow, start to goal, planned with more clearance than the
+/// robot's (keeping the start and goal free of it): the widest of [`SUBGOAL_MARGINS`] that
+/// finds a way; or, with `narrow`, the widest whose path is at most [`SUBGOAL_DETOUR`]
+/// longer than the path at the robot's own clearance, else that path (through a gap the
+/// margins close). `narrow` is for the shield's first plan: the policy may not commit to
+/// such a gap, and the shield's standstill rule then plans again without it. Planned by
+/// the exact planner, or by a grid A* of `resolution` (which falls back on the exact
+/// planner where a passage is too narrow for the grid's cells).
 pub(super) fn subgoal_path(
     map: &Map,
     start: Point,
     goal: Point,
     resolution: Option<f64>,
+    narrow: bool,
 ) -> Result<Vec<Point>, ExperimentError> {
     let m = map.with_start_goal(start, goal)?;
     let plan = |m: &Map| match resolution {
         Some(r) => GridAstar::new(r).plan(m),
         None => rlpath_planners::exact_shortest_path(m),
     };
-    let mut wide = m.spec().clone();
-    wide.robot_radius += SUBGOAL_MARGIN;
-    if let Ok(w) = Map::new(wide) {
-        if let Ok(p) = plan(&w) {
-            return Ok(densify(&p.waypoints, 0.25));
+    let tight = plan(&m).ok();
+    for margin in SUBGOAL_MARGINS {
+        let mut wide = m.spec().clone();
+        wide.robot_radius += margin;
+        let Some(w) = Map::new(wide).ok().and_then(|w| plan(&w).ok()) else {
+            continue;
+        };
+        let short = || {
+            tight
+                .as_ref()
+                .is_none_or(|t| w.length <= t.length + SUBGOAL_DETOUR)
+        };
+        if !narrow || short() {
+            return Ok(densify(&w.waypoints, 0.25));
         }
     }
-    if let Ok(p) = plan(&m) {
+    if let Some(p) = tight {
         return Ok(densify(&p.waypoints, 0.25));
     }
     let p = rlpath_planners::exact_shortest_path(&m).map_err(|e| {
@@ -265,7 +289,7 @@ mod tests {
             None,
         )
         .unwrap();
-        let path = subgoal_path(&map, map.start(), map.goal(), None).unwrap();
+        let path = subgoal_path(&map, map.start(), map.goal(), None, true).unwrap();
         assert_eq!(path.last(), Some(&map.goal()));
         assert!(path.windows(2).all(|w| map.segment_free(w[0], w[1])));
         let top = path.iter().map(|p| p.y).fold(f64::MIN, f64::max);
@@ -276,6 +300,72 @@ mod tests {
             (top - clear).abs() < 1e-9 || (bottom - low).abs() < 1e-9,
             "round the block at the margin: {top} {bottom}"
         );
+    }
+
+    /// A 10 x 10 world, a wall across x in [4, 5] with a gap of width `gap` above y = 5
+    /// and the way round it above y = 8; start and goal level with the gap.
+    fn gap_map(gap: f64) -> Map {
+        rlpath_map::parse_map(
+            &format!(
+                "width = 10\nheight = 10\nrobot_radius = 0.25\nstart = [1, 5.3]\ngoal = [9, 5.3]\n\
+                 [[obstacles]]\nmin = [4, 0]\nmax = [5, 5]\n\
+                 [[obstacles]]\nmin = [4, {}]\nmax = [5, 8]\n",
+                5.0 + gap
+            ),
+            None,
+        )
+        .unwrap()
+    }
+
+    /// Every segment of `path` free for a robot `extra` wider than `map`'s.
+    fn free_with(map: &Map, path: &[Point], extra: f64) -> bool {
+        let mut spec = map.spec().clone();
+        spec.robot_radius += extra;
+        let m = Map::new(spec).unwrap();
+        path.windows(2).all(|w| m.segment_free(w[0], w[1]))
+    }
+
+    #[test]
+    fn a_margin_that_closes_the_gap_gives_way_to_a_thinner_one() {
+        // A gap of 0.7: the robot (0.5 wide) fits, with the thin margin too (0.6), not
+        // with SUBGOAL_MARGIN (0.8), whose path goes round the top, far longer. Narrow,
+        // the subgoals keep the thin margin through the gap; otherwise the wide one round.
+        let map = gap_map(0.7);
+        let path = subgoal_path(&map, map.start(), map.goal(), None, true).unwrap();
+        let top = path.iter().map(|p| p.y).fold(f64::MIN, f64::max);
+        assert!(top < 6.0, "through the gap: {path:?}");
+        assert!(
+            free_with(&map, &path, SUBGOAL_MARGINS[1] - 1e-9),
+            "{path:?}"
+        );
+        assert!(!free_with(&map, &path, SUBGOAL_MARGIN), "{path:?}");
+        let round = subgoal_path(&map, map.start(), map.goal(), None, false).unwrap();
+        assert!(round.iter().any(|p| p.y > 8.0), "{round:?}");
+        assert!(free_with(&map, &round, SUBGOAL_MARGIN - 1e-9), "{round:?}");
+    }
+
+    #[test]
+    fn a_gap_only_the_robot_fits_is_taken_only_when_narrow() {
+        // A gap of 0.55: only the robot's own clearance fits. Narrow (the shield's first
+        // plan), the subgoals go through it, the way round being far longer; otherwise
+        // (no shield, or after a standstill) round the top with a margin.
+        let map = gap_map(0.55);
+        let narrow = subgoal_path(&map, map.start(), map.goal(), None, true).unwrap();
+        let top = narrow.iter().map(|p| p.y).fold(f64::MIN, f64::max);
+        assert!(top < 6.0, "through the gap: {narrow:?}");
+        assert!(map_free(&map, &narrow));
+        assert!(!free_with(&map, &narrow, SUBGOAL_MARGINS[1]), "{narrow:?}");
+        let wide = subgoal_path(&map, map.start(), map.goal(), None, false).unwrap();
+        let top = wide.iter().map(|p| p.y).fold(f64::MIN, f64::max);
+        assert!(top > 8.0, "round the wall: {wide:?}");
+        assert!(free_with(&map, &wide, SUBGOAL_MARGIN - 1e-9), "{wide:?}");
+        // With the grid's paths too.
+        let grid = subgoal_path(&map, map.start(), map.goal(), Some(0.25), false).unwrap();
+        assert!(grid.iter().any(|p| p.y > 8.0), "{grid:?}");
+    }
+
+    fn map_free(map: &Map, path: &[Point]) -> bool {
+        path.windows(2).all(|w| map.segment_free(w[0], w[1]))
     }
 
     #[test]
@@ -293,7 +383,7 @@ mod tests {
             GridAstar::new(0.25).plan(&map).is_err(),
             "the grid misses it"
         );
-        let path = subgoal_path(&map, map.start(), map.goal(), Some(0.25)).unwrap();
+        let path = subgoal_path(&map, map.start(), map.goal(), Some(0.25), false).unwrap();
         assert_eq!(path.first(), Some(&map.start()));
         assert_eq!(path.last(), Some(&map.goal()));
         assert!(path.windows(2).all(|w| map.segment_free(w[0], w[1])));
