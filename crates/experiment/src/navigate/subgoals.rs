@@ -317,6 +317,11 @@ mod tests {
         .unwrap()
     }
 
+    /// The highest point of `path`.
+    fn top(path: &[Point]) -> f64 {
+        path.iter().map(|p| p.y).fold(f64::MIN, f64::max)
+    }
+
     /// Every segment of `path` free for a robot `extra` wider than `map`'s.
     fn free_with(map: &Map, path: &[Point], extra: f64) -> bool {
         let mut spec = map.spec().clone();
@@ -332,15 +337,14 @@ mod tests {
         // the subgoals keep the thin margin through the gap; otherwise the wide one round.
         let map = gap_map(0.7);
         let path = subgoal_path(&map, map.start(), map.goal(), None, true).unwrap();
-        let top = path.iter().map(|p| p.y).fold(f64::MIN, f64::max);
-        assert!(top < 6.0, "through the gap: {path:?}");
+        assert!(top(&path) < 6.0, "through the gap: {path:?}");
         assert!(
             free_with(&map, &path, SUBGOAL_MARGINS[1] - 1e-9),
             "{path:?}"
         );
         assert!(!free_with(&map, &path, SUBGOAL_MARGIN), "{path:?}");
         let round = subgoal_path(&map, map.start(), map.goal(), None, false).unwrap();
-        assert!(round.iter().any(|p| p.y > 8.0), "{round:?}");
+        assert!(top(&round) > 8.0, "{round:?}");
         assert!(free_with(&map, &round, SUBGOAL_MARGIN - 1e-9), "{round:?}");
     }
 
@@ -351,21 +355,15 @@ mod tests {
         // (no shield, or after a standstill) round the top with a margin.
         let map = gap_map(0.55);
         let narrow = subgoal_path(&map, map.start(), map.goal(), None, true).unwrap();
-        let top = narrow.iter().map(|p| p.y).fold(f64::MIN, f64::max);
-        assert!(top < 6.0, "through the gap: {narrow:?}");
-        assert!(map_free(&map, &narrow));
+        assert!(top(&narrow) < 6.0, "through the gap: {narrow:?}");
+        assert!(free_with(&map, &narrow, 0.0));
         assert!(!free_with(&map, &narrow, SUBGOAL_MARGINS[1]), "{narrow:?}");
         let wide = subgoal_path(&map, map.start(), map.goal(), None, false).unwrap();
-        let top = wide.iter().map(|p| p.y).fold(f64::MIN, f64::max);
-        assert!(top > 8.0, "round the wall: {wide:?}");
+        assert!(top(&wide) > 8.0, "round the wall: {wide:?}");
         assert!(free_with(&map, &wide, SUBGOAL_MARGIN - 1e-9), "{wide:?}");
         // With the grid's paths too.
         let grid = subgoal_path(&map, map.start(), map.goal(), Some(0.25), false).unwrap();
-        assert!(grid.iter().any(|p| p.y > 8.0), "{grid:?}");
-    }
-
-    fn map_free(map: &Map, path: &[Point]) -> bool {
-        path.windows(2).all(|w| map.segment_free(w[0], w[1]))
+        assert!(top(&grid) > 8.0, "{grid:?}");
     }
 
     #[test]
