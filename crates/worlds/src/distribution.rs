@@ -203,15 +203,16 @@ impl MapDistribution {
     fn build_eval_set(&self) -> Result<Vec<EpisodeSpec>, WorldsError> {
         let n = self.config.eval_episodes as usize;
         if let MapSource::Families(specs) = &self.config.source {
+            // The tables in turn; a table listed again (to draw its family more often)
+            // takes the next maps of the same spec, not the same ones again: its j-th
+            // copy of c uses indices j, j + c, j + 2c, ...
+            let copies = |j: usize| specs.iter().filter(|s| **s == specs[j]).count();
+            let rank = |j: usize| specs[..j].iter().filter(|s| **s == specs[j]).count();
             return (0..n)
                 .map(|i| {
-                    let spec = &specs[i % specs.len()];
-                    generate(
-                        spec,
-                        Split::Validation,
-                        self.config.seed,
-                        (i / specs.len()) as u64,
-                    )
+                    let j = i % specs.len();
+                    let index = (i / specs.len()) * copies(j) + rank(j);
+                    generate(&specs[j], Split::Validation, self.config.seed, index as u64)
                 })
                 .collect();
         }

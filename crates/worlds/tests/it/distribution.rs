@@ -152,6 +152,30 @@ fn draws_are_reproducible_and_evaluations_use_the_validation_split() {
 }
 
 #[test]
+fn a_family_listed_twice_is_evaluated_on_distinct_maps() {
+    // doors twice: drawn twice as often, and its evaluation maps are 0, 1, 2, 3 in turn,
+    // never one map twice.
+    let c = read(
+        "[maps]\neval_episodes = 6\n[[maps.mix]]\nfamily = \"sparse\"\n\
+         [[maps.mix]]\nfamily = \"doors\"\n[[maps.mix]]\nfamily = \"doors\"\n",
+    )
+    .unwrap();
+    let d = MapDistribution::new(&c).unwrap();
+    let names: Vec<&str> = d.eval_set().iter().map(|e| e.map.name()).collect();
+    assert_eq!(
+        names,
+        [
+            "sparse-validation-0-000000",
+            "doors-validation-0-000000",
+            "doors-validation-0-000001",
+            "sparse-validation-0-000001",
+            "doors-validation-0-000002",
+            "doors-validation-0-000003"
+        ]
+    );
+}
+
+#[test]
 fn a_pool_repeats_its_maps_and_files_get_random_pairs() {
     let c = read("[maps]\nfamily = \"sparse\"\npool = 2\n").unwrap();
     let mut d = MapDistribution::new(&c).unwrap();
