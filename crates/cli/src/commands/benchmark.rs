@@ -58,7 +58,7 @@ pub struct Args {
     pub lookahead: f64,
     /// `also`: also run each policy method with the shield (a move that would be blocked
     /// is replaced by a free one of the policy's own exploring actions, or shortened;
-    /// among movers, also one that leaves no way of keeping clear of them for three more
+    /// among movers, also one that leaves no way of keeping clear of them for five more
     /// steps);
     /// `only`: with the shield only; `none` (default): without.
     #[arg(long, default_value = "none", value_parser = ["none", "also", "only"])]

@@ -64,7 +64,7 @@ pub struct Args {
     /// is replaced by the first free one among the policy's own exploring actions (or
     /// slid along the obstacle, or shortened to its free part), so the robot never runs
     /// into an obstacle; among movers a move must also leave a way of keeping clear of
-    /// them for three more steps; a standstill is broken by exploring actions and a new
+    /// them for five more steps; a standstill is broken by exploring actions and a new
     /// subgoal path from where the robot stands.
     #[arg(long)]
     pub shield: bool,

@@ -16,8 +16,9 @@ use rlpath_map::{Map, Point};
 use super::SHIELD_DIRECTIONS;
 
 /// Steps after a move during which the shield makes sure the robot can keep clear of every
-/// mover.
-pub const SHIELD_HORIZON: u32 = 3;
+/// mover: 5 (3 until 2026-12-25; 5 kept a few more episodes free of strikes at speed 1,
+/// BENCHMARKS.md, "The shield looks five steps ahead").
+pub const SHIELD_HORIZON: u32 = 5;
 
 /// The moves tried at each step of the search, in order: staying, then
 /// [`SHIELD_DIRECTIONS`] directions at full and at half of `max_action`.

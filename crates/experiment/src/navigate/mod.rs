@@ -28,7 +28,7 @@
 //! shortened to the free part of it; among movers, before that, the free move of 16
 //! directions (full or half length, or staying) nearest the chosen one's end. Among
 //! movers "free" also means safe for the steps after: every move above is kept only if
-//! the robot can still keep clear of every mover for [`SHIELD_HORIZON`] (3) more steps
+//! the robot can still keep clear of every mover for [`SHIELD_HORIZON`] (5) more steps
 //! ([`lookahead`]); only when no move is safe is the nearest merely free one taken. The map is known (the readings come from it), so
 //! this is a check of the move, a safety layer under a learned controller (Alshiekh et
 //! al. 2018, "Safe reinforcement learning via shielding"); without it, a deterministic
