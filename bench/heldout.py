@@ -38,23 +38,15 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 SLOW = 1.15  # path / optimal above this counts as a poor path
 
 
-def is_family_spec(path):
-    """A family spec (`family.toml` of `rlpath gen-maps`: a [maps] table), not a map."""
-    try:
-        with open(path, encoding="utf-8") as f:
-            return any(line.strip() == "[maps]" for line in f)
-    except OSError:
-        return False
-
-
 def expand_maps(items):
-    """Map files as given; a directory gives every *.toml below it, sorted (but not the
-    family spec `rlpath gen-maps` writes beside its maps)."""
+    """Map files as given; a directory gives every *.toml below it, sorted, but not the
+    `family.toml` that `rlpath gen-maps` writes beside its maps (the rule of rlpath's own
+    `map_files_in`)."""
     out = []
     for item in items:
         if os.path.isdir(item):
             found = sorted(glob.glob(os.path.join(item, "**", "*.toml"), recursive=True))
-            found = [f for f in found if not is_family_spec(f)]
+            found = [f for f in found if os.path.basename(f) != "family.toml"]
             if not found:
                 sys.exit(f"heldout.py: no *.toml below {item}")
             out += found

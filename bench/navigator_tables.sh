@@ -23,7 +23,8 @@ mkdir -p "$POLICY/figures"
 
 CPU=$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//')
 SIMD=$(grep -qw avx512f /proc/cpuinfo && echo "AVX-512" || (grep -qw avx2 /proc/cpuinfo && echo "AVX2, no AVX-512" || echo "no AVX2"))
-MADE="Made on $(date -u +%F) with commit $(git rev-parse --short HEAD) on a $(nproc)-core $CPU ($SIMD)."
+DIRTY=$(git diff --quiet HEAD -- crates Cargo.toml Cargo.lock || echo " and uncommitted changes to the code")
+MADE="Made on $(date -u +%F) with commit $(git rev-parse --short HEAD)$DIRTY on a $(nproc)-core $CPU ($SIMD)."
 SPL_NOTE="SPL (Anderson et al. 2018) and path / optimal: each method's path up to where it enters the goal region, over the exact optimum to the region (a stepped method's last step counted to the region's edge, as a planner's polyline is cut there)."
 
 # table FILE TITLE OUT_DIR COMMAND...: runs the benchmark into OUT_DIR and writes FILE.
@@ -113,7 +114,11 @@ fi
     echo
     python3 bench/movers.py --rlpath "$RLPATH" --policy "$POLICY" --out "$TMP/movers"
 } >"$POLICY/benchmark-movers.md"
+# Beside the other tables' figures they are named movers-*; a movers-only policy
+# (ONLY=movers) has no others, and its README names them bare.
+PREFIX=movers-
+[ "${ONLY:-}" = movers ] && PREFIX=
 for f in metrics_by_speed success_by_group; do
-    cp "$TMP/movers/$f.png" "$POLICY/figures/movers-$f.png"
+    cp "$TMP/movers/$f.png" "$POLICY/figures/$PREFIX$f.png"
 done
 echo "wrote $POLICY/benchmark-movers.md"

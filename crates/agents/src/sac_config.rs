@@ -84,12 +84,9 @@ impl EntropyAnneal {
     /// The target entropy at `progress` (the fraction of the run's episodes begun, in
     /// `[0, 1]`), starting from `from`.
     pub fn target(&self, from: f64, progress: f64) -> f64 {
+        // Before `after` the step is 0 and `from + 0` is `from`, bit for bit.
         let f = ((progress - self.after) / (1.0 - self.after)).clamp(0.0, 1.0);
-        if f == 0.0 {
-            from
-        } else {
-            from + (self.to - from) * f
-        }
+        from + (self.to - from) * f
     }
 }
 

@@ -117,23 +117,24 @@ pub(super) fn subgoal_path(
         Some(r) => GridAstar::new(r).plan(m),
         None => rlpath_planners::exact_shortest_path(m),
     };
-    let tight = plan(&m).ok();
+    // The path at the robot's own clearance, planned only when it is needed.
+    let tight = std::cell::OnceCell::new();
+    let tight = || tight.get_or_init(|| plan(&m).ok());
     for margin in SUBGOAL_MARGINS {
         let mut wide = m.spec().clone();
         wide.robot_radius += margin;
         let Some(w) = Map::new(wide).ok().and_then(|w| plan(&w).ok()) else {
             continue;
         };
-        let short = || {
-            tight
+        if !narrow
+            || tight()
                 .as_ref()
                 .is_none_or(|t| w.length <= t.length + SUBGOAL_DETOUR)
-        };
-        if !narrow || short() {
+        {
             return Ok(densify(&w.waypoints, 0.25));
         }
     }
-    if let Some(p) = tight {
+    if let Some(p) = tight() {
         return Ok(densify(&p.waypoints, 0.25));
     }
     let p = rlpath_planners::exact_shortest_path(&m).map_err(|e| {
