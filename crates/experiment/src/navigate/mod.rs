@@ -14,7 +14,9 @@
 //! of the path within `lookahead` of the robot and in its line of sight, at or after the
 //! robot's progress along the path, and the goal itself once that is in reach. The path
 //! is the exact shortest one (`exact`: the visibility graph) or a grid A* one (`astar`).
-//! The episode still ends at the real goal.
+//! The policy's step is cut to the carrot when it would pass it ([`clip_to_carrot`]: the
+//! policy aims only to within the goal's tolerance). The episode still ends at the real
+//! goal.
 //!
 //! With `sensed` the map is not known in advance: the path is planned on the robot's own
 //! occupancy grid, built from a range scan at every step, with unseen space taken as
@@ -64,8 +66,10 @@ pub use sensed::{
     SensedGrid, JOIN_DISTANCE, MAX_SENSED_CELLS, NEAR_COST, SCAN_RAYS, SENSED_MARGIN, SENSED_RANGE,
     SENSED_RESOLUTION, STRAY_DISTANCE,
 };
+pub use subgoals::{
+    clip_to_carrot, Subgoals, CARROT_STEP_FLOOR, SUBGOAL_DETOUR, SUBGOAL_MARGIN, SUBGOAL_MARGINS,
+};
 use subgoals::{replan_carrot, subgoal_path, Carrot};
-pub use subgoals::{Subgoals, SUBGOAL_DETOUR, SUBGOAL_MARGIN, SUBGOAL_MARGINS};
 
 /// How a policy is run: what it is told of the goal, and whether the shield checks its
 /// moves (see the [module docs](self)).
@@ -313,10 +317,15 @@ impl Navigator {
             };
             let t = Instant::now();
             let p = env.position();
-            // What the policy is told to go to instead of the goal (none: the goal).
+            // What the policy is told to go to instead of the goal (none: the goal), and
+            // whether its step stops there (a carrot on a path planned in advance).
+            let mut stop_at = None;
             let target = match (sensed_target, path.as_mut(), control.subgoals) {
                 (Some(target), _, _) => Some(target),
-                (None, Some((carrot, lookahead, _)), _) => Some(carrot.next(map, p, *lookahead)),
+                (None, Some((carrot, lookahead, _)), _) => {
+                    stop_at = Some(carrot.next(map, p, *lookahead));
+                    stop_at
+                }
                 (None, None, Subgoals::Replan { lookahead }) => Some(replan_carrot(
                     map,
                     p,
@@ -336,6 +345,9 @@ impl Navigator {
             self.agent.act(&obs, stalled, &mut self.rng, &mut a);
             for (o, &v) in action.iter_mut().zip(&a) {
                 *o = f64::from(v) * m;
+            }
+            if let Some(carrot) = stop_at {
+                clip_to_carrot(&mut action, p, carrot);
             }
             if control.shield && !self.shield_move(&env, &obs, &mut action)? {
                 shielded += 1;

@@ -97,6 +97,29 @@ pub const SUBGOAL_MARGINS: [f64; 2] = [SUBGOAL_MARGIN, 0.05];
 /// (BENCHMARKS.md, "Subgoal paths that keep their way").
 pub const SUBGOAL_DETOUR: f64 = 0.6;
 
+/// The shortest step [`clip_to_carrot`] leaves, in world units. A carrot nearer than this
+/// (at a corner, where the path beyond it is out of sight) would otherwise hold the robot
+/// to steps too short to round the corner before the standstill rule takes over (0.3
+/// chosen on the families' validation split, BENCHMARKS.md, "Steps that stop at the
+/// carrot").
+pub const CARROT_STEP_FLOOR: f64 = 0.3;
+
+/// `action` (a move in world units from `pos`) shortened, in its own direction, to the
+/// distance from `pos` to `carrot`, but not below [`CARROT_STEP_FLOOR`]; a shorter move is
+/// left as it is. The policy aims at its goal only to within the goal's tolerance, and a
+/// carrot on a planned path is not a goal to pass: a full step past a near carrot leaves
+/// the path and costs the way back.
+pub fn clip_to_carrot(action: &mut [f64], pos: Point, carrot: Point) {
+    let reach = pos.dist(carrot).max(CARROT_STEP_FLOOR);
+    let len = action.iter().map(|v| v * v).sum::<f64>().sqrt();
+    if len > reach {
+        let k = reach / len;
+        for v in action.iter_mut() {
+            *v *= k;
+        }
+    }
+}
+
 /// The path the subgoals follow, start to goal, planned with more clearance than the
 /// robot's (keeping the start and goal free of it): the widest of [`SUBGOAL_MARGINS`] that
 /// finds a way; or, with `narrow`, the widest whose path is at most [`SUBGOAL_DETOUR`]
@@ -244,6 +267,26 @@ impl Carrot {
 mod tests {
     use super::*;
     use crate::navigate::Control;
+
+    #[test]
+    fn a_step_past_the_carrot_stops_at_it_but_not_short_of_the_floor() {
+        let p = Point::new(2.0, 3.0);
+        // A full step towards (and past) a carrot 0.6 away: cut to 0.6, same direction.
+        let mut a = [0.8, 0.6];
+        clip_to_carrot(&mut a, p, Point::new(2.36, 3.48));
+        assert!((a[0].hypot(a[1]) - 0.6).abs() < 1e-12, "{a:?}");
+        assert!((a[1] / a[0] - 0.75).abs() < 1e-12, "{a:?}");
+        // A carrot nearer than the floor: the step keeps CARROT_STEP_FLOOR.
+        let mut a = [0.0, -1.0];
+        clip_to_carrot(&mut a, p, Point::new(2.0, 2.9));
+        assert_eq!(a, [0.0, -CARROT_STEP_FLOOR]);
+        // A step shorter than the way to the carrot, or none, is left alone.
+        for mut a in [[0.3, -0.2], [0.0, 0.0]] {
+            let before = a;
+            clip_to_carrot(&mut a, p, Point::new(5.0, 3.0));
+            assert_eq!(a, before);
+        }
+    }
 
     #[test]
     fn densified_paths_keep_their_ends_and_spacing() {
