@@ -86,10 +86,10 @@ pub struct Args {
     #[arg(long, default_value = "test", value_parser = |s: &str| s.parse::<Split>().map_err(|e| e.to_string()))]
     pub split: Split,
     /// Family suites: how many maps; one-map suites: how many episodes.
-    #[arg(long, default_value_t = 200)]
+    #[arg(long, default_value_t = 200, value_parser = at_least_one)]
     pub count: usize,
     /// Scenario suites: rows drawn (by --seed) from each file; all when not given.
-    #[arg(long)]
+    #[arg(long, value_parser = at_least_one)]
     pub limit: Option<usize>,
     /// Seed of the family maps, the scenario rows drawn and the sampling planners.
     #[arg(long, default_value_t = 0)]
@@ -296,4 +296,14 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         }
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// A count of at least one: a benchmark of no episodes would print an empty table.
+fn at_least_one(s: &str) -> Result<usize, String> {
+    match s.parse::<usize>() {
+        Ok(n) if n >= 1 => Ok(n),
+        _ => Err(format!(
+            "expected a whole number of at least 1, found `{s}`"
+        )),
+    }
 }

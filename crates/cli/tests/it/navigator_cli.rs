@@ -257,6 +257,16 @@ fn benchmark_reads_scenario_files_and_names_a_bad_suite() {
         .assert()
         .code(2)
         .stderr(predicate::str::contains("dijkstra"));
+    // No episodes asked for: an error, not an empty table.
+    for (flag, value) in [("--count", "0"), ("--limit", "0"), ("--count", "-3")] {
+        rlpath()
+            .args(["benchmark", "--policy", "none", "--suite", "rooms"])
+            .arg(format!("{flag}={value}"))
+            .assert()
+            .code(2)
+            .stderr(predicate::str::contains(flag))
+            .stderr(predicate::str::contains("at least 1"));
+    }
 }
 
 #[test]
