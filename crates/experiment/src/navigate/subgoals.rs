@@ -209,6 +209,26 @@ pub(super) fn progress_from(path: &[Point], from: usize, pos: Point) -> usize {
     best.1
 }
 
+/// [`progress_from`] among the path points in the robot's line of sight: the nearest of
+/// the 64 from `from` on that `map` shows from `pos` (the first of equals), or `from`
+/// when none is. A point that is near but behind a wall is not progress: where the path
+/// doubles back beyond a wall, the robot pushed off it (by a mover, or the shield) would
+/// otherwise skip to the far side and be given a carrot it cannot see.
+fn progress_in_sight(map: &Map, path: &[Point], from: usize, pos: Point) -> usize {
+    let nearest = progress_from(path, from, pos);
+    if map.segment_free(pos, path[nearest]) {
+        return nearest;
+    }
+    let mut best: Option<(f64, usize)> = None;
+    for (i, q) in path.iter().enumerate().skip(from).take(64) {
+        let d = q.dist(pos);
+        if best.is_none_or(|(b, _)| d < b) && map.segment_free(pos, *q) {
+            best = Some((d, i));
+        }
+    }
+    best.map_or(from, |(_, i)| i)
+}
+
 /// The polyline with points at most `step` apart.
 fn densify(points: &[Point], step: f64) -> Vec<Point> {
     let mut out = Vec::new();
@@ -244,8 +264,8 @@ impl Carrot {
         let Some(&goal) = self.path.last() else {
             return pos;
         };
-        // Progress: the nearest path point among the next stretch of the path.
-        self.progress = progress_from(&self.path, self.progress, pos);
+        // Progress: the nearest path point in sight among the next stretch of the path.
+        self.progress = progress_in_sight(map, &self.path, self.progress, pos);
         let mut carrot = self.path[self.progress];
         for &p in &self.path[self.progress..] {
             if p.dist(pos) > lookahead {
@@ -286,6 +306,46 @@ mod tests {
             clip_to_carrot(&mut a, p, Point::new(5.0, 3.0));
             assert_eq!(a, before);
         }
+    }
+
+    #[test]
+    fn progress_does_not_skip_through_a_wall_to_where_the_path_comes_back() {
+        // A wall from the bottom up to y = 8; the path goes up its left face, over its top
+        // and down its right face. A robot that had got to the top and was pushed back down
+        // the left face is nearer the right face's points, through the wall, than the top's.
+        let map = rlpath_map::parse_map(
+            "width = 10\nheight = 10\nrobot_radius = 0.25\nstart = [4.1, 1]\ngoal = [5.9, 1]\n\
+             [[obstacles]]\nmin = [4.5, 0]\nmax = [5.5, 8]\n",
+            None,
+        )
+        .unwrap();
+        let corners = [
+            Point::new(4.1, 1.0),
+            Point::new(4.1, 8.5),
+            Point::new(5.9, 8.5),
+            Point::new(5.9, 1.0),
+        ];
+        let path = densify(&corners, 0.25);
+        let from = path
+            .iter()
+            .position(|&q| q == corners[1])
+            .expect("the top-left corner");
+        let pos = Point::new(4.2, 3.0);
+        let blind = progress_from(&path, from, pos);
+        assert!(path[blind].x > 5.5, "the nearest point is beyond the wall");
+        let seen = progress_in_sight(&map, &path, from, pos);
+        assert!(path[seen].x < 4.5, "{:?}", path[seen]);
+        assert!(map.segment_free(pos, path[seen]));
+        // The carrot stays on the robot's side of the wall too.
+        let mut carrot = Carrot::new(path.clone());
+        carrot.progress = from;
+        let c = carrot.next(&map, pos, 1.0);
+        assert!(c.x < 4.5 && map.segment_free(pos, c), "{c:?}");
+        // In the open the two agree.
+        assert_eq!(
+            progress_in_sight(&map, &path, 0, Point::new(3.2, 2.0)),
+            progress_from(&path, 0, Point::new(3.2, 2.0))
+        );
     }
 
     #[test]
