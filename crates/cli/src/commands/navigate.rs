@@ -49,9 +49,9 @@ pub struct Args {
     pub best: bool,
     /// `exact` or `astar`: give the policy the next waypoint (the carrot, at most
     /// --lookahead ahead) of an exact shortest path or a grid A* path as its goal, a global
-    /// plan with learned control (a step that would pass the carrot stops at it, or 0.3
-    /// out); `replan`: the carrot on the exact path of the current
-    /// snapshot (movers as obstacles), planned again every step; `sensed`: the carrot on
+    /// plan with learned control (a step that would pass the carrot is cut to the
+    /// carrot's distance, but not below 0.3); `replan`: the carrot on the exact path of
+    /// the current snapshot (movers as obstacles), planned again every step; `sensed`: the carrot on
     /// an A* path through what the robot's own range scans have shown of the map so far
     /// (unseen space taken as free), for a map not known in advance; `none` (default):
     /// the goal itself.
