@@ -57,6 +57,10 @@ pub trait Agent: Send {
     /// white noise drawn in order this is exactly `act(obs, true, ..)`; the trainer passes
     /// temporally correlated (coloured) noise here ([`crate::noise::ColoredNoise`]).
     fn act_with_noise(&mut self, obs: &[f32], noise: &[f32], out: &mut [f32]);
+    /// The greedy actions for `rows` inputs at once (`obs` row after row, `out` `rows *
+    /// act_dim`), in batched products: each row's action is `act(.., false, ..)`'s for it
+    /// up to the last bits of the product.
+    fn act_greedy_rows(&mut self, obs: &[f32], rows: usize, out: &mut [f32]);
     /// One gradient update on `batch`.
     fn update(&mut self, batch: &Batch, rng: &mut AgentRng) -> Result<UpdateStats, AgentError>;
     /// Lets an update use up to `threads` threads (1 by default: the caller's only). The

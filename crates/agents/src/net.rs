@@ -107,6 +107,11 @@ impl Net {
     }
 
     /// Forward pass over `batch` rows of `x`; the result is in `self.out[..batch * out]`.
+    /// The largest batch [`Net::forward`] takes (its workspace's).
+    pub fn max_batch(&self) -> usize {
+        self.work.max_batch()
+    }
+
     pub fn forward(&mut self, x: &[f32], batch: usize) -> &[f32] {
         let o = self.mlp.out_dim();
         let x = select(&self.columns, x, batch, &mut self.input);

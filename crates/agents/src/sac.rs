@@ -434,6 +434,25 @@ impl Agent for Sac {
         }
     }
 
+    fn act_greedy_rows(&mut self, obs: &[f32], rows: usize, out: &mut [f32]) {
+        let (a, n) = (self.act_dim, self.obs_dim);
+        let net = match &mut self.average {
+            Some(avg) => avg,
+            None => &mut self.actor.net,
+        };
+        let chunk = net.max_batch().max(1);
+        let mut done = 0;
+        while done < rows {
+            let k = chunk.min(rows - done);
+            let head = net.forward(&obs[done * n..(done + k) * n], k);
+            for (r, h) in head.chunks_exact(2 * a).enumerate() {
+                let at = (done + r) * a;
+                squash::mode(h, a, &mut out[at..at + a]);
+            }
+            done += k;
+        }
+    }
+
     fn act_with_noise(&mut self, obs: &[f32], noise: &[f32], out: &mut [f32]) {
         let a = self.act_dim;
         self.policy_head(obs, true);

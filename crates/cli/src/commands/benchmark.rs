@@ -63,6 +63,13 @@ pub struct Args {
     /// `only`: with the shield only; `none` (default): without.
     #[arg(long, default_value = "none", value_parser = ["none", "also", "only"])]
     pub shield: String,
+    /// Take each greedy decision from the policy as it is, instead of the mean of its
+    /// decisions in the eight quarter-turned and mirrored images of what it sees (the
+    /// default for the transferable `ego` observation: more accurate moves, about 10
+    /// microseconds more a decision; BENCHMARKS.md, "The navigator's decision averaged over
+    /// the square's symmetries").
+    #[arg(long)]
+    pub no_symmetry: bool,
     /// Classical planners on the same episodes, comma-separated: exact, astar, rrt-star,
     /// prm, apf (default: exact,astar,apf; `none` for none); and the baselines among
     /// moving obstacles, stepped in the environment like the policy: apf-live (the
@@ -171,10 +178,10 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let mut policy = if with_policy {
         let dir = policy_dir(args.policy.as_deref())?;
         let which = if args.best { Which::Best } else { Which::Last };
-        Some(
-            Navigator::load_which(&dir, which)
-                .with_context(|| format!("loading the policy {}", dir.display()))?,
-        )
+        let mut nav = Navigator::load_which(&dir, which)
+            .with_context(|| format!("loading the policy {}", dir.display()))?;
+        nav.set_symmetric(!args.no_symmetry);
+        Some(nav)
     } else {
         None
     };

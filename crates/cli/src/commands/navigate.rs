@@ -69,6 +69,13 @@ pub struct Args {
     /// subgoal path from where the robot stands.
     #[arg(long)]
     pub shield: bool,
+    /// Take each greedy decision from the policy as it is, instead of the mean of its
+    /// decisions in the eight quarter-turned and mirrored images of what it sees (the
+    /// default for the transferable `ego` observation: more accurate moves, about 10
+    /// microseconds more a decision; BENCHMARKS.md, "The navigator's decision averaged over
+    /// the square's symmetries").
+    #[arg(long)]
+    pub no_symmetry: bool,
     /// Draw the map with the path taken and the exact shortest path (.png or .svg); under
     /// `--subgoals sensed` also, in orange, the cells the robot's own scans showed blocked.
     #[arg(long, value_name = "OUT")]
@@ -143,6 +150,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let which = if args.best { Which::Best } else { Which::Last };
     let mut nav = Navigator::load_which(&dir, which)
         .with_context(|| format!("loading the policy {}", dir.display()))?;
+    nav.set_symmetric(!args.no_symmetry);
     if !nav.is_transferable() {
         eprintln!(
             "warning: {} observes absolute positions (observation kind is not \"ego\"): it \
@@ -180,6 +188,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             "policy": dir.display().to_string(),
             "subgoals": subgoals.name(),
             "shield": args.shield,
+            "symmetric": nav.is_symmetric(),
             "shielded_moves": ep.shielded,
             "success": ep.success,
             "reached": ep.reached,
@@ -233,8 +242,13 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             println!("  shielded moves  {}", ep.shielded);
         }
         println!(
-            "  decisions       {:.0} per second",
-            ep.decisions_per_second()
+            "  decisions       {:.0} per second{}",
+            ep.decisions_per_second(),
+            if nav.is_symmetric() {
+                " (each the mean over the 8 turned and mirrored images)"
+            } else {
+                ""
+            }
         );
         if let Some(g) = &ep.sensed {
             println!(

@@ -272,10 +272,12 @@ fn benchmark_reads_scenario_files_and_names_a_bad_suite() {
 #[test]
 fn the_shield_keeps_the_bundled_navigator_off_the_obstacles() {
     // Exact subgoals on 40 clutter maps of the test split: without the shield some of the
-    // bundled navigator's moves are blocked (each a failed episode); with it none is, and
-    // at least as many episodes succeed.
+    // bundled navigator's own moves (not averaged over the symmetries, which on these
+    // maps block none) are blocked (each a failed episode); with it none is, and at least
+    // as many episodes succeed.
     let table: Value = rlpath()
         .args(["benchmark", "--json", "--suite", "clutter", "--count", "40"])
+        .arg("--no-symmetry")
         .args([
             "--subgoals",
             "exact",
@@ -316,6 +318,7 @@ fn the_shield_keeps_the_bundled_navigator_off_the_obstacles() {
         .arg(&map)
         .json();
     assert_eq!(v["shield"], true);
+    assert_eq!(v["symmetric"], true);
     assert_eq!(v["subgoals"], "exact");
     assert_eq!(v["collisions"], 0, "{v}");
     assert!(v["shielded_moves"].as_u64().is_some(), "{v}");

@@ -45,6 +45,19 @@ impl Dihedral {
         [x, y]
     }
 
+    /// The symmetry that undoes this one: a mirror image is its own inverse, `k` quarter
+    /// turns are undone by `4 - k`.
+    pub fn inverse(self) -> Self {
+        if self.mirror {
+            self
+        } else {
+            Self {
+                quarter_turns: (4 - self.quarter_turns % 4) % 4,
+                mirror: false,
+            }
+        }
+    }
+
     /// Where ray `k` of `n` (evenly spaced, ray 0 along +x, counter-clockwise) goes; `n`
     /// must be a multiple of 4.
     pub fn ray(self, k: usize, n: usize) -> usize {
@@ -56,6 +69,20 @@ impl Dihedral {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn each_inverse_undoes_its_symmetry() {
+        let v = [0.3f32, -0.7];
+        for i in 0..8 {
+            let g = Dihedral::from_index(i);
+            assert_eq!(g.inverse().vector(g.vector(v)), v, "g {i}");
+            assert_eq!(g.vector(g.inverse().vector(v)), v, "g {i}");
+            for k in 0..32 {
+                assert_eq!(g.inverse().ray(g.ray(k, 32), 32), k, "g {i}, ray {k}");
+            }
+        }
+        assert_eq!(Dihedral::IDENTITY.inverse(), Dihedral::IDENTITY);
+    }
 
     #[test]
     fn rays_go_where_their_directions_go() {

@@ -58,6 +58,7 @@ use crate::error::ExperimentError;
 mod lookahead;
 mod sensed;
 mod subgoals;
+mod symmetric;
 
 use lookahead::{escapable, moves, step_free};
 pub use lookahead::{SHIELD_BUDGET, SHIELD_HORIZON};
@@ -70,6 +71,7 @@ pub use subgoals::{
     clip_to_carrot, Subgoals, CARROT_STEP_FLOOR, SUBGOAL_DETOUR, SUBGOAL_MARGIN, SUBGOAL_MARGINS,
 };
 use subgoals::{replan_carrot, subgoal_path, Carrot};
+use symmetric::Symmetric;
 
 /// How a policy is run: what it is told of the goal, and whether the shield checks its
 /// moves (see the [module docs](self)).
@@ -151,6 +153,8 @@ pub struct Navigator {
     config: RunConfig,
     agent: Box<dyn Agent>,
     rng: rlpath_agents::AgentRng,
+    /// Greedy decisions averaged over the square's eight symmetries (see [`symmetric`]).
+    symmetric: bool,
 }
 
 /// A standstill under the shield: this many steps ...
@@ -187,7 +191,22 @@ impl Navigator {
             config: saved.config,
             agent,
             rng,
+            symmetric: true,
         })
+    }
+
+    /// Whether greedy decisions are averaged over the square's eight symmetries (the
+    /// default; [`symmetric`]): where the observation can be turned (the transferable
+    /// `ego` one) and the moves are 2-D. Off, each decision is the policy's own, as
+    /// `rlpath eval` and Python's `Policy.act` give it.
+    pub fn set_symmetric(&mut self, on: bool) {
+        self.symmetric = on;
+    }
+
+    /// Whether this policy's greedy decisions are averaged over the symmetries: set
+    /// ([`Navigator::set_symmetric`]) and possible for its observation.
+    pub fn is_symmetric(&self) -> bool {
+        self.symmetric && self.config.observation.check_dihedral().is_ok()
     }
 
     pub fn dir(&self) -> &Path {
@@ -279,6 +298,10 @@ impl Navigator {
         let mut trajectory = vec![env.position()];
         let mut decision_seconds = 0.0;
         let mut shielded = 0u32;
+        let mut symmetric = self
+            .symmetric
+            .then(|| Symmetric::for_inputs(env.observation_builder(), n, env.action_dim()))
+            .flatten();
         self.rng = Streams::new(self.config.seed).act;
         loop {
             // A standstill: the last STALL_STEPS positions all within STALL_RADIUS of
@@ -342,7 +365,12 @@ impl Navigator {
                 }
                 None => env.write_obs(&mut obs),
             }
-            self.agent.act(&obs, stalled, &mut self.rng, &mut a);
+            match symmetric.as_mut() {
+                Some(sym) if !stalled => {
+                    sym.act(self.agent.as_mut(), env.observation_builder(), &obs, &mut a);
+                }
+                _ => self.agent.act(&obs, stalled, &mut self.rng, &mut a),
+            }
             for (o, &v) in action.iter_mut().zip(&a) {
                 *o = f64::from(v) * m;
             }
