@@ -18,6 +18,11 @@
 //! policy aims only to within the goal's tolerance). The episode still ends at the real
 //! goal.
 //!
+//! Each greedy decision is the mean of the policy's decisions in the eight quarter-turned
+//! and mirrored images of its input, turned back ([`symmetric`]; off with
+//! [`Navigator::set_symmetric`]): the policy was trained on all eight images, and the
+//! mean is exactly equivariant where the network is so only roughly.
+//!
 //! With `sensed` the map is not known in advance: the path is planned on the robot's own
 //! occupancy grid, built from a range scan at every step, with unseen space taken as
 //! free, and planned again as the scans close it ([`sensed`]).
