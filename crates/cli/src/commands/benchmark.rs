@@ -53,9 +53,9 @@ pub struct Args {
     #[arg(long, default_value = "none")]
     pub subgoals: String,
     /// With subgoals: how far ahead on the path the policy's goal (the carrot) may be,
-    /// in world units.
-    #[arg(long, default_value_t = Subgoals::DEFAULT_LOOKAHEAD, value_parser = positive_length)]
-    pub lookahead: f64,
+    /// in world units (default: 1.25 for exact and astar, 1 for replan and sensed).
+    #[arg(long, value_parser = positive_length)]
+    pub lookahead: Option<f64>,
     /// `also`: also run each policy method with the shield (a move that would be blocked
     /// is replaced by a free one of the policy's own exploring actions, or shortened;
     /// among movers, also one that leaves no way of keeping clear of them for five more

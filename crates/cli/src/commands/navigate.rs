@@ -58,9 +58,9 @@ pub struct Args {
     #[arg(long, default_value = "none", value_parser = ["none", "astar", "exact", "replan", "sensed"])]
     pub subgoals: String,
     /// With subgoals: how far ahead on the path the policy's goal (the carrot) may be,
-    /// in world units.
-    #[arg(long, default_value_t = Subgoals::DEFAULT_LOOKAHEAD, value_parser = positive_length)]
-    pub lookahead: f64,
+    /// in world units (default: 1.25 for exact and astar, 1 for replan and sensed).
+    #[arg(long, value_parser = positive_length)]
+    pub lookahead: Option<f64>,
     /// Check each move before it is made: a move the policy chooses that would be blocked
     /// is replaced by the first free one among the policy's own exploring actions (or
     /// slid along the obstacle, or shortened to its free part), so the robot never runs

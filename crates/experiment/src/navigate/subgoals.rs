@@ -29,9 +29,23 @@ pub enum Subgoals {
 impl Subgoals {
     /// The default resolution of the subgoal grid, in world units.
     pub const DEFAULT_RESOLUTION: f64 = 0.25;
-    /// How far ahead the carrot is by default, in world units (one step of the paper's
-    /// robot: chosen on the families' validation split, BENCHMARKS.md).
-    pub const DEFAULT_LOOKAHEAD: f64 = 1.0;
+    /// How far ahead the carrot on a path planned in advance (`exact`, `astar`) is by
+    /// default, in world units: a step and a quarter of the paper's robot (chosen on the
+    /// families' validation split with decisions averaged over the symmetries, among
+    /// movers and without; BENCHMARKS.md, "A carrot a step and a quarter ahead").
+    pub const DEFAULT_LOOKAHEAD: f64 = 1.25;
+    /// The default lookahead of the plans made again as the robot goes (`sensed`,
+    /// `replan`): one step. Farther, `sensed` loses success (BENCHMARKS.md, the same
+    /// section).
+    pub const REPLANNED_LOOKAHEAD: f64 = 1.0;
+
+    /// The default lookahead of the subgoals named `name` (see [`Subgoals::parse`]).
+    pub fn default_lookahead(name: &str) -> f64 {
+        match name {
+            "sensed" | "replan" => Self::REPLANNED_LOOKAHEAD,
+            _ => Self::DEFAULT_LOOKAHEAD,
+        }
+    }
 
     /// A* subgoals with the defaults.
     pub fn astar() -> Self {
@@ -49,11 +63,12 @@ impl Subgoals {
     }
 
     /// `none`, `astar`, `exact`, `replan` or `sensed`, with the default resolution and this
-    /// `lookahead`.
+    /// `lookahead` (none: [`Subgoals::default_lookahead`]).
     ///
     /// # Errors
     /// Another name.
-    pub fn parse(name: &str, lookahead: f64) -> Result<Self, String> {
+    pub fn parse(name: &str, lookahead: Option<f64>) -> Result<Self, String> {
+        let lookahead = lookahead.unwrap_or_else(|| Self::default_lookahead(name));
         match name {
             "none" => Ok(Subgoals::None),
             "astar" => Ok(Subgoals::Astar {
@@ -366,12 +381,21 @@ mod tests {
 
     #[test]
     fn subgoals_and_controls_are_named() {
-        assert_eq!(Subgoals::parse("none", 1.0), Ok(Subgoals::None));
+        assert_eq!(Subgoals::parse("none", Some(1.0)), Ok(Subgoals::None));
         assert_eq!(
-            Subgoals::parse("exact", 2.0),
+            Subgoals::parse("exact", None),
+            Ok(Subgoals::Exact { lookahead: 1.25 })
+        );
+        assert_eq!(
+            Subgoals::parse("sensed", None),
+            Ok(Subgoals::Sensed { lookahead: 1.0 })
+        );
+        assert_eq!(Subgoals::parse("astar", None), Ok(Subgoals::astar()));
+        assert_eq!(
+            Subgoals::parse("exact", Some(2.0)),
             Ok(Subgoals::Exact { lookahead: 2.0 })
         );
-        assert!(Subgoals::parse("rrt", 1.0).unwrap_err().contains("rrt"));
+        assert!(Subgoals::parse("rrt", None).unwrap_err().contains("rrt"));
         assert_eq!(Control::PLAIN.method_name(), "navigator");
         assert_eq!(
             Control::new(Subgoals::exact(), true).method_name(),
