@@ -8,7 +8,7 @@
 //! - `report.html` ([`page`]): the table, these figures and the example episodes step by
 //!   step (animated SVGs), in one self-contained page;
 //! - `metrics_by_speed` (runs at several mover speeds): success, collision and time-out
-//!   rates against the speed, a line per method (`benchmark/speed.rs`);
+//!   rates and SPL against the speed, a line per method (`benchmark/speed.rs`);
 //! - `example_paths`: the kept example episodes ([`Example`]), a panel each: the map, the
 //!   policy methods' paths (the planners' without a policy) and the exact path dashed
 //!   (drawn in `benchmark/examples.rs`).

@@ -1,7 +1,7 @@
 //! `metrics_by_speed` and `metrics_by_count`: a benchmark run at several mover speeds or
 //! counts (`rlpath benchmark --mover-speeds`, `--mover-counts`; groups named `{family}
-//! movers {n} speed {s}`): success, collision and time-out rates against the movers'
-//! speed (or number), a panel each, a line per method, over every other setting.
+//! movers {n} speed {s}`): success, collision and time-out rates and SPL against the
+//! movers' speed (or number), a panel each, a line per method, over every other setting.
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -59,8 +59,9 @@ pub struct SpeedLines {
     setting: Setting,
     methods: Vec<String>,
     speeds: Vec<f64>,
-    /// `rates[measure][method][speed]` in %, measure 0 success, 1 collisions, 2 time-outs.
-    rates: [Vec<Vec<Option<f64>>>; 3],
+    /// `rates[measure][method][speed]`: measure 0 success, 1 collisions, 2 time-outs (in
+    /// %), 3 SPL (the mean, 0 to 1).
+    rates: [Vec<Vec<Option<f64>>>; 4],
 }
 
 const PANEL: (u32, u32) = (560, 430);
@@ -75,7 +76,8 @@ impl SpeedLines {
         if speeds.len() < 2 {
             return None;
         }
-        let measure = |f: fn(&EpisodeResult) -> bool| -> Vec<Vec<Option<f64>>> {
+        // The mean of `f` over each method's episodes at each value, `None` without any.
+        let measure = |f: fn(&EpisodeResult) -> f64| -> Vec<Vec<Option<f64>>> {
             let speed_of = |g: &str| setting.of(g);
             methods
                 .iter()
@@ -87,9 +89,8 @@ impl SpeedLines {
                                 .iter()
                                 .filter(|r| &r.method == m && speed_of(&r.group) == Some(s))
                                 .collect();
-                            (!rs.is_empty()).then(|| {
-                                100.0 * rs.iter().filter(|r| f(r)).count() as f64 / rs.len() as f64
-                            })
+                            (!rs.is_empty())
+                                .then(|| rs.iter().map(|r| f(r)).sum::<f64>() / rs.len() as f64)
                         })
                         .collect()
                 })
@@ -99,23 +100,24 @@ impl SpeedLines {
             setting,
             methods: methods.to_vec(),
             rates: [
-                measure(|r| r.success),
-                measure(|r| r.collided),
-                measure(|r| r.timed_out),
+                measure(|r| if r.success { 100.0 } else { 0.0 }),
+                measure(|r| if r.collided { 100.0 } else { 0.0 }),
+                measure(|r| if r.timed_out { 100.0 } else { 0.0 }),
+                measure(|r| r.spl),
             ],
             speeds,
         })
     }
 
     pub fn size(&self) -> (u32, u32) {
-        Grid::new(1, 3, PANEL, 0).size()
+        Grid::new(1, 4, PANEL, 0).size()
     }
 }
 
 impl Drawable for SpeedLines {
     fn draw_on<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
         let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
-        let grid = Grid::new(1, 3, PANEL, 0);
+        let grid = Grid::new(1, 4, PANEL, 0);
         let (legend, panels) = layout(root, &grid, self.setting.title())?;
         legend_strip(&legend, &legend_of(&self.methods, Sample::LineMarker))?;
         let x = padded_range(self.speeds.iter().copied());
@@ -125,28 +127,41 @@ impl Drawable for SpeedLines {
                 "(a) success",
                 "(b) collisions (movers' strikes and blocked moves)",
                 "(c) time-outs",
+                "(d) SPL (success weighted by path length)",
             ])
             .enumerate()
         {
             let body = caption(panel, name)?;
+            // SPL on its own scale, 0 to 1; the rates in % of the episodes.
+            let (top, y_desc) = if k == 3 {
+                (1.0, "SPL")
+            } else {
+                (100.0, "episodes (%)")
+            };
             let mut chart = ChartBuilder::on(&body)
                 .margin(10)
                 .margin_right(20)
                 .x_label_area_size(48)
                 .y_label_area_size(60)
-                .build_cartesian_2d(x.0..x.1, -4f64..104.0)
+                .build_cartesian_2d(x.0..x.1, -0.04 * top..1.04 * top)
                 .map_err(err)?;
             chart
                 .configure_mesh()
                 .x_desc(self.setting.axis())
-                .y_desc("episodes (%)")
+                .y_desc(y_desc)
                 .x_labels(self.speeds.len().max(2))
                 .y_labels(6)
                 .x_label_formatter(&|v| match self.setting {
                     Setting::Speed => format!("{v:.2}"),
                     Setting::Count => format!("{v:.0}"),
                 })
-                .y_label_formatter(&|v| format!("{v:.0}"))
+                .y_label_formatter(&|v| {
+                    if k == 3 {
+                        format!("{v:.1}")
+                    } else {
+                        format!("{v:.0}")
+                    }
+                })
                 .label_style((FONT_FAMILY, 14))
                 .axis_desc_style((FONT_FAMILY, 15))
                 .light_line_style(WHITE)
@@ -171,6 +186,50 @@ impl Drawable for SpeedLines {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn episode(method: &str, group: &str, success: bool, spl: f64) -> EpisodeResult {
+        EpisodeResult {
+            method: method.into(),
+            group: group.into(),
+            map: group.into(),
+            index: 0,
+            start_x: 1.0,
+            start_y: 1.0,
+            goal_x: 5.0,
+            goal_y: 5.0,
+            success,
+            struck: false,
+            collided: !success,
+            timed_out: false,
+            path_length: 6.0,
+            path_to_region: 5.5,
+            optimal_length: 5.7,
+            optimal_to_region: 5.2,
+            published_length: None,
+            spl,
+            steps: 7,
+            seconds_per_decision: 1e-5,
+        }
+    }
+
+    #[test]
+    fn each_panel_is_the_mean_over_a_methods_episodes_at_a_speed() {
+        let rs = vec![
+            episode("a", "sparse speed 0.25", true, 0.9),
+            episode("a", "rooms speed 0.25", false, 0.0),
+            episode("a", "sparse speed 1", true, 0.6),
+            episode("b", "sparse speed 1", true, 0.8),
+        ];
+        let methods = vec!["a".to_string(), "b".to_string()];
+        let lines = SpeedLines::new(&rs, &methods, Setting::Speed).expect("two speeds");
+        assert_eq!(lines.speeds, vec![0.25, 1.0]);
+        assert_eq!(lines.rates[0][0], vec![Some(50.0), Some(100.0)]);
+        assert_eq!(lines.rates[1][0], vec![Some(50.0), Some(0.0)]);
+        assert_eq!(lines.rates[3][0], vec![Some(0.45), Some(0.6)]);
+        // A method without episodes at a speed has no point there.
+        assert_eq!(lines.rates[3][1], vec![None, Some(0.8)]);
+        assert_eq!(lines.rates[2][1], vec![None, Some(0.0)]);
+    }
 
     #[test]
     fn speeds_come_from_group_names() {
