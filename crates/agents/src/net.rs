@@ -107,9 +107,27 @@ impl Net {
     }
 
     /// Forward pass over `batch` rows of `x`; the result is in `self.out[..batch * out]`.
-    /// The largest batch [`Net::forward`] takes (its workspace's).
-    pub fn max_batch(&self) -> usize {
-        self.work.max_batch()
+    /// [`Net::forward`] over `rows` rows of `row_len` numbers each (`x` row after row),
+    /// in batches of at most the workspace's size: `f(row, output)` for every row, in
+    /// order.
+    pub fn forward_rows(
+        &mut self,
+        x: &[f32],
+        rows: usize,
+        row_len: usize,
+        mut f: impl FnMut(usize, &[f32]),
+    ) {
+        let o = self.mlp.out_dim();
+        let chunk = self.work.max_batch().max(1);
+        let mut done = 0;
+        while done < rows {
+            let k = chunk.min(rows - done);
+            let y = self.forward(&x[done * row_len..(done + k) * row_len], k);
+            for (r, out) in y.chunks_exact(o).enumerate() {
+                f(done + r, out);
+            }
+            done += k;
+        }
     }
 
     pub fn forward(&mut self, x: &[f32], batch: usize) -> &[f32] {

@@ -379,14 +379,23 @@ impl Sac {
     }
 }
 
+/// The network of greedy actions: the averaged actor when there is one, else the actor.
+fn greedy_net<'a>(average: &'a mut Option<Net>, actor: &'a mut Net) -> &'a mut Net {
+    match average {
+        Some(avg) => avg,
+        None => actor,
+    }
+}
+
 impl Sac {
     /// The actor's output (means and log-stds) for one input, into `self.head`: the
     /// actor's being trained when exploring, else the averaged actor's when there is one.
     fn policy_head(&mut self, obs: &[f32], explore: bool) {
         let a = self.act_dim;
-        let net = match &mut self.average {
-            Some(avg) if !explore => avg,
-            _ => &mut self.actor.net,
+        let net = if explore {
+            &mut self.actor.net
+        } else {
+            greedy_net(&mut self.average, &mut self.actor.net)
         };
         self.head[..2 * a].copy_from_slice(net.forward(obs, 1));
     }
@@ -436,21 +445,9 @@ impl Agent for Sac {
 
     fn act_greedy_rows(&mut self, obs: &[f32], rows: usize, out: &mut [f32]) {
         let (a, n) = (self.act_dim, self.obs_dim);
-        let net = match &mut self.average {
-            Some(avg) => avg,
-            None => &mut self.actor.net,
-        };
-        let chunk = net.max_batch().max(1);
-        let mut done = 0;
-        while done < rows {
-            let k = chunk.min(rows - done);
-            let head = net.forward(&obs[done * n..(done + k) * n], k);
-            for (r, h) in head.chunks_exact(2 * a).enumerate() {
-                let at = (done + r) * a;
-                squash::mode(h, a, &mut out[at..at + a]);
-            }
-            done += k;
-        }
+        greedy_net(&mut self.average, &mut self.actor.net).forward_rows(obs, rows, n, |r, head| {
+            squash::mode(head, a, &mut out[r * a..(r + 1) * a]);
+        });
     }
 
     fn act_with_noise(&mut self, obs: &[f32], noise: &[f32], out: &mut [f32]) {

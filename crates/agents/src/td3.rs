@@ -224,14 +224,9 @@ impl Agent for Td3 {
 
     fn act_greedy_rows(&mut self, obs: &[f32], rows: usize, out: &mut [f32]) {
         let (a, n) = (self.act_dim, self.obs_dim);
-        let chunk = self.actor.net.max_batch().max(1);
-        let mut done = 0;
-        while done < rows {
-            let k = chunk.min(rows - done);
-            let mu = self.actor.net.forward(&obs[done * n..(done + k) * n], k);
-            out[done * a..(done + k) * a].copy_from_slice(&mu[..k * a]);
-            done += k;
-        }
+        self.actor.net.forward_rows(obs, rows, n, |r, mu| {
+            out[r * a..(r + 1) * a].copy_from_slice(&mu[..a]);
+        });
     }
 
     fn act_with_noise(&mut self, obs: &[f32], noise: &[f32], out: &mut [f32]) {

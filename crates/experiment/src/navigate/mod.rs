@@ -202,7 +202,7 @@ impl Navigator {
 
     /// Whether greedy decisions are averaged over the square's eight symmetries (the
     /// default; [`symmetric`]): where the observation can be turned (the transferable
-    /// `ego` one) and the moves are 2-D. Off, each decision is the policy's own, as
+    /// `ego` one). Off, each decision is the policy's own, as
     /// `rlpath eval` and Python's `Policy.act` give it.
     pub fn set_symmetric(&mut self, on: bool) {
         self.symmetric = on;
@@ -303,10 +303,7 @@ impl Navigator {
         let mut trajectory = vec![env.position()];
         let mut decision_seconds = 0.0;
         let mut shielded = 0u32;
-        let mut symmetric = self
-            .symmetric
-            .then(|| Symmetric::for_inputs(env.observation_builder(), n, env.action_dim()))
-            .flatten();
+        let mut symmetric = self.is_symmetric().then(|| Symmetric::new(n));
         self.rng = Streams::new(self.config.seed).act;
         loop {
             // A standstill: the last STALL_STEPS positions all within STALL_RADIUS of
@@ -345,23 +342,21 @@ impl Navigator {
             };
             let t = Instant::now();
             let p = env.position();
-            // What the policy is told to go to instead of the goal (none: the goal), and
-            // whether its step stops there (a carrot on a path planned in advance).
-            let mut stop_at = None;
-            let target = match (sensed_target, path.as_mut(), control.subgoals) {
-                (Some(target), _, _) => Some(target),
-                (None, Some((carrot, lookahead, _)), _) => {
-                    stop_at = Some(carrot.next(map, p, *lookahead));
-                    stop_at
-                }
-                (None, None, Subgoals::Replan { lookahead }) => Some(replan_carrot(
+            // The carrot on a path planned in advance: the policy's step stops there.
+            let stop_at = path
+                .as_mut()
+                .map(|(carrot, lookahead, _)| carrot.next(map, p, *lookahead));
+            // What the policy is told to go to instead of the goal (none: the goal).
+            let target = match (sensed_target.or(stop_at), control.subgoals) {
+                (Some(target), _) => Some(target),
+                (None, Subgoals::Replan { lookahead }) => Some(replan_carrot(
                     map,
                     p,
                     goal,
                     f64::from(env.steps()),
                     lookahead,
                 )),
-                (None, None, _) => None,
+                (None, _) => None,
             };
             match target {
                 Some(target) => {

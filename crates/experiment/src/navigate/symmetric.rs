@@ -14,6 +14,9 @@
 use rlpath_agents::Agent;
 use rlpath_env::obs::{Dihedral, ObservationBuilder};
 
+/// PathWorld's moves are 2-D (`Env::action_dim`).
+const MOVE_DIM: usize = 2;
+
 /// Buffers for one episode's symmetric decisions: the eight images of an input and the
 /// eight moves chosen for them.
 pub(super) struct Symmetric {
@@ -22,18 +25,13 @@ pub(super) struct Symmetric {
 }
 
 impl Symmetric {
-    /// Buffers for inputs of `input_len` numbers and 2-D moves; `None` when `builder`'s
-    /// inputs cannot be turned (an observation with absolute positions, say), or the
-    /// moves are not 2-D.
-    pub(super) fn for_inputs(
-        builder: &ObservationBuilder,
-        input_len: usize,
-        act_dim: usize,
-    ) -> Option<Self> {
-        (builder.check_dihedral().is_ok() && act_dim == 2).then(|| Self {
+    /// Buffers for inputs of `input_len` numbers, of an observation that can be turned
+    /// (`ObservationBuilder::check_dihedral`; [`super::Navigator::is_symmetric`] asks).
+    pub(super) fn new(input_len: usize) -> Self {
+        Self {
             images: vec![0.0; 8 * input_len],
-            moves: vec![0.0; 8 * act_dim],
-        })
+            moves: vec![0.0; 8 * MOVE_DIM],
+        }
     }
 
     /// The mean over the eight symmetries `g` of `g^-1` applied to the greedy move for
@@ -51,8 +49,8 @@ impl Symmetric {
             builder.transform(Dihedral::from_index(i as u8), image);
         }
         agent.act_greedy_rows(&self.images, 8, &mut self.moves);
-        let mut mean = [0.0f32; 2];
-        for (i, m) in self.moves.chunks_exact(2).enumerate() {
+        let mut mean = [0.0f32; MOVE_DIM];
+        for (i, m) in self.moves.chunks_exact(MOVE_DIM).enumerate() {
             let back = Dihedral::from_index(i as u8).inverse().vector([m[0], m[1]]);
             mean[0] += back[0];
             mean[1] += back[1];
@@ -88,8 +86,8 @@ mod tests {
         )
         .expect("an environment");
         let (od, n) = (env.observation_dim(), env.obs_dim());
-        let mut sym = Symmetric::for_inputs(env.observation_builder(), n, 2)
-            .expect("the ego observation turns");
+        assert!(env.observation_builder().check_dihedral().is_ok());
+        let mut sym = Symmetric::new(n);
         let mut moved_from_plain = 0.0f32;
         for (start, goal) in [((1.0, 1.0), (18.0, 10.0)), ((9.0, 10.0), (3.0, 16.0))] {
             let (start, goal) = (Point::new(start.0, start.1), Point::new(goal.0, goal.1));

@@ -133,7 +133,8 @@ impl Drawable for SpeedLines {
         {
             let body = caption(panel, name)?;
             // SPL on its own scale, 0 to 1; the rates in % of the episodes.
-            let (top, y_desc) = if k == 3 {
+            let spl = k == 3;
+            let (top, y_desc) = if spl {
                 (1.0, "SPL")
             } else {
                 (100.0, "episodes (%)")
@@ -155,13 +156,7 @@ impl Drawable for SpeedLines {
                     Setting::Speed => format!("{v:.2}"),
                     Setting::Count => format!("{v:.0}"),
                 })
-                .y_label_formatter(&|v| {
-                    if k == 3 {
-                        format!("{v:.1}")
-                    } else {
-                        format!("{v:.0}")
-                    }
-                })
+                .y_label_formatter(&|v| format!("{v:.*}", usize::from(spl)))
                 .label_style((FONT_FAMILY, 14))
                 .axis_desc_style((FONT_FAMILY, 15))
                 .light_line_style(WHITE)
