@@ -1,17 +1,47 @@
 //! [`shortcut_path`]: a path shortened by straight cuts wherever the map allows them.
 //!
 //! A post-processing of a path the robot took (say, a learned policy's greedy episode),
-//! not what the robot did: from each kept point the path jumps to the farthest later point
-//! it can reach in a straight collision-free line ([`Map::segment_free`], the exact test of
-//! every move). The result is never longer than the path (triangle inequality), starts and
-//! ends where it does, and is collision-free if the path was. Reported beside the path
-//! itself, labelled as such.
+//! not what the robot did, in three passes, each cut checked with [`Map::segment_free`],
+//! the exact test of every move:
+//! 1. from each kept point the path jumps to the farthest later point it can reach in a
+//!    straight line;
+//! 2. splices between points *along* the path's segments (not only its corners): two
+//!    points a given arc length apart, drawn by a fixed-seed generator (ChaCha8) at every scale from
+//!    a hundredth of the path to a third of it, are joined by a straight line where it is
+//!    free, which pulls each bend in towards the obstacle it goes round (the randomised
+//!    shortcutting of sampling-based planners, OMPL's `PathSimplifier::shortcutPath`);
+//! 3. every corner whose neighbours see each other is dropped.
+//!
+//! The result is never longer than the path (each cut replaces a stretch by a straight
+//! line), starts and ends where it does, is collision-free if the path was, and depends on
+//! nothing but the path and the map. It keeps the path's way round each obstacle, so a
+//! path that took the long way stays long. Reported beside the path itself, labelled as
+//! such.
 
 use crate::map::Map;
-use crate::math::Point;
+use crate::math::{polyline_length, Point};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+/// Splices tried in pass 2. A path of the held-out maps has 3-40 corners after pass 1;
+/// each splice tried costs three segment tests.
+const SPLICE_TRIES: usize = 3000;
+/// The shortest and longest arc length between a splice's two points, as fractions of
+/// the path's length; drawn log-uniformly between them.
+const SPLICE_SPAN: (f64, f64) = (0.003, 0.33);
+/// The seed of the splices' draws (ChaCha8, whose stream is fixed by its seed).
+const SPLICE_SEED: u64 = 15;
 
 /// The shortcut form of `path` on `map`. See the [module docs](self).
 pub fn shortcut_path(map: &Map, path: &[Point]) -> Vec<Point> {
+    let mut out = straight_cuts(map, path);
+    splice(map, &mut out);
+    drop_free_corners(map, &mut out);
+    out
+}
+
+/// Pass 1: from each kept point to the farthest later point seen in a straight line.
+fn straight_cuts(map: &Map, path: &[Point]) -> Vec<Point> {
     let Some(&first) = path.first() else {
         return Vec::new();
     };
@@ -28,6 +58,66 @@ pub fn shortcut_path(map: &Map, path: &[Point]) -> Vec<Point> {
         i = j;
     }
     out
+}
+
+/// Pass 2: straight splices between points along the segments (module docs).
+fn splice(map: &Map, path: &mut Vec<Point>) {
+    if path.len() < 3 {
+        return;
+    }
+    let mut rng = ChaCha8Rng::seed_from_u64(SPLICE_SEED);
+    let (lo, hi) = (SPLICE_SPAN.0.ln(), SPLICE_SPAN.1.ln());
+    for _ in 0..SPLICE_TRIES {
+        let total = polyline_length(path);
+        if total <= 0.0 {
+            return;
+        }
+        let span = total * (lo + (hi - lo) * rng.random::<f64>()).exp();
+        let from = rng.random::<f64>() * (total - span).max(0.0);
+        let (Some((i, a)), Some((j, b))) = (locate(path, from), locate(path, from + span)) else {
+            continue;
+        };
+        // Points on one segment, or on neighbouring ones with the corner between them
+        // cut by nothing: j must lie past i's segment.
+        if j <= i {
+            continue;
+        }
+        if map.segment_free(a, b)
+            && map.segment_free(path[i], a)
+            && map.segment_free(b, path[j + 1])
+        {
+            // path[..=i], a, b, path[j + 1..]
+            path.splice(i + 1..=j, [a, b]);
+        }
+    }
+}
+
+/// The segment `i` (from `path[i]` to `path[i + 1]`) holding the point at arc length `s`,
+/// and that point.
+fn locate(path: &[Point], s: f64) -> Option<(usize, Point)> {
+    let mut walked = 0.0;
+    for (i, w) in path.windows(2).enumerate() {
+        let len = w[0].dist(w[1]);
+        if s <= walked + len && len > 0.0 {
+            let t = ((s - walked) / len).clamp(0.0, 1.0);
+            return Some((i, w[0] + (w[1] - w[0]) * t));
+        }
+        walked += len;
+    }
+    None
+}
+
+/// Pass 3: drops each corner whose two neighbours are joined by a free line, until none is.
+fn drop_free_corners(map: &Map, path: &mut Vec<Point>) {
+    let mut i = 1;
+    while i + 1 < path.len() {
+        if map.segment_free(path[i - 1], path[i + 1]) {
+            path.remove(i);
+            i = i.saturating_sub(1).max(1);
+        } else {
+            i += 1;
+        }
+    }
 }
 
 #[cfg(test)]

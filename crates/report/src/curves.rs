@@ -257,7 +257,8 @@ pub fn render_curves(curves: &Curves<'_>, out: &Path) -> Result<(), RenderError>
 }
 
 /// The two figures of a finished run, in its directory: `path.png` (the final greedy path
-/// over the map, the exact shortest path dashed) and `curves.png` (these curves from its
+/// over the map, after shortcut smoothing too when it succeeded, the exact shortest path
+/// dashed) and `curves.png` (these curves from its
 /// records). `rlpath train` and `rlpath.train` both draw them; returns their paths.
 ///
 /// # Errors
@@ -272,13 +273,23 @@ pub fn draw_run_figures(
     use rlpath_train::files::{CURVES_FIGURE, PATH_FIGURE};
     let summary = &outcome.summary;
     let plot = rundir.path().join(PATH_FIGURE);
-    let overlay = crate::render::PathOverlay {
+    let mut overlays = vec![crate::render::PathOverlay {
         label: summary.algo.clone(),
         points: outcome.final_rollout.waypoints.clone(),
         color: crate::figures::color(0),
         dashed: false,
-    };
-    crate::figures::paths::render_with_exact(map, vec![overlay], Some(optimal), None, &plot)?;
+    }];
+    // The post-processed path where the summary has one (a success on a static map),
+    // labelled as such.
+    if summary.final_shortcut_length.is_some() {
+        overlays.push(crate::render::PathOverlay {
+            label: "after shortcut smoothing".to_string(),
+            points: rlpath_map::shortcut_path(map, &outcome.final_rollout.waypoints),
+            color: crate::figures::color(1),
+            dashed: false,
+        });
+    }
+    crate::figures::paths::render_with_exact(map, overlays, Some(optimal), None, &plot)?;
     let curves_png = rundir.path().join(CURVES_FIGURE);
     let returns: Vec<f64> = rundir.episodes().iter().map(|e| e.ret).collect();
     let steps: Vec<f64> = rundir

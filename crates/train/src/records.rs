@@ -124,8 +124,9 @@ pub struct Summary {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub final_spl: Option<f64>,
     /// One map, `final_success`: the final path's length after shortcut smoothing
-    /// ([`rlpath_map::shortcut_path`]: straight cuts wherever the exact collision test
-    /// allows), a post-processing of the greedy path, not what the policy did. None on a
+    /// ([`rlpath_map::shortcut_path`]: straight cuts and splices wherever the exact
+    /// collision test allows, which pull the path taut round the obstacles it passes), a
+    /// post-processing of the greedy path, not what the policy did. None on a
     /// map with movers (the cuts are tested against the static map only).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub final_shortcut_length: Option<f64>,

@@ -5,6 +5,7 @@ use std::process::ExitCode;
 use std::sync::Arc;
 
 use anyhow::Context;
+use rlpath_map::{polyline_length, shortcut_path};
 use rlpath_planners::{load_validated_map, validate_reachable};
 use rlpath_train::files::Which;
 use rlpath_train::{saved_run_rollout, SavedRun};
@@ -48,14 +49,15 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let optimal = validate_reachable(&saved.map)?;
     let map = Arc::new(saved.map.clone());
     let r = saved_run_rollout(&saved, optimal.length)?;
+    // The post-processed path, of a success only (as `summary.json`'s
+    // `final_shortcut_length`).
+    let shortcut = r.success().then(|| shortcut_path(&map, &r.waypoints));
     if let Some(out) = &args.plot {
-        draw_paths(
-            &map,
-            &[(PathKind::Learned(saved.algo.name()), r.waypoints.clone())],
-            Some(&optimal.waypoints),
-            None,
-            out,
-        )?;
+        let mut paths = vec![(PathKind::Learned(saved.algo.name()), r.waypoints.clone())];
+        if let Some(cut) = &shortcut {
+            paths.push((PathKind::Shortcut, cut.clone()));
+        }
+        draw_paths(&map, &paths, Some(&optimal.waypoints), None, out)?;
     }
     if let Some(out) = &args.animate {
         animate(&map, &r.trajectory, saved.algo.name(), out)?;
@@ -74,7 +76,9 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             "return": r.ret,
             "path_length": r.path_length,
             "optimal_length": optimal.length,
+            "shortcut_length": shortcut.as_deref().map(polyline_length),
             "waypoints": waypoints_json(&r.waypoints),
+            "shortcut_waypoints": shortcut.as_deref().map(waypoints_json),
             "plot": args.plot.as_ref().map(|p| p.display().to_string()),
             "animation": args.animate.as_ref().map(|p| p.display().to_string()),
         }));
@@ -98,6 +102,13 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             "  path length  {:.3} (optimal {:.3})",
             r.path_length, optimal.length
         );
+        if let Some(cut) = &shortcut {
+            println!(
+                "  shortcut     {:.3} (the path after shortcut smoothing: a post-processing, \
+                 not what the policy drove)",
+                polyline_length(cut)
+            );
+        }
         println!("  waypoints    {}", r.waypoints.len());
         for (i, p) in r.waypoints.iter().enumerate() {
             println!("    {i:>3}  {}", fmt_point(*p));

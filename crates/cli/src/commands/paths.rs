@@ -10,6 +10,8 @@ use rlpath_report::render::{PathOverlay, Shading};
 pub enum PathKind<'a> {
     /// A learned policy's greedy path, labelled with the algorithm.
     Learned(&'a str),
+    /// A path after [`rlpath_map::shortcut_path`]'s smoothing, labelled as such.
+    Shortcut,
 }
 
 /// Draws `paths` over `map`, with the exact shortest path dashed when given, over
@@ -27,6 +29,7 @@ pub fn draw_paths(
         .map(|(i, (kind, pts))| PathOverlay {
             label: match kind {
                 PathKind::Learned(name) => (*name).to_string(),
+                PathKind::Shortcut => "after shortcut smoothing".to_string(),
             },
             points: pts.clone(),
             color: color(i),

@@ -280,8 +280,8 @@ pub fn print_summary(s: &Summary, dir: &std::path::Path) {
     }
     if let Some(cut) = s.final_shortcut_length {
         println!(
-            "  shortcut path      {cut:.3} (ratio {:.4}; the final path with straight cuts \
-             where the map allows, a post-processing)",
+            "  shortcut path      {cut:.3} (ratio {:.4}; the final path pulled taut by straight \
+             cuts where the map allows, a post-processing)",
             cut / s.optimal_path_length
         );
     }

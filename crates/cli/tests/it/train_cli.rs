@@ -75,6 +75,19 @@ fn train_writes_a_complete_run_directory_and_eval_reads_it() {
         "eval agrees with the end of training"
     );
     assert_eq!(v["path_length"], s["final_path_length"]);
+    // The smoothed path of a success, as the summary has it, never longer; none otherwise.
+    assert_eq!(v["shortcut_length"], s["final_shortcut_length"]);
+    if success {
+        let cut = v["shortcut_length"]
+            .as_f64()
+            .expect("a shortcut on success");
+        assert!(cut <= v["path_length"].as_f64().expect("path") + 1e-12);
+        assert!(v["shortcut_waypoints"]
+            .as_array()
+            .is_some_and(|w| w.len() >= 2));
+    } else {
+        assert!(v["shortcut_length"].is_null());
+    }
     // On another map, with a plot of the path.
     let plot = dir.join("other.png");
     let out = rlpath()

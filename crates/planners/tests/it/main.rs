@@ -8,3 +8,4 @@ mod fuzz_map;
 mod movingai;
 mod proptest_planners;
 mod proptest_visibility;
+mod shortcut;

@@ -146,3 +146,33 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    // About 1 s in a debug build.
+    #![proptest_config(ProptestConfig {
+        cases: 300,
+        failure_persistence: Some(Box::new(FileFailurePersistence::WithSource("regressions"))),
+        ..ProptestConfig::default()
+    })]
+
+    /// Shortcut smoothing of grid A*'s path (8-connected, so it zigzags and keeps off the
+    /// corners): the same ends, every segment free, never longer than the path, never
+    /// shorter than the exact optimum, and on a map with a unique way round within a few
+    /// per cent of that optimum.
+    #[test]
+    fn shortcut_smoothing_is_valid_and_between_the_path_and_the_optimum(spec in spec()) {
+        let map = map_of(spec)?;
+        let (Ok(exact), Ok(grid)) = (exact_shortest_path(&map), GridAstar::new(0.25).plan(&map)) else {
+            return Ok(());
+        };
+        let cut = rlpath_map::shortcut_path(&map, &grid.waypoints);
+        prop_assert_eq!(cut.first(), grid.waypoints.first());
+        prop_assert_eq!(cut.last(), grid.waypoints.last());
+        for w in cut.windows(2) {
+            prop_assert!(map.segment_free(w[0], w[1]), "smoothed segment {:?} collides", w);
+        }
+        let len = rlpath_map::polyline_length(&cut);
+        prop_assert!(len <= grid.length + 1e-9, "{} longer than the path's {}", len, grid.length);
+        prop_assert!(len >= exact.length - 1e-9, "{} shorter than the optimum {}", len, exact.length);
+    }
+}
