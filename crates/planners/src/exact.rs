@@ -21,6 +21,7 @@ use std::collections::HashSet;
 use crate::cost::Cost;
 use crate::error::Error;
 use crate::plan::{Plan, Planner};
+use crate::sight::Sight;
 use crate::visibility::ObstacleIndex;
 
 /// The exact shortest-path planner (visibility graph + A*). See [`exact_shortest_path`].
@@ -56,13 +57,20 @@ impl Planner for ExactPlanner {
 /// goal is unreachable.
 pub fn exact_shortest_path(map: &Map) -> Result<Plan, Error> {
     let index = ObstacleIndex::new(map);
-    search(map, |p, q| index.segment_free(p, q))
+    search(map, |p, q| index.segment_free(p, q), Some(&index))
 }
 
 /// A* over the visibility graph, edges tested with `segment_free` (which must answer as
-/// [`Map::segment_free`]).
-fn search(map: &Map, segment_free: impl Fn(Point, Point) -> bool) -> Result<Plan, Error> {
+/// [`Map::segment_free`]); with `index`, only to the nodes [`Sight`] says may be seen,
+/// which are all those `segment_free` accepts, in the same order.
+fn search(
+    map: &Map,
+    segment_free: impl Fn(Point, Point) -> bool,
+    index: Option<&ObstacleIndex<'_>>,
+) -> Result<Plan, Error> {
     let nodes = visibility_nodes(map);
+    let mut sight = index.map(|ix| (ix, Sight::new(ix, &nodes)));
+    let mut near = Vec::new();
     let goal = map.goal();
     let mut expanded = 0usize;
     let found = astar(
@@ -70,12 +78,17 @@ fn search(map: &Map, segment_free: impl Fn(Point, Point) -> bool) -> Result<Plan
         |&i: &usize| {
             expanded += 1;
             let p = nodes[i];
-            let free = &segment_free;
-            nodes
-                .iter()
-                .enumerate()
-                .filter(move |&(j, &q)| j != i && free(p, q))
-                .map(move |(j, &q)| (j, Cost(p.dist(q))))
+            match &mut sight {
+                Some((ix, s)) => s.candidates(ix, &nodes, p, &mut near),
+                None => {
+                    near.clear();
+                    near.extend(0..nodes.len());
+                }
+            }
+            near.iter()
+                .filter(|&&j| j != i && segment_free(p, nodes[j]))
+                .map(|&j| (j, Cost(p.dist(nodes[j]))))
+                .collect::<Vec<_>>()
         },
         |&i: &usize| Cost(nodes[i].dist(goal)),
         |&i: &usize| i == GOAL,
@@ -92,10 +105,12 @@ const GOAL: usize = 1;
 
 /// Start, goal, then every distinct free corner of the grown obstacles.
 fn visibility_nodes(map: &Map) -> Vec<Point> {
+    // The index answers exactly as `Map::point_free`, without testing every obstacle.
+    let index = ObstacleIndex::new(map);
     let mut nodes = vec![map.start(), map.goal()];
     let mut seen: HashSet<(u64, u64)> = nodes.iter().map(|p| key(*p)).collect();
     for corner in map.grown_obstacles().iter().flat_map(|g| g.corners()) {
-        if map.point_free(corner) && seen.insert(key(corner)) {
+        if index.point_free(corner) && seen.insert(key(corner)) {
             nodes.push(corner);
         }
     }
@@ -250,7 +265,7 @@ mod tests {
                     continue;
                 };
                 assert!(map.grown_obstacles().len() >= 32, "the index is in use");
-                let plain = search(&map, |p, q| map.segment_free(p, q));
+                let plain = search(&map, |p, q| map.segment_free(p, q), None);
                 assert_eq!(
                     exact_shortest_path(&map),
                     plain,

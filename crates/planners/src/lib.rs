@@ -42,6 +42,7 @@ pub mod plan;
 pub mod prm;
 pub mod reactive;
 pub mod rrt_star;
+mod sight;
 #[cfg(test)]
 mod testing;
 pub mod validate;

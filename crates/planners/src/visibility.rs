@@ -28,12 +28,13 @@
 //! as [`Map::segment_free`] does.
 
 use rlpath_map::{Map, Point, Rect, Segment};
-use std::cell::OnceCell;
+use std::cell::{OnceCell, RefCell};
 use std::collections::{BinaryHeap, HashMap};
 
 use crate::cost::Open;
 use crate::error::Error;
 use crate::plan::Plan;
+use crate::sight::Sight;
 
 /// The planner name of plans found on the visibility graph.
 pub(crate) const PLANNER_NAME: &str = "exact";
@@ -127,6 +128,53 @@ impl Buckets {
         };
         let idx = |v: f64| (((v - o) / self.size).floor().max(0.0) as usize).min(n - 1);
         (idx(a - self.margin), idx(z + self.margin))
+    }
+
+    /// Calls `f` with every rectangle in the buckets at Chebyshev distance `ring` (in
+    /// buckets) from the bucket of `p` that `keep` accepts (given the bucket's square; a
+    /// rectangle may come more than once); returns whether any such bucket exists.
+    fn ring(
+        &self,
+        p: Point,
+        ring: usize,
+        mut keep: impl FnMut(Rect) -> bool,
+        mut f: impl FnMut(usize),
+    ) -> bool {
+        let (c, _) = self.span(p.x, p.x, true);
+        let (r, _) = self.span(p.y, p.y, false);
+        let (c, r, k) = (c as isize, r as isize, ring as isize);
+        let (cols, rows) = (self.cols as isize, self.rows as isize);
+        if c - k < 0 && r - k < 0 && c + k >= cols && r + k >= rows {
+            return false;
+        }
+        let mut visit = |col: isize, row: isize| {
+            if (0..cols).contains(&col) && (0..rows).contains(&row) {
+                let (x, y) = (
+                    self.origin.x + col as f64 * self.size,
+                    self.origin.y + row as f64 * self.size,
+                );
+                if !keep(Rect::new(x, y, x + self.size, y + self.size)) {
+                    return;
+                }
+                let b = row as usize * self.cols + col as usize;
+                for &i in &self.items[self.start[b]..self.start[b + 1]] {
+                    f(i as usize);
+                }
+            }
+        };
+        if k == 0 {
+            visit(c, r);
+            return true;
+        }
+        for col in c - k..=c + k {
+            visit(col, r - k);
+            visit(col, r + k);
+        }
+        for row in r - k + 1..r + k {
+            visit(c - k, row);
+            visit(c + k, row);
+        }
+        true
     }
 
     /// Calls `f` with every rectangle in a bucket the segment `p -> q` passes (a
@@ -242,6 +290,30 @@ impl<'m> ObstacleIndex<'m> {
         (free(0, qy) || free(-qx, qy)) && (free(qx, 0) || free(qx, -qy))
     }
 
+    /// The side of the obstacle buckets (None: no buckets, few obstacles).
+    pub(crate) fn bucket_size(&self) -> Option<f64> {
+        self.grid.as_ref().map(|g| g.size)
+    }
+
+    /// Calls `f` with every grown obstacle in the buckets at Chebyshev distance `ring`
+    /// from the bucket of `p` that `keep` accepts, given the bucket's square (an obstacle
+    /// may come more than once, and in more than one ring); returns whether any such
+    /// bucket exists. Always false without buckets.
+    pub(crate) fn ring(
+        &self,
+        p: Point,
+        ring: usize,
+        keep: impl FnMut(Rect) -> bool,
+        f: impl FnMut(usize),
+    ) -> bool {
+        self.grid.as_ref().is_some_and(|g| g.ring(p, ring, keep, f))
+    }
+
+    /// The map the index is of.
+    pub(crate) fn map(&self) -> &'m Map {
+        self.map
+    }
+
     /// Exactly [`Map::point_free`]`(p)`.
     pub fn point_free(&self, p: Point) -> bool {
         let Some(grid) = &self.grid else {
@@ -284,6 +356,8 @@ pub struct VisibilityGraph<'m> {
     pub(crate) tangents: Vec<Tangents>,
     /// Per corner, once computed: the corners it sees along tangent edges, with lengths.
     edges: Vec<OnceCell<Vec<(u32, f64)>>>,
+    /// Which corners a point may see (all those it does see, in node order).
+    sight: RefCell<Sight>,
 }
 
 fn key(p: Point) -> (u64, u64) {
@@ -325,12 +399,14 @@ impl<'m> VisibilityGraph<'m> {
             }
         }
         let edges = nodes.iter().map(|_| OnceCell::new()).collect();
+        let sight = RefCell::new(Sight::new(&index, &nodes));
         Self {
             map,
             index,
             nodes,
             tangents,
             edges,
+            sight,
         }
     }
 
@@ -344,12 +420,22 @@ impl<'m> VisibilityGraph<'m> {
         self.map
     }
 
+    /// The nodes `p` may see, ascending ([`Sight::candidates`]).
+    fn near(&self, p: Point) -> Vec<usize> {
+        let mut out = Vec::new();
+        self.sight
+            .borrow_mut()
+            .candidates(&self.index, &self.nodes, p, &mut out);
+        out
+    }
+
     /// The corners node `i` sees along tangent edges (computed once).
     pub(crate) fn corner_edges(&self, i: usize) -> &[(u32, f64)] {
         self.edges[i].get_or_init(|| {
             let p = self.nodes[i];
             let t = self.tangents[i];
-            (0..self.nodes.len())
+            self.near(p)
+                .into_iter()
                 .filter(|&j| j != i)
                 .filter_map(|j| {
                     let q = self.nodes[j];
@@ -419,7 +505,8 @@ impl<'m> VisibilityGraph<'m> {
             }
             if u == s {
                 // The first expansion: nothing else is closed yet.
-                for (j, &q) in self.nodes.iter().enumerate() {
+                for j in self.near(p) {
+                    let q = self.nodes[j];
                     if self.tangents[j].allows(q - p) && self.index.segment_free(p, q) {
                         relax(&mut heap, &mut g, u, j, p.dist(q));
                     }
