@@ -23,6 +23,7 @@ use std::f64::consts::SQRT_2;
 use crate::cost::Cost;
 use crate::error::Error;
 use crate::plan::{Plan, Planner};
+use crate::visibility::ObstacleIndex;
 
 /// The largest grid [`GridAstar`] builds; a finer resolution is an
 /// [`InvalidConfig`](crate::ErrorKind::InvalidConfig) error rather than a memory blow-up.
@@ -75,6 +76,9 @@ impl Planner for GridAstar {
 /// The grid over one map.
 struct Grid<'m> {
     map: &'m Map,
+    /// The collision test of every move: exactly [`Map::segment_free`], through buckets
+    /// of the obstacles on maps with many of them.
+    index: ObstacleIndex<'m>,
     origin: Point,
     max: Point,
     res: f64,
@@ -125,6 +129,7 @@ impl<'m> Grid<'m> {
         }
         Ok(Self {
             map,
+            index: ObstacleIndex::new(map),
             origin: bounds.min,
             max: bounds.max,
             res,
@@ -162,7 +167,7 @@ impl<'m> Grid<'m> {
         MOVES.iter().filter_map(move |&(di, dj)| {
             let n = self.id(i + di, j + dj)?;
             let q = self.point(n);
-            self.map.segment_free(p, q).then(|| (n, Cost(p.dist(q))))
+            self.index.segment_free(p, q).then(|| (n, Cost(p.dist(q))))
         })
     }
 
@@ -183,7 +188,7 @@ impl<'m> Grid<'m> {
             for (i, j) in ring(ci, cj, k) {
                 if let Some(id) = self.id(i, j) {
                     let q = self.point(id);
-                    if self.map.segment_free(p, q) {
+                    if self.index.segment_free(p, q) {
                         found.push((id, p.dist(q)));
                     }
                 }

@@ -23,6 +23,7 @@ use crate::check;
 use crate::cost::Cost;
 use crate::error::Error;
 use crate::plan::{Plan, Planner};
+use crate::visibility::ObstacleIndex;
 
 /// How many draws per requested sample [`Prm`] makes at most before giving up on finding
 /// more free points (a map almost filled by obstacles must not make it loop forever).
@@ -64,6 +65,8 @@ impl Prm {
     /// Start, goal, then the free samples.
     fn nodes(&self, map: &Map) -> Vec<Point> {
         let bounds = map.bounds();
+        // Exactly `Map::point_free`, through buckets on maps with many obstacles.
+        let index = ObstacleIndex::new(map);
         let mut rng = ChaCha8Rng::seed_from_u64(self.seed);
         let mut nodes = Vec::with_capacity(self.samples + 2);
         nodes.extend([map.start(), map.goal()]);
@@ -73,7 +76,7 @@ impl Prm {
                 break;
             }
             let p = check::sample_in(&mut rng, &bounds);
-            if map.point_free(p) {
+            if index.point_free(p) {
                 nodes.push(p);
             }
         }
@@ -112,11 +115,12 @@ impl Planner for Prm {
     fn plan(&self, map: &Map) -> Result<Plan, Error> {
         self.validate()?;
         let nodes = self.nodes(map);
+        let index = ObstacleIndex::new(map);
         let mut edges: Vec<Vec<(usize, Cost)>> = vec![Vec::new(); nodes.len()];
         for i in 0..nodes.len() {
             for j in i + 1..nodes.len() {
                 let d = nodes[i].dist(nodes[j]);
-                if d <= self.radius && map.segment_free(nodes[i], nodes[j]) {
+                if d <= self.radius && index.segment_free(nodes[i], nodes[j]) {
                     edges[i].push((j, Cost(d)));
                     edges[j].push((i, Cost(d)));
                 }

@@ -25,6 +25,7 @@ use rlpath_map::{Map, Point};
 use crate::check;
 use crate::error::Error;
 use crate::plan::{Plan, Planner};
+use crate::visibility::ObstacleIndex;
 
 /// RRT* (Karaman & Frazzoli 2011). See the [module docs](self).
 ///
@@ -165,10 +166,12 @@ impl Planner for RrtStar {
     fn plan(&self, map: &Map) -> Result<Plan, Error> {
         self.validate()?;
         let (start, goal, bounds) = (map.start(), map.goal(), map.bounds());
+        // Exactly `Map::segment_free`, through buckets on maps with many obstacles.
+        let index = ObstacleIndex::new(map);
         let mut rng = ChaCha8Rng::seed_from_u64(self.seed);
         let mut tree = Tree::new(start);
         let mut goal_links: Vec<usize> = Vec::new();
-        if map.segment_free(start, goal) {
+        if index.segment_free(start, goal) {
             goal_links.push(0);
         }
         for _ in 0..self.max_iterations {
@@ -188,7 +191,7 @@ impl Planner for RrtStar {
             } else {
                 from + (sample - from) * (self.step / d)
             };
-            if !map.segment_free(from, new) {
+            if !index.segment_free(from, new) {
                 continue;
             }
             // Choose the cheapest parent among the neighbours (the nearest is one of them
@@ -197,7 +200,7 @@ impl Planner for RrtStar {
             let mut parent = (nearest, tree.cost[nearest] + from.dist(new));
             for &n in &near {
                 let c = tree.cost[n] + tree.points[n].dist(new);
-                if c < parent.1 && map.segment_free(tree.points[n], new) {
+                if c < parent.1 && index.segment_free(tree.points[n], new) {
                     parent = (n, c);
                 }
             }
@@ -208,11 +211,11 @@ impl Planner for RrtStar {
                     continue;
                 }
                 let c = parent.1 + new.dist(tree.points[n]);
-                if c < tree.cost[n] && map.segment_free(new, tree.points[n]) {
+                if c < tree.cost[n] && index.segment_free(new, tree.points[n]) {
                     tree.rewire(n, id, c);
                 }
             }
-            if map.segment_free(new, goal) {
+            if index.segment_free(new, goal) {
                 goal_links.push(id);
             }
         }
