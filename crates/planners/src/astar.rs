@@ -22,8 +22,8 @@ use std::f64::consts::SQRT_2;
 
 use crate::cost::Cost;
 use crate::error::Error;
+use crate::index::ObstacleIndex;
 use crate::plan::{Plan, Planner};
-use crate::visibility::ObstacleIndex;
 
 /// The largest grid [`GridAstar`] builds; a finer resolution is an
 /// [`InvalidConfig`](crate::ErrorKind::InvalidConfig) error rather than a memory blow-up.

@@ -20,9 +20,9 @@ use std::collections::HashSet;
 
 use crate::cost::Cost;
 use crate::error::Error;
+use crate::index::ObstacleIndex;
 use crate::plan::{Plan, Planner};
 use crate::sight::Sight;
-use crate::visibility::ObstacleIndex;
 
 /// The exact shortest-path planner (visibility graph + A*). See [`exact_shortest_path`].
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]

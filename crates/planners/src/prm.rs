@@ -22,8 +22,8 @@ use rlpath_map::{Map, Point};
 use crate::check;
 use crate::cost::Cost;
 use crate::error::Error;
+use crate::index::ObstacleIndex;
 use crate::plan::{Plan, Planner};
-use crate::visibility::ObstacleIndex;
 
 /// How many draws per requested sample [`Prm`] makes at most before giving up on finding
 /// more free points (a map almost filled by obstacles must not make it loop forever).

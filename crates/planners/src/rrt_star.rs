@@ -24,8 +24,8 @@ use rlpath_map::{Map, Point};
 
 use crate::check;
 use crate::error::Error;
+use crate::index::ObstacleIndex;
 use crate::plan::{Plan, Planner};
-use crate::visibility::ObstacleIndex;
 
 /// RRT* (Karaman & Frazzoli 2011). See the [module docs](self).
 ///

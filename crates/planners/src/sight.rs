@@ -26,7 +26,7 @@
 use rlpath_map::{Point, Rect};
 use std::f64::consts::PI;
 
-use crate::visibility::ObstacleIndex;
+use crate::index::ObstacleIndex;
 
 /// Sectors round a point.
 pub(crate) const BINS: usize = 256;
