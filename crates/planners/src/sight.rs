@@ -153,7 +153,7 @@ impl Sight {
         out: &mut Vec<usize>,
     ) {
         out.clear();
-        let Some(size) = index.bucket_size() else {
+        let Some(size) = self.grid.as_ref().map(|g| g.size) else {
             out.extend(0..nodes.len());
             return;
         };
@@ -165,16 +165,19 @@ impl Sight {
             let dist = p.dist(q);
             dist <= everywhere || dist <= self.limit[bin(fast_atan2(d.y, d.x))]
         };
-        let grid = self.grid.as_ref().expect("buckets with the index's");
-        if reach.is_finite() && (2.0 * reach / size).powi(2) < (grid.cols * grid.rows) as f64 {
-            grid.around(p, reach, |i| {
-                if may_see(nodes[i]) {
-                    out.push(i);
-                }
-            });
-            out.sort_unstable();
-        } else {
-            out.extend((0..nodes.len()).filter(|&i| may_see(nodes[i])));
+        match &self.grid {
+            Some(grid)
+                if reach.is_finite()
+                    && (2.0 * reach / size).powi(2) < (grid.cols * grid.rows) as f64 =>
+            {
+                grid.around(p, reach, |i| {
+                    if may_see(nodes[i]) {
+                        out.push(i);
+                    }
+                });
+                out.sort_unstable();
+            }
+            _ => out.extend((0..nodes.len()).filter(|&i| may_see(nodes[i]))),
         }
     }
 

@@ -507,8 +507,18 @@ fn the_defaults_learn_a_detour_round_alternating_walls() {
         .expect("valid test map"),
     );
     let s = solved_by_the_defaults(map, 150, 1.25);
+    // The smoothed path ends where the greedy one does, inside the goal's circle: no
+    // shorter than the exact optimum to that region (the region is free here).
     let cut = s.final_shortcut_length.expect("a shortcut path on success");
-    assert!(cut <= s.final_path_length + 1e-9 && cut >= s.optimal_path_length - 1e-6);
+    let region = s
+        .optimal_to_goal_region
+        .expect("the optimum to the goal region");
+    assert!(region < s.optimal_path_length);
+    assert!(
+        cut <= s.final_path_length + 1e-9 && cut >= region - 1e-6,
+        "{cut} against the path {} and the region's optimum {region}",
+        s.final_path_length
+    );
 }
 
 /// rlpath's defaults learn a wall with one door at its far end, 0.5 free for the robot's
