@@ -248,31 +248,16 @@ mod tests {
     /// plan, its waypoints and its expansions are those of the plain collision test.
     #[test]
     fn the_obstacle_index_gives_the_same_plans() {
-        use rlpath_map::movingai::{Cell, GridMap, GridMapOptions};
         let mut checked = 0;
-        for seed in 0..6u64 {
-            let hash = |c: Cell| {
-                let z = (c.x as u64 * 31 + c.y as u64 + seed * 977).wrapping_mul(0x9E37_79B9);
-                (z >> 7) % 100 < 22
-            };
-            let grid = GridMap::from_fn("g", 24, 20, |c| !hash(c));
-            for robot_radius in [0.0, 0.25] {
-                let options = GridMapOptions {
-                    robot_radius,
-                    ..GridMapOptions::default()
-                };
-                let Ok(map) = grid.to_map(&options) else {
-                    continue;
-                };
-                assert!(map.grown_obstacles().len() >= 32, "the index is in use");
-                let plain = search(&map, |p, q| map.segment_free(p, q), None);
-                assert_eq!(
-                    exact_shortest_path(&map),
-                    plain,
-                    "seed {seed}, r {robot_radius}"
-                );
-                checked += 1;
-            }
+        for (seed, robot_radius, map) in crate::testing::hashed_grids(24, 20, 22, 6) {
+            assert!(map.grown_obstacles().len() >= 32, "the index is in use");
+            let plain = search(&map, |p, q| map.segment_free(p, q), None);
+            assert_eq!(
+                exact_shortest_path(&map),
+                plain,
+                "seed {seed}, r {robot_radius}"
+            );
+            checked += 1;
         }
         assert!(checked >= 8, "{checked} maps");
         assert_eq!(ExactPlanner::NAME, crate::visibility::PLANNER_NAME);

@@ -363,7 +363,7 @@ fn hide(far: &mut [f64], edges: &[Point], p: Point, r: &Rect) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use rlpath_map::movingai::{Cell, GridMap, GridMapOptions};
+    use rlpath_map::Map;
 
     #[test]
     fn the_fast_angle_is_within_a_fiftieth_of_a_sector() {
@@ -379,60 +379,53 @@ mod tests {
         assert_eq!(fast_atan2(0.0, 0.0), 0.0);
     }
 
+    /// Checks, from every corner of `map` and from the free ones of `extra`, that no
+    /// corner the collision test lets a straight move reach is left out of the
+    /// candidates, and that they come in order; returns how many were left out in all.
+    fn check_no_visible_node_is_left_out(map: &Map, extra: &[Point]) -> usize {
+        let index = ObstacleIndex::new(map);
+        let nodes: Vec<Point> = map
+            .grown_obstacles()
+            .iter()
+            .flat_map(|g| g.corners())
+            .filter(|&c| map.point_free(c))
+            .collect();
+        let mut sight = Sight::new(&index, &nodes);
+        let mut out = Vec::new();
+        let mut pruned = 0;
+        let from = nodes.iter().chain(extra).copied();
+        for p in from.filter(|&p| map.point_free(p)) {
+            sight.candidates(&index, &nodes, p, &mut out);
+            assert!(out.windows(2).all(|w| w[0] < w[1]), "ascending");
+            for (j, &q) in nodes.iter().enumerate() {
+                if map.segment_free(p, q) {
+                    assert!(out.binary_search(&j).is_ok(), "{p:?} sees {q:?}");
+                }
+            }
+            pruned += nodes.len() - out.len();
+        }
+        pruned
+    }
+
     /// Random grids (about a fifth blocked) at radius 0 and 0.25: from random free points
     /// and from every corner, no node the collision test lets a straight move reach is
     /// left out of the candidates.
     #[test]
     fn no_visible_node_is_left_out() {
         let mut checked = 0;
-        for seed in 0..4u64 {
-            let hash = |c: Cell| {
-                let z = (c.x as u64 * 7919 + c.y as u64 * 31 + seed * 977)
-                    .wrapping_mul(0x9E37_79B9_7F4A_7C15);
-                (z >> 40) % 100 < 20
-            };
-            let grid = GridMap::from_fn("g", 48, 40, |c| !hash(c));
-            for robot_radius in [0.0, 0.25] {
-                let options = GridMapOptions {
-                    robot_radius,
-                    ..GridMapOptions::default()
-                };
-                let Ok(map) = grid.to_map(&options) else {
-                    continue;
-                };
-                let index = ObstacleIndex::new(&map);
-                assert!(index.bucket_size().is_some());
-                let nodes: Vec<Point> = map
-                    .grown_obstacles()
-                    .iter()
-                    .flat_map(|g| g.corners())
-                    .filter(|&c| map.point_free(c))
-                    .collect();
-                let mut sight = Sight::new(&index, &nodes);
-                let mut out = Vec::new();
-                let mut pruned = 0usize;
-                let extra = (0..60).map(|i| {
+        for (seed, _, map) in crate::testing::hashed_grids(48, 40, 20, 4) {
+            assert!(ObstacleIndex::new(&map).bucket_size().is_some());
+            let extra: Vec<Point> = (0..60)
+                .map(|i| {
                     let f = |k: u64| ((seed * 131 + i * 17 + k) % 997) as f64 / 997.0;
                     Point::new(48.0 * f(1), 40.0 * f(500))
-                });
-                for p in nodes
-                    .iter()
-                    .copied()
-                    .chain(extra)
-                    .filter(|&p| map.point_free(p))
-                {
-                    sight.candidates(&index, &nodes, p, &mut out);
-                    assert!(out.windows(2).all(|w| w[0] < w[1]), "ascending");
-                    for (j, &q) in nodes.iter().enumerate() {
-                        if map.segment_free(p, q) {
-                            assert!(out.binary_search(&j).is_ok(), "{p:?} sees {q:?}");
-                        }
-                    }
-                    pruned += nodes.len() - out.len();
-                }
-                assert!(pruned > 0, "the bound prunes");
-                checked += 1;
-            }
+                })
+                .collect();
+            assert!(
+                check_no_visible_node_is_left_out(&map, &extra) > 0,
+                "the bound prunes"
+            );
+            checked += 1;
         }
         assert!(checked >= 6, "{checked} maps");
     }
@@ -497,24 +490,8 @@ mod tests {
                     return Ok(());
                 };
                 prop_assume!(ObstacleIndex::new(&map).bucket_size().is_some());
-                let index = ObstacleIndex::new(&map);
-                let nodes: Vec<Point> = map
-                    .grown_obstacles()
-                    .iter()
-                    .flat_map(|g| g.corners())
-                    .filter(|&c| map.point_free(c))
-                    .collect();
-                let mut sight = Sight::new(&index, &nodes);
-                let mut out = Vec::new();
-                let extra = points.iter().map(|&(x, y)| Point::new(x, y));
-                for p in nodes.iter().copied().chain(extra).filter(|&p| map.point_free(p)) {
-                    sight.candidates(&index, &nodes, p, &mut out);
-                    for (j, &q) in nodes.iter().enumerate() {
-                        if map.segment_free(p, q) {
-                            prop_assert!(out.binary_search(&j).is_ok(), "{:?} sees {:?}", p, q);
-                        }
-                    }
-                }
+                let extra: Vec<Point> = points.iter().map(|&(x, y)| Point::new(x, y)).collect();
+                check_no_visible_node_is_left_out(&map, &extra);
             }
         }
     }

@@ -82,3 +82,30 @@ pub(crate) fn check_seeded_planner<P: crate::plan::Planner>(
     assert_eq!(a, b);
     assert_ne!(a.waypoints, c.waypoints);
 }
+
+/// Grids of `w` x `h` cells, each blocked with probability `percent` / 100 by a hash of
+/// its cell and `seed`, for seeds `0..seeds`, at radius 0 and 0.25: the seed, the radius
+/// and the map, for every one whose grid converts (a connected start and goal).
+pub(crate) fn hashed_grids(
+    w: usize,
+    h: usize,
+    percent: u64,
+    seeds: u64,
+) -> impl Iterator<Item = (u64, f64, Map)> {
+    use rlpath_map::movingai::{Cell, GridMap, GridMapOptions};
+    (0..seeds).flat_map(move |seed| {
+        let blocked = move |c: Cell| {
+            let z = (c.x as u64 * 7919 + c.y as u64 * 31 + seed * 977)
+                .wrapping_mul(0x9E37_79B9_7F4A_7C15);
+            (z >> 40) % 100 < percent
+        };
+        let grid = GridMap::from_fn("g", w, h, move |c| !blocked(c));
+        [0.0, 0.25].into_iter().filter_map(move |robot_radius| {
+            let options = GridMapOptions {
+                robot_radius,
+                ..GridMapOptions::default()
+            };
+            grid.to_map(&options).ok().map(|m| (seed, robot_radius, m))
+        })
+    })
+}
