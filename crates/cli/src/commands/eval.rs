@@ -49,9 +49,11 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let optimal = validate_reachable(&saved.map)?;
     let map = Arc::new(saved.map.clone());
     let r = saved_run_rollout(&saved, optimal.length)?;
-    // The post-processed path, of a success only (as `summary.json`'s
-    // `final_shortcut_length`).
-    let shortcut = r.success().then(|| shortcut_path(&map, &r.waypoints));
+    // The post-processed path, of a success on a static map only (as `summary.json`'s
+    // `final_shortcut_length`: its cuts are tested against the static obstacles, and
+    // among movers a cut could meet one).
+    let shortcut =
+        (r.success() && map.movers().is_empty()).then(|| shortcut_path(&map, &r.waypoints));
     if let Some(out) = &args.plot {
         let mut paths = vec![(PathKind::Learned(saved.algo.name()), r.waypoints.clone())];
         if let Some(cut) = &shortcut {
