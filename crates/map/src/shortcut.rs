@@ -6,10 +6,11 @@
 //! 1. from each kept point the path jumps to the farthest later point it can reach in a
 //!    straight line;
 //! 2. splices between points *along* the path's segments (not only its corners): two
-//!    points a given arc length apart, drawn by a fixed-seed generator (ChaCha8) at every scale from
-//!    a hundredth of the path to a third of it, are joined by a straight line where it is
-//!    free, which pulls each bend in towards the obstacle it goes round (the randomised
-//!    shortcutting of sampling-based planners, OMPL's `PathSimplifier::shortcutPath`);
+//!    points a given arc length apart, drawn by a fixed-seed generator (ChaCha8) at every
+//!    scale from 0.3 % of the path to a third of it, are joined by a straight line where
+//!    it is free, which pulls each bend in towards the obstacle it goes round (the
+//!    randomised shortcutting of sampling-based planners, OMPL's
+//!    `PathSimplifier::shortcutPath`);
 //! 3. every corner whose neighbours see each other is dropped.
 //!
 //! The result is never longer than the path (each cut replaces a stretch by a straight
