@@ -466,6 +466,7 @@ mod tests {
                 obstacles in prop::collection::vec(obstacle(), 32..90),
                 robot_radius in prop_oneof![Just(0.0), Just(0.25), 0.0..0.5f64],
                 points in prop::collection::vec((0.0..30.0f64, 0.0..30.0f64), 20),
+                clustered in any::<bool>(),
             ) {
                 // The start and goal play no part; obstacles over them are left out.
                 let (start, goal) = ([0.6, 0.6], [29.4, 29.4]);
@@ -474,6 +475,16 @@ mod tests {
                     (0..2).all(|k| o.min[k] - r <= p[k] && p[k] <= o.max[k] + r)
                 };
                 let mut obstacles = obstacles;
+                if clustered {
+                    // All in the middle third of the world: the buckets cover only that,
+                    // and points outside them look in from afar.
+                    for o in &mut obstacles {
+                        for k in 0..2 {
+                            o.min[k] = 10.0 + o.min[k] / 3.0;
+                            o.max[k] = 10.0 + o.max[k] / 3.0;
+                        }
+                    }
+                }
                 obstacles.retain(|o| !over(o, start) && !over(o, goal));
                 let spec = MapSpec {
                     name: "rects".into(),
