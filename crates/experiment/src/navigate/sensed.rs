@@ -25,6 +25,11 @@
 //!   A step into a cell within [`SENSED_MARGIN`] of a blocked one costs [`NEAR_COST`]
 //!   times as much (the heuristic stays admissible), so the plan keeps clear of walls
 //!   where there is room and still goes through a narrow door.
+//!   The plan is then cut straight wherever the grid allows: from each kept point to the
+//!   last of the following points it reaches through cells that are free and clear of
+//!   the margin (or on the plan), passing between two cells only where both are free, so
+//!   the robot is not led along the 8-connected grid's 45-degree zigzags (post-smoothing
+//!   of a grid path, as any-angle planners do; the cells crossed count as on the plan).
 //!   It is planned again when a newly blocked cell lies on what remains of it, when the
 //!   robot has strayed more than [`STRAY_DISTANCE`] from it, or on request (a standstill
 //!   under the shield). With no way on the grid (every way closed by what was seen) the
@@ -234,6 +239,121 @@ impl SensedPlan {
             self.path.push(q);
         }
         self.path.push(goal);
+        self.smooth();
+    }
+
+    /// Whether every cell the segment `p`-`q` passes through (both sides where it passes
+    /// a corner) is free and either clear of the margin or on the plan; with `mark`,
+    /// marks them all as on the plan instead.
+    fn clear(&mut self, p: Point, q: Point, mark: bool) -> bool {
+        let g = &self.grid;
+        let (nx, ny) = (g.nx as i64, g.ny as i64);
+        let to = |v: f64, o: f64| (v - o) / g.res;
+        let (x0, y0, x1, y1) = (
+            to(p.x, g.origin.x),
+            to(p.y, g.origin.y),
+            to(q.x, g.origin.x),
+            to(q.y, g.origin.y),
+        );
+        let clamp = |v: f64, n: i64| (v.floor() as i64).clamp(0, n - 1);
+        let (mut i, mut j) = (clamp(x0, nx), clamp(y0, ny));
+        let (iq, jq) = (clamp(x1, nx), clamp(y1, ny));
+        let (dx, dy) = (x1 - x0, y1 - y0);
+        let (si, sj) = (if dx > 0.0 { 1 } else { -1 }, if dy > 0.0 { 1 } else { -1 });
+        let next = |v: f64, k: i64, s: i64| {
+            if s > 0 {
+                (k + 1) as f64 - v
+            } else {
+                v - k as f64
+            }
+        };
+        let (mut tx, mut ty) = (
+            if dx != 0.0 {
+                next(x0, i, si) / dx.abs()
+            } else {
+                f64::INFINITY
+            },
+            if dy != 0.0 {
+                next(y0, j, sj) / dy.abs()
+            } else {
+                f64::INFINITY
+            },
+        );
+        let (ddx, ddy) = (
+            if dx != 0.0 {
+                1.0 / dx.abs()
+            } else {
+                f64::INFINITY
+            },
+            if dy != 0.0 {
+                1.0 / dy.abs()
+            } else {
+                f64::INFINITY
+            },
+        );
+        let visit = |this: &mut Self, i: i64, j: i64| {
+            if !(0..nx).contains(&i) || !(0..ny).contains(&j) {
+                return true;
+            }
+            let c = (j * nx + i) as usize;
+            if mark {
+                this.on_path[c] = this.plan_id;
+                true
+            } else {
+                !(this.grid.blocked[c] || (this.near[c] && this.on_path[c] != this.plan_id))
+            }
+        };
+        if !visit(self, i, j) {
+            return false;
+        }
+        let steps = (iq - i).abs() + (jq - j).abs() + 2;
+        for _ in 0..steps {
+            if i == iq && j == jq {
+                break;
+            }
+            if (tx - ty).abs() < 1e-12 {
+                // Through a corner: both cells beside it, then the diagonal one.
+                if !visit(self, i + si, j) || !visit(self, i, j + sj) {
+                    return false;
+                }
+                i += si;
+                j += sj;
+                tx += ddx;
+                ty += ddy;
+            } else if tx < ty {
+                i += si;
+                tx += ddx;
+            } else {
+                j += sj;
+                ty += ddy;
+            }
+            if !visit(self, i, j) {
+                return false;
+            }
+        }
+        true
+    }
+
+    /// Straight cuts along the plan where the sensed grid allows them: from each kept
+    /// point to the last of the plan's points after it that it reaches through free cells
+    /// clear of the margin (or on the plan), one after another (module docs).
+    fn smooth(&mut self) {
+        if self.path.len() < 3 {
+            return;
+        }
+        let path = std::mem::take(&mut self.path);
+        let mut out = vec![path[0]];
+        let mut i = 0;
+        while i + 1 < path.len() {
+            let mut j = i + 1;
+            while j + 1 < path.len() && self.clear(path[i], path[j + 1], false) {
+                j += 1;
+            }
+            self.clear(path[i], path[j], true);
+            out.push(path[j]);
+            i = j;
+        }
+        self.path = out;
     }
 
     /// Whether the cell holding `p` has been seen blocked (tests).
@@ -371,6 +491,37 @@ mod tests {
             .iter()
             .any(|q| q.y > 9.0 && q.y < 11.0 && q.x > 16.25 && q.x < 16.75));
         assert!(path.iter().skip(1).all(|q| !plan.is_blocked(*q)));
+    }
+
+    #[test]
+    fn the_plan_is_cut_straight_but_never_between_two_blocked_cells() {
+        let map = wall_map();
+        let mut plan = SensedPlan::new(&map, 5.0);
+        // Nothing seen: a goal off the grid's eight directions is one straight segment
+        // away, not a 45-degree run and a straight one.
+        let (p, goal) = (Point::new(2.0, 2.0), Point::new(8.0, 5.0));
+        plan.carrot(p, goal, 1.0);
+        assert_eq!(plan.path(), &[p, goal]);
+        // Two cells blocked diagonally, touching at one corner, margins out of the way
+        // (every cell counted as on the plan): a segment that crosses the seam a hair
+        // from that corner clips a blocked cell and is refused; one beside them is not.
+        let (o, r) = (plan.grid.origin, plan.grid.res);
+        let centre = |i: f64, j: f64| Point::new(o.x + (i + 0.5) * r, o.y + (j + 0.5) * r);
+        plan.block(centre(50.0, 50.0));
+        plan.block(centre(51.0, 51.0));
+        let id = plan.plan_id;
+        plan.on_path.fill(id);
+        let corner = Point::new(o.x + 51.0 * r, o.y + 51.0 * r) + Point::new(0.002, 0.002);
+        // (Points sampled along it a third of a cell apart all miss that blocked sliver.)
+        let (a, b) = (
+            corner + Point::new(-0.31, 0.31),
+            corner + Point::new(0.27, -0.27),
+        );
+        assert!(!plan.clear(a, b, false), "across the seam");
+        assert!(
+            plan.clear(centre(40.0, 60.0), centre(60.0, 62.0), false),
+            "beside them"
+        );
     }
 
     #[test]
