@@ -60,6 +60,7 @@ use rlpath_train::{RunConfig, SavedRun, Streams};
 
 use crate::error::ExperimentError;
 
+mod grid_line;
 mod lookahead;
 mod sensed;
 mod subgoals;

@@ -42,6 +42,7 @@ use rlpath_map::{GridMap, Map, Point, Rect};
 
 use rlpath_planners::CellSearch;
 
+use super::grid_line::GridLine;
 use super::subgoals::{along, progress_from};
 
 /// The scan's range for a policy without range readings.
@@ -247,91 +248,15 @@ impl SensedPlan {
     /// marks them all as on the plan instead.
     fn clear(&mut self, p: Point, q: Point, mark: bool) -> bool {
         let g = &self.grid;
-        let (nx, ny) = (g.nx as i64, g.ny as i64);
-        let to = |v: f64, o: f64| (v - o) / g.res;
-        let (x0, y0, x1, y1) = (
-            to(p.x, g.origin.x),
-            to(p.y, g.origin.y),
-            to(q.x, g.origin.x),
-            to(q.y, g.origin.y),
-        );
-        let clamp = |v: f64, n: i64| (v.floor() as i64).clamp(0, n - 1);
-        let (mut i, mut j) = (clamp(x0, nx), clamp(y0, ny));
-        let (iq, jq) = (clamp(x1, nx), clamp(y1, ny));
-        let (dx, dy) = (x1 - x0, y1 - y0);
-        let (si, sj) = (if dx > 0.0 { 1 } else { -1 }, if dy > 0.0 { 1 } else { -1 });
-        let next = |v: f64, k: i64, s: i64| {
-            if s > 0 {
-                (k + 1) as f64 - v
-            } else {
-                v - k as f64
-            }
-        };
-        let (mut tx, mut ty) = (
-            if dx != 0.0 {
-                next(x0, i, si) / dx.abs()
-            } else {
-                f64::INFINITY
-            },
-            if dy != 0.0 {
-                next(y0, j, sj) / dy.abs()
-            } else {
-                f64::INFINITY
-            },
-        );
-        let (ddx, ddy) = (
-            if dx != 0.0 {
-                1.0 / dx.abs()
-            } else {
-                f64::INFINITY
-            },
-            if dy != 0.0 {
-                1.0 / dy.abs()
-            } else {
-                f64::INFINITY
-            },
-        );
-        let visit = |this: &mut Self, i: i64, j: i64| {
-            if !(0..nx).contains(&i) || !(0..ny).contains(&j) {
-                return true;
-            }
-            let c = (j * nx + i) as usize;
+        let line = GridLine::new(g.origin, g.res, (g.nx, g.ny), p, q);
+        line.all(|c| {
             if mark {
-                this.on_path[c] = this.plan_id;
+                self.on_path[c] = self.plan_id;
                 true
             } else {
-                !(this.grid.blocked[c] || (this.near[c] && this.on_path[c] != this.plan_id))
+                !(self.grid.blocked[c] || (self.near[c] && self.on_path[c] != self.plan_id))
             }
-        };
-        if !visit(self, i, j) {
-            return false;
-        }
-        let steps = (iq - i).abs() + (jq - j).abs() + 2;
-        for _ in 0..steps {
-            if i == iq && j == jq {
-                break;
-            }
-            if (tx - ty).abs() < 1e-12 {
-                // Through a corner: both cells beside it, then the diagonal one.
-                if !visit(self, i + si, j) || !visit(self, i, j + sj) {
-                    return false;
-                }
-                i += si;
-                j += sj;
-                tx += ddx;
-                ty += ddy;
-            } else if tx < ty {
-                i += si;
-                tx += ddx;
-            } else {
-                j += sj;
-                ty += ddy;
-            }
-            if !visit(self, i, j) {
-                return false;
-            }
-        }
-        true
+        })
     }
 
     /// Straight cuts along the plan where the sensed grid allows them: from each kept
