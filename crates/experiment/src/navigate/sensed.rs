@@ -43,7 +43,7 @@ use rlpath_map::{GridMap, Map, Point, Rect};
 use rlpath_planners::CellSearch;
 
 use super::grid_line::GridLine;
-use super::subgoals::{along, progress_from};
+use super::subgoals::{along, densify, progress_from};
 
 /// The scan's range for a policy without range readings.
 pub const SENSED_RANGE: f64 = 5.0;
@@ -278,7 +278,9 @@ impl SensedPlan {
             out.push(path[j]);
             i = j;
         }
-        self.path = out;
+        // Points a cell apart again, as the grid path had: the robot's progress is the
+        // nearest plan point, and its distance from the plan decides a new one.
+        self.path = densify(&out, self.grid.res);
     }
 
     /// Whether the cell holding `p` has been seen blocked (tests).
@@ -426,7 +428,13 @@ mod tests {
         // away, not a 45-degree run and a straight one.
         let (p, goal) = (Point::new(2.0, 2.0), Point::new(8.0, 5.0));
         plan.carrot(p, goal, 1.0);
-        assert_eq!(plan.path(), &[p, goal]);
+        let path = plan.path();
+        assert_eq!((path[0], path[path.len() - 1]), (p, goal));
+        let along = |q: Point| (q - p).x * (goal - p).y - (q - p).y * (goal - p).x;
+        assert!(
+            path.iter().all(|&q| along(q).abs() < 1e-9),
+            "on the line: {path:?}"
+        );
         // Two cells blocked diagonally, touching at one corner, margins out of the way
         // (every cell counted as on the plan): a segment that crosses the seam a hair
         // from that corner clips a blocked cell and is refused; one beside them is not.

@@ -245,7 +245,7 @@ fn progress_in_sight(map: &Map, path: &[Point], from: usize, pos: Point) -> usiz
 }
 
 /// The polyline with points at most `step` apart.
-fn densify(points: &[Point], step: f64) -> Vec<Point> {
+pub(super) fn densify(points: &[Point], step: f64) -> Vec<Point> {
     let mut out = Vec::new();
     for w in points.windows(2) {
         let (p, q) = (w[0], w[1]);
