@@ -99,51 +99,40 @@ impl Buckets {
         (idx(a - self.margin), idx(z + self.margin))
     }
 
-    /// Calls `f` with every rectangle in the buckets at Chebyshev distance `ring` (in
-    /// buckets) from the bucket of `p` that `keep` accepts (given the bucket's square; a
-    /// rectangle may come more than once); returns whether any such bucket exists.
-    fn ring(
-        &self,
-        p: Point,
-        ring: usize,
-        mut keep: impl FnMut(Rect) -> bool,
-        mut f: impl FnMut(usize),
-    ) -> bool {
+    /// The buckets at Chebyshev distance `ring` (in buckets) from the bucket of `p`, each
+    /// as its square and the rectangles in it (a rectangle may be in more than one); None
+    /// when there is no such bucket.
+    fn ring(&self, p: Point, ring: usize) -> Option<impl Iterator<Item = (Rect, &[u32])> + '_> {
         let (c, _) = self.span(p.x, p.x, true);
         let (r, _) = self.span(p.y, p.y, false);
         let (c, r, k) = (c as isize, r as isize, ring as isize);
         let (cols, rows) = (self.cols as isize, self.rows as isize);
         if c - k < 0 && r - k < 0 && c + k >= cols && r + k >= rows {
-            return false;
+            return None;
         }
-        let mut visit = |col: isize, row: isize| {
-            if (0..cols).contains(&col) && (0..rows).contains(&row) {
-                let (x, y) = (
-                    self.origin.x + col as f64 * self.size,
-                    self.origin.y + row as f64 * self.size,
-                );
-                if !keep(Rect::new(x, y, x + self.size, y + self.size)) {
-                    return;
-                }
-                let b = row as usize * self.cols + col as usize;
-                for &i in &self.items[self.start[b]..self.start[b + 1]] {
-                    f(i as usize);
-                }
-            }
-        };
-        if k == 0 {
-            visit(c, r);
-            return true;
-        }
-        for col in c - k..=c + k {
-            visit(col, r - k);
-            visit(col, r + k);
-        }
-        for row in r - k + 1..r + k {
-            visit(c - k, row);
-            visit(c + k, row);
-        }
-        true
+        // The ring's top and bottom rows, then its sides between them (the one bucket of
+        // `p` for ring 0).
+        let rows_of = (c - k..=c + k).flat_map(move |col| [(col, r - k), (col, r + k)]);
+        let sides = (r - k + 1..r + k).flat_map(move |row| [(c - k, row), (c + k, row)]);
+        let cells = (k == 0)
+            .then_some((c, r))
+            .into_iter()
+            .chain(rows_of.chain(sides).take_while(move |_| k != 0));
+        Some(
+            cells
+                .filter(move |&(col, row)| (0..cols).contains(&col) && (0..rows).contains(&row))
+                .map(move |(col, row)| {
+                    let (x, y) = (
+                        self.origin.x + col as f64 * self.size,
+                        self.origin.y + row as f64 * self.size,
+                    );
+                    let b = row as usize * self.cols + col as usize;
+                    (
+                        Rect::new(x, y, x + self.size, y + self.size),
+                        &self.items[self.start[b]..self.start[b + 1]],
+                    )
+                }),
+        )
     }
 
     /// Calls `f` with every rectangle in a bucket the segment `p -> q` passes (a
@@ -264,18 +253,15 @@ impl<'m> ObstacleIndex<'m> {
         self.grid.as_ref().map(|g| g.size)
     }
 
-    /// Calls `f` with every grown obstacle in the buckets at Chebyshev distance `ring`
-    /// from the bucket of `p` that `keep` accepts, given the bucket's square (an obstacle
-    /// may come more than once, and in more than one ring); returns whether any such
-    /// bucket exists. Always false without buckets.
+    /// The buckets at Chebyshev distance `ring` from the bucket of `p`, each as its square
+    /// and the indices of the grown obstacles in it (an obstacle may be in more than one
+    /// bucket and ring); None when there is no such bucket, and always without buckets.
     pub(crate) fn ring(
         &self,
         p: Point,
         ring: usize,
-        keep: impl FnMut(Rect) -> bool,
-        f: impl FnMut(usize),
-    ) -> bool {
-        self.grid.as_ref().is_some_and(|g| g.ring(p, ring, keep, f))
+    ) -> Option<impl Iterator<Item = (Rect, &[u32])> + '_> {
+        self.grid.as_ref().and_then(|g| g.ring(p, ring))
     }
 
     /// The map the index is of.

@@ -29,7 +29,7 @@ use std::f64::consts::PI;
 use crate::index::ObstacleIndex;
 
 /// Sectors round a point.
-pub(crate) const BINS: usize = 256;
+const BINS: usize = 256;
 /// A sector's angle.
 const WIDTH: f64 = 2.0 * PI / BINS as f64;
 /// How far inside an obstacle's angular span a sector must lie to count as hidden by it.
@@ -181,6 +181,24 @@ impl Sight {
         }
     }
 
+    /// Whether an obstacle in the bucket `square` may lower the limit of a sector it
+    /// meets, seen from `p`: roughly, as a wrong answer costs only time (a bucket skipped
+    /// leaves limits higher, which is always safe).
+    fn may_lower(&self, p: Point, square: &Rect, size: f64) -> bool {
+        let centre = Point::new(
+            0.5 * (square.min.x + square.max.x),
+            0.5 * (square.min.y + square.max.y),
+        );
+        let d = centre - p;
+        let dist = p.dist(centre);
+        let half = (0.75 * size / dist).min(PI) + WIDTH;
+        let near = dist - 0.75 * size;
+        let angle = fast_atan2(d.y, d.x) + PI;
+        let a = ((angle - half) / WIDTH).floor() as i64;
+        let z = ((angle + half) / WIDTH).ceil() as i64;
+        (a..z).any(|b| self.far[b.rem_euclid(BINS as i64) as usize] > near)
+    }
+
     /// Computes `far` and `limit` for `p`; returns the largest limit.
     fn limits(&mut self, index: &ObstacleIndex<'_>, p: Point, size: f64) -> f64 {
         let bounds = index.map().bounds();
@@ -205,37 +223,20 @@ impl Sight {
             if ring >= 1 && (ring - 1) as f64 * size > reach {
                 break;
             }
-            let (seen, search, edges) = (&mut self.seen, self.search, &self.edges);
-            let far = std::cell::RefCell::new(&mut self.far);
-            // A bucket nearer than no limit of the sectors it meets can lower none:
-            // skipping it only leaves limits higher, which is always safe.
-            let keep = |square: Rect| {
-                ring < 2 || {
-                    let far = far.borrow();
-                    let centre = Point::new(
-                        0.5 * (square.min.x + square.max.x),
-                        0.5 * (square.min.y + square.max.y),
-                    );
-                    let d = centre - p;
-                    let dist = p.dist(centre);
-                    // The sectors the square meets, roughly: a wrong answer costs only
-                    // time.
-                    let half = (0.75 * size / dist).min(PI) + WIDTH;
-                    let near = dist - 0.75 * size;
-                    let angle = fast_atan2(d.y, d.x) + PI;
-                    let a = ((angle - half) / WIDTH).floor() as i64;
-                    let z = ((angle + half) / WIDTH).ceil() as i64;
-                    (a..z).any(|b| far[b.rem_euclid(BINS as i64) as usize] > near)
-                }
-            };
-            let any = index.ring(p, ring, keep, |k| {
-                if seen[k] != search {
-                    seen[k] = search;
-                    hide(&mut far.borrow_mut(), edges, p, &grown[k]);
-                }
-            });
-            if !any {
+            let Some(buckets) = index.ring(p, ring) else {
                 break;
+            };
+            for (square, items) in buckets {
+                if ring >= 2 && !self.may_lower(p, &square, size) {
+                    continue;
+                }
+                for &k in items {
+                    let k = k as usize;
+                    if self.seen[k] != self.search {
+                        self.seen[k] = self.search;
+                        hide(&mut self.far, &self.edges, p, &grown[k]);
+                    }
+                }
             }
             reach = self.far.iter().copied().fold(0.0, f64::max);
         }
