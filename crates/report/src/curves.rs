@@ -279,12 +279,12 @@ pub fn draw_run_figures(
         color: crate::figures::color(0),
         dashed: false,
     }];
-    // The post-processed path where the summary has one (a success on a static map),
+    // The post-processed path where the run has one (a success on a static map),
     // labelled as such.
-    if summary.final_shortcut_length.is_some() {
+    if let Some(cut) = &outcome.final_shortcut {
         overlays.push(crate::render::PathOverlay {
             label: "after shortcut smoothing".to_string(),
-            points: rlpath_map::shortcut_path(map, &outcome.final_rollout.waypoints),
+            points: cut.clone(),
             color: crate::figures::color(1),
             dashed: false,
         });

@@ -53,6 +53,9 @@ pub struct Outcome {
     pub agent: Box<dyn Agent>,
     /// The greedy policy after the last episode.
     pub final_rollout: Rollout,
+    /// Its path after shortcut smoothing ([`rlpath_map::shortcut_path`]), where the
+    /// summary has `final_shortcut_length`: a success on one static map.
+    pub final_shortcut: Option<Vec<rlpath_map::Point>>,
 }
 
 /// Everything one run needs: its configuration (with its algorithm) and its map, or the
@@ -388,7 +391,8 @@ impl Trainer {
                 break;
             }
         }
-        let (summary, final_rollout) = s.summarise(self, episodes_done, complete)?;
+        let (summary, final_rollout, final_shortcut) =
+            s.summarise(self, episodes_done, complete)?;
         for c in callbacks.iter_mut() {
             c.on_end(&summary);
         }
@@ -396,6 +400,7 @@ impl Trainer {
             summary,
             agent: s.agent,
             final_rollout,
+            final_shortcut,
         })
     }
 }

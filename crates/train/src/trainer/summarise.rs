@@ -1,6 +1,6 @@
 //! The summarise step: the greedy policy's final episode and the run's [`Summary`].
 
-use rlpath_map::{polyline_length, shortcut_path};
+use rlpath_map::{polyline_length, shortcut_path, Point};
 
 use super::{Session, Trainer};
 use crate::diagnosis::{Diagnosis, GreedyEpisode};
@@ -17,10 +17,13 @@ impl Session<'_> {
         trainer: &Trainer,
         episodes_done: usize,
         complete: bool,
-    ) -> Result<(Summary, Rollout), TrainError> {
+    ) -> Result<(Summary, Rollout, Option<Vec<Point>>), TrainError> {
         let last = self.evaluate(episodes_done)?;
         let final_rollout = last.first;
         let many = self.worlds.is_some();
+        // Shortcuts are cut against the static map: with movers they could meet one.
+        let shortcut = (!many && last.record.success && self.map.movers().is_empty())
+            .then(|| shortcut_path(self.map, &final_rollout.waypoints));
         let history = &self.history;
         let returns = history.returns();
         let conv = convergence(&returns);
@@ -60,9 +63,7 @@ impl Session<'_> {
             },
             final_success_rate: many.then_some(last.record.success_rate),
             final_spl: Some(last.record.spl),
-            // Shortcuts are cut against the static map: with movers they could meet one.
-            final_shortcut_length: (!many && last.record.success && self.map.movers().is_empty())
-                .then(|| polyline_length(&shortcut_path(self.map, &final_rollout.waypoints))),
+            final_shortcut_length: shortcut.as_deref().map(polyline_length),
             discount: Some(self.buffer.discount()),
             step_limit: (!many).then(|| self.eval_env.step_limit()),
             diagnosis: (!many && !last.record.success).then(|| {
@@ -93,6 +94,6 @@ impl Session<'_> {
             rlpath_version: env!("CARGO_PKG_VERSION").to_string(),
             error: None,
         };
-        Ok((summary, final_rollout))
+        Ok((summary, final_rollout, shortcut))
     }
 }
