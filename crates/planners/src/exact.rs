@@ -68,7 +68,10 @@ fn search(
     segment_free: impl Fn(Point, Point) -> bool,
     index: Option<&ObstacleIndex<'_>>,
 ) -> Result<Plan, Error> {
-    let nodes = visibility_nodes(map);
+    let nodes = match index {
+        Some(ix) => visibility_nodes(map, ix),
+        None => visibility_nodes(map, &ObstacleIndex::new(map)),
+    };
     let mut sight = index.map(|ix| (ix, Sight::new(ix, &nodes)));
     let mut near = Vec::new();
     let goal = map.goal();
@@ -103,10 +106,9 @@ const START: usize = 0;
 /// Index of the goal among [`visibility_nodes`].
 const GOAL: usize = 1;
 
-/// Start, goal, then every distinct free corner of the grown obstacles.
-fn visibility_nodes(map: &Map) -> Vec<Point> {
-    // The index answers exactly as `Map::point_free`, without testing every obstacle.
-    let index = ObstacleIndex::new(map);
+/// Start, goal, then every distinct free corner of the grown obstacles, tested through
+/// `index` (exactly `Map::point_free`, without testing every obstacle).
+fn visibility_nodes(map: &Map, index: &ObstacleIndex<'_>) -> Vec<Point> {
     let mut nodes = vec![map.start(), map.goal()];
     let mut seen: HashSet<(u64, u64)> = nodes.iter().map(|p| key(*p)).collect();
     for corner in map.grown_obstacles().iter().flat_map(|g| g.corners()) {
@@ -268,7 +270,7 @@ mod tests {
         // map1's first two obstacles overlap once grown: the corner (4.25, 8.75) of the
         // first lies inside the second and must not be a node.
         let map = bundled("map1");
-        let nodes = visibility_nodes(&map);
+        let nodes = visibility_nodes(&map, &ObstacleIndex::new(&map));
         assert!(nodes.iter().all(|&p| map.point_free(p)));
         assert!(!nodes.contains(&Point::new(4.25, 8.75)));
         assert!(nodes.len() < 2 + 4 * map.grown_obstacles().len());

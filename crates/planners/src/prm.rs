@@ -62,11 +62,10 @@ impl Prm {
         check::positive("radius", self.radius)
     }
 
-    /// Start, goal, then the free samples.
-    fn nodes(&self, map: &Map) -> Vec<Point> {
+    /// Start, goal, then the free samples (tested through `index`, exactly
+    /// `Map::point_free`).
+    fn nodes(&self, map: &Map, index: &ObstacleIndex<'_>) -> Vec<Point> {
         let bounds = map.bounds();
-        // Exactly `Map::point_free`, through buckets on maps with many obstacles.
-        let index = ObstacleIndex::new(map);
         let mut rng = ChaCha8Rng::seed_from_u64(self.seed);
         let mut nodes = Vec::with_capacity(self.samples + 2);
         nodes.extend([map.start(), map.goal()]);
@@ -114,8 +113,10 @@ impl Planner for Prm {
     /// the goal (which does not prove the goal unreachable).
     fn plan(&self, map: &Map) -> Result<Plan, Error> {
         self.validate()?;
-        let nodes = self.nodes(map);
+        // Exactly `Map::segment_free` and `point_free`, through buckets on maps with many
+        // obstacles.
         let index = ObstacleIndex::new(map);
+        let nodes = self.nodes(map, &index);
         let mut edges: Vec<Vec<(usize, Cost)>> = vec![Vec::new(); nodes.len()];
         for i in 0..nodes.len() {
             for j in i + 1..nodes.len() {
@@ -163,7 +164,7 @@ mod tests {
             samples: 200,
             ..Prm::default()
         };
-        let nodes = prm.nodes(&map);
+        let nodes = prm.nodes(&map, &ObstacleIndex::new(&map));
         assert_eq!(nodes.len(), 202);
         assert!(nodes.iter().all(|&p| map.point_free(p)));
     }
