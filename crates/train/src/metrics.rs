@@ -110,6 +110,17 @@ pub fn spl_term(success: bool, optimal: f64, path: f64) -> f64 {
     }
 }
 
+/// The greedy path after shortcut smoothing ([`rlpath_map::shortcut_path`]), reported
+/// beside it as a post-processing: of a `success` on a map without movers only (its cuts
+/// are tested against the static obstacles, and among movers a cut could meet one).
+pub fn smoothed_path(
+    map: &rlpath_map::Map,
+    success: bool,
+    waypoints: &[rlpath_map::Point],
+) -> Option<Vec<rlpath_map::Point>> {
+    (success && map.movers().is_empty()).then(|| rlpath_map::shortcut_path(map, waypoints))
+}
+
 /// The exact shortest length to the goal *region* of a map whose shortest path to the
 /// goal itself is `optimal`: `optimal - tolerance` when the region is free (see
 /// [`crate::Summary::optimal_to_goal_region`]), else `optimal`.

@@ -5,9 +5,10 @@ use std::process::ExitCode;
 use std::sync::Arc;
 
 use anyhow::Context;
-use rlpath_map::{polyline_length, shortcut_path};
+use rlpath_map::polyline_length;
 use rlpath_planners::{load_validated_map, validate_reachable};
 use rlpath_train::files::Which;
+use rlpath_train::metrics::smoothed_path;
 use rlpath_train::{saved_run_rollout, SavedRun};
 use serde_json::json;
 
@@ -49,11 +50,8 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let optimal = validate_reachable(&saved.map)?;
     let map = Arc::new(saved.map.clone());
     let r = saved_run_rollout(&saved, optimal.length)?;
-    // The post-processed path, of a success on a static map only (as `summary.json`'s
-    // `final_shortcut_length`: its cuts are tested against the static obstacles, and
-    // among movers a cut could meet one).
-    let shortcut =
-        (r.success() && map.movers().is_empty()).then(|| shortcut_path(&map, &r.waypoints));
+    // The post-processed path, as `summary.json`'s `final_shortcut_length` has it.
+    let shortcut = smoothed_path(&map, r.success(), &r.waypoints);
     if let Some(out) = &args.plot {
         let mut paths = vec![(PathKind::Learned(saved.algo.name()), r.waypoints.clone())];
         if let Some(cut) = &shortcut {

@@ -1,12 +1,12 @@
 //! The summarise step: the greedy policy's final episode and the run's [`Summary`].
 
-use rlpath_map::{polyline_length, shortcut_path, Point};
+use rlpath_map::{polyline_length, Point};
 
 use super::{Session, Trainer};
 use crate::diagnosis::{Diagnosis, GreedyEpisode};
 use crate::error::TrainError;
 use crate::eval::Rollout;
-use crate::metrics::{convergence, solved_at, FINAL_EPISODES};
+use crate::metrics::{convergence, smoothed_path, solved_at, FINAL_EPISODES};
 use crate::records::Summary;
 
 impl Session<'_> {
@@ -21,9 +21,11 @@ impl Session<'_> {
         let last = self.evaluate(episodes_done)?;
         let final_rollout = last.first;
         let many = self.worlds.is_some();
-        // Shortcuts are cut against the static map: with movers they could meet one.
-        let shortcut = (!many && last.record.success && self.map.movers().is_empty())
-            .then(|| shortcut_path(self.map, &final_rollout.waypoints));
+        let shortcut = if many {
+            None
+        } else {
+            smoothed_path(self.map, last.record.success, &final_rollout.waypoints)
+        };
         let history = &self.history;
         let returns = history.returns();
         let conv = convergence(&returns);
