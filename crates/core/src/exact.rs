@@ -73,6 +73,52 @@ where
     Exact::<T, N>(PhantomData).deserialize(d)
 }
 
+/// Reads an inclusive range `[min, max]`, or one number `v` as the range `[v, v]`: a
+/// parameter drawn from a range can be given a fixed value the way a user writes it.
+pub fn range<'de, D, T>(d: D) -> Result<[T; 2], D::Error>
+where
+    D: Deserializer<'de>,
+    T: Deserialize<'de> + Clone,
+{
+    struct Range<T>(PhantomData<T>);
+
+    impl<T> Range<T> {
+        fn one<'de, E: de::Error>(v: impl de::IntoDeserializer<'de, E>) -> Result<[T; 2], E>
+        where
+            T: Deserialize<'de> + Clone,
+        {
+            let x = T::deserialize(v.into_deserializer())?;
+            Ok([x.clone(), x])
+        }
+    }
+
+    impl<'de, T: Deserialize<'de> + Clone> Visitor<'de> for Range<T> {
+        type Value = [T; 2];
+
+        fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+            write!(f, "a number or a range [min, max]")
+        }
+
+        fn visit_i64<E: de::Error>(self, v: i64) -> Result<[T; 2], E> {
+            Self::one(v)
+        }
+
+        fn visit_u64<E: de::Error>(self, v: u64) -> Result<[T; 2], E> {
+            Self::one(v)
+        }
+
+        fn visit_f64<E: de::Error>(self, v: f64) -> Result<[T; 2], E> {
+            Self::one(v)
+        }
+
+        fn visit_seq<A: SeqAccess<'de>>(self, seq: A) -> Result<[T; 2], A::Error> {
+            Exact::<T, 2>(PhantomData).visit_seq(seq)
+        }
+    }
+
+    d.deserialize_any(Range::<T>(PhantomData))
+}
+
 /// Reads a list of `[T; N]`, failing unless every element holds exactly `N` elements.
 pub fn vec_of_arrays<'de, D, T, const N: usize>(d: D) -> Result<Vec<[T; N]>, D::Error>
 where
@@ -114,6 +160,57 @@ mod tests {
     struct Seed {
         #[serde(deserialize_with = "super::array")]
         s: [u8; 4],
+    }
+
+    #[derive(Debug, Deserialize, PartialEq)]
+    struct Ranges {
+        #[serde(deserialize_with = "super::range")]
+        width: [f64; 2],
+        #[serde(deserialize_with = "super::range")]
+        count: [u32; 2],
+    }
+
+    #[test]
+    fn a_range_is_two_numbers_or_one() {
+        let r: Ranges = toml::from_str("width = 0.5\ncount = [2, 4]").unwrap();
+        assert_eq!(
+            r,
+            Ranges {
+                width: [0.5, 0.5],
+                count: [2, 4]
+            }
+        );
+        let r: Ranges = toml::from_str("width = [0.5, 1]\ncount = 3").unwrap();
+        assert_eq!(
+            r,
+            Ranges {
+                width: [0.5, 1.0],
+                count: [3, 3]
+            }
+        );
+        let r: Ranges = serde_json::from_str(r#"{"width": 2, "count": 3}"#).unwrap();
+        assert_eq!(
+            r,
+            Ranges {
+                width: [2.0, 2.0],
+                count: [3, 3]
+            }
+        );
+        for (src, want) in [
+            (
+                "width = [1.0, 2.0, 3.0]\ncount = 1",
+                "found 3 elements, expected exactly 2",
+            ),
+            ("width = 1.0\ncount = -1", "invalid value"),
+            ("width = 1.0\ncount = 1.5", "invalid type"),
+            (
+                "width = \"wide\"\ncount = 1",
+                "a number or a range [min, max]",
+            ),
+        ] {
+            let e = toml::from_str::<Ranges>(src).unwrap_err();
+            assert!(e.message().contains(want), "{src}: {e}");
+        }
     }
 
     #[test]

@@ -30,10 +30,10 @@
 //! ```
 //!
 //! Unknown keys, keys of another family, and arrays of another length are errors naming
-//! the key (`maps.door_width`), its file and line. Ranges `[min, max]` are inclusive.
-//! A family parameter left out takes its default; the default obstacle counts scale with
-//! the world's area (`W H / 400`, rounded, at least 1). Random coordinates and lengths
-//! are rounded to 0.01.
+//! the key (`maps.door_width`), its file and line. Ranges `[min, max]` are inclusive; one
+//! number `v` stands for `[v, v]`. A family parameter left out takes its default; the
+//! default obstacle counts scale with the world's area (`W H / 400`, rounded, at least
+//! 1). Random coordinates and lengths are rounded to 0.01.
 //!
 //! Common to every family:
 //!

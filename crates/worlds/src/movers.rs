@@ -10,7 +10,8 @@
 //! length = [4.0, 10.0]  # the length of its course (a straight segment, back and forth)
 //! ```
 //!
-//! Each key is optional, with the value shown as its default.
+//! Each key is optional, with the value shown as its default. Each range may also be one
+//! number, for a value that does not vary (`speed = 0.5`).
 //!
 //! Each mover's course crosses the exact shortest path of the static map at a random
 //! point of it, in a random direction (clipped to the world), so that the movers are in
@@ -38,13 +39,13 @@ pub const MOVER_TRIES: usize = 200;
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct MoverRanges {
-    #[serde(default = "d_count", deserialize_with = "rlpath_core::exact::array")]
+    #[serde(default = "d_count", deserialize_with = "rlpath_core::exact::range")]
     pub count: [u32; 2],
-    #[serde(default = "d_speed", deserialize_with = "rlpath_core::exact::array")]
+    #[serde(default = "d_speed", deserialize_with = "rlpath_core::exact::range")]
     pub speed: [f64; 2],
-    #[serde(default = "d_size", deserialize_with = "rlpath_core::exact::array")]
+    #[serde(default = "d_size", deserialize_with = "rlpath_core::exact::range")]
     pub size: [f64; 2],
-    #[serde(default = "d_length", deserialize_with = "rlpath_core::exact::array")]
+    #[serde(default = "d_length", deserialize_with = "rlpath_core::exact::range")]
     pub length: [f64; 2],
 }
 

@@ -174,12 +174,13 @@ pub fn crossing_movers() -> MoverRanges {
 }
 
 /// Reads an optional fixed-length array with exactly its length (`rlpath_core::exact`).
-fn opt_array<'de, D, T, const N: usize>(d: D) -> Result<Option<[T; N]>, D::Error>
+/// A range `[min, max]`, or one number as the range of that number alone.
+fn opt_range<'de, D, T>(d: D) -> Result<Option<[T; 2]>, D::Error>
 where
     D: Deserializer<'de>,
-    T: Deserialize<'de>,
+    T: Deserialize<'de> + Clone,
 {
-    rlpath_core::exact::array(d).map(Some)
+    rlpath_core::exact::range(d).map(Some)
 }
 
 fn d_size() -> f64 {
@@ -224,7 +225,7 @@ pub struct FamilySpec {
     #[serde(
         default,
         skip_serializing_if = "Option::is_none",
-        deserialize_with = "opt_array"
+        deserialize_with = "opt_range"
     )]
     pub obstacles: Option<[u32; 2]>,
     /// `clutter`: instead of `obstacles`, blocks are added until they cover this share of
@@ -235,21 +236,21 @@ pub struct FamilySpec {
     #[serde(
         default,
         skip_serializing_if = "Option::is_none",
-        deserialize_with = "opt_array"
+        deserialize_with = "opt_range"
     )]
     pub size: Option<[f64; 2]>,
     /// `rooms`: rows of rooms, an inclusive range.
     #[serde(
         default,
         skip_serializing_if = "Option::is_none",
-        deserialize_with = "opt_array"
+        deserialize_with = "opt_range"
     )]
     pub rows: Option<[u32; 2]>,
     /// `rooms`: columns of rooms, an inclusive range.
     #[serde(
         default,
         skip_serializing_if = "Option::is_none",
-        deserialize_with = "opt_array"
+        deserialize_with = "opt_range"
     )]
     pub columns: Option<[u32; 2]>,
     /// `rooms`, `doors`: the free width of a door, a range; more than twice the robot's
@@ -257,7 +258,7 @@ pub struct FamilySpec {
     #[serde(
         default,
         skip_serializing_if = "Option::is_none",
-        deserialize_with = "opt_array"
+        deserialize_with = "opt_range"
     )]
     pub door_width: Option<[f64; 2]>,
     /// `rooms`, `maze`, `doors`: the thickness of a wall.
@@ -285,14 +286,14 @@ pub struct FamilySpec {
     #[serde(
         default,
         skip_serializing_if = "Option::is_none",
-        deserialize_with = "opt_array"
+        deserialize_with = "opt_range"
     )]
     pub walls: Option<[u32; 2]>,
     /// `doors`: doors per wall, an inclusive range.
     #[serde(
         default,
         skip_serializing_if = "Option::is_none",
-        deserialize_with = "opt_array"
+        deserialize_with = "opt_range"
     )]
     pub doors: Option<[u32; 2]>,
     /// `doors`: the least distance between a door and where the straight start-goal line

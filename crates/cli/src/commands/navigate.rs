@@ -128,7 +128,14 @@ pub fn policy_dir(given: Option<&Path>) -> anyhow::Result<PathBuf> {
     candidates
         .iter()
         .find(|p| p.join("checkpoint.safetensors").is_file())
-        .cloned()
+        .map(|p| {
+            // The repository's copy by its plain path, not `.../crates/cli/../../policies`.
+            if p.is_relative() {
+                p.clone()
+            } else {
+                p.canonicalize().unwrap_or_else(|_| p.clone())
+            }
+        })
         .ok_or_else(|| {
             UsageError(format!(
                 "no --policy given and the bundled navigator ({BUNDLED_POLICY}) is not here: \
