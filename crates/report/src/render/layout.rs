@@ -34,6 +34,8 @@ pub(crate) struct Layout {
     /// Pixels per world unit, in x and in y alike.
     pub scale: f64,
     pub world: (f64, f64),
+    /// Pixels kept free under the x axis's labels, for a legend below the plot.
+    pub strip: u32,
 }
 
 impl Layout {
@@ -54,9 +56,18 @@ impl Layout {
     }
 
     pub fn new(width: f64, height: f64) -> Self {
+        Self::with_strip(width, height, 0)
+    }
+
+    /// [`Layout::new`] with `strip` pixels kept free below the x axis's labels (the plot
+    /// shrinks only as far as the image's free margin does not already give them).
+    pub fn with_strip(width: f64, height: f64, strip: u32) -> Self {
         let m = MIN_MARGIN;
         let avail_w = IMAGE_SIZE.0 - Y_LABEL_AREA - m.left - m.right;
-        let avail_h = IMAGE_SIZE.1 - TITLE_HEIGHT - X_LABEL_AREA - m.top - m.bottom;
+        let full_h = IMAGE_SIZE.1 - TITLE_HEIGHT - X_LABEL_AREA - m.top - m.bottom;
+        // Keep at least half the height for the plot, however long the legend.
+        let strip = strip.min(full_h / 2);
+        let avail_h = full_h - strip;
         let scale = (f64::from(avail_w) / width).min(f64::from(avail_h) / height);
         // At least one pixel, at most what is available (guards rounding and odd sizes).
         let px = |len: f64, avail: u32| ((len * scale).round() as u32).clamp(1, avail);
@@ -67,12 +78,19 @@ impl Layout {
                 left: m.left + slack_w / 2,
                 right: m.right + slack_w - slack_w / 2,
                 top: m.top + slack_h / 2,
-                bottom: m.bottom + slack_h - slack_h / 2,
+                bottom: m.bottom + strip + slack_h - slack_h / 2,
             },
             plot,
             scale,
             world: (width, height),
+            strip,
         }
+    }
+
+    /// The image row where the strip below the x axis's labels begins.
+    pub fn strip_top(&self) -> f64 {
+        let (_, y0) = self.plot_origin();
+        f64::from(y0) + f64::from(self.plot.1) + f64::from(X_LABEL_AREA)
     }
 
     /// Top-left pixel of the plotting area in the image.
@@ -166,8 +184,15 @@ mod tests {
 
     #[test]
     fn the_layout_matches_the_plotting_area_plotters_builds() {
-        for (w, h) in [(20.0, 20.0), (30.0, 10.0), (5.0, 17.0)] {
-            let lay = Layout::new(w, h);
+        for (w, h, strip) in [
+            (20.0, 20.0, 0),
+            (30.0, 10.0, 0),
+            (5.0, 17.0, 0),
+            (20.0, 20.0, 90),
+            (30.0, 10.0, 90),
+            (5.0, 17.0, 2000),
+        ] {
+            let lay = Layout::with_strip(w, h, strip);
             let mut rgb = vec![0u8; (IMAGE_SIZE.0 * IMAGE_SIZE.1 * 3) as usize];
             let root = BitMapBackend::with_buffer(&mut rgb, IMAGE_SIZE).into_drawing_area();
             let (_, body) = root.split_vertically(TITLE_HEIGHT);
@@ -177,6 +202,10 @@ mod tests {
                 .unwrap();
             let area = chart.plotting_area();
             assert_eq!(area.dim_in_pixel(), lay.plot, "{w} x {h}");
+            // The strip lies below the plot and its labels, inside the image.
+            assert!(lay.strip <= strip);
+            let bottom = lay.strip_top() + f64::from(lay.strip);
+            assert!(bottom <= f64::from(IMAGE_SIZE.1), "{w} x {h}: {bottom}");
             let (xr, yr) = area.get_pixel_range();
             assert_eq!((xr.start, yr.start), lay.plot_origin());
             // Equal aspect: one world unit is the same number of pixels both ways.

@@ -1,4 +1,5 @@
-//! Where a map figure's legend goes: the place that covers the least of what matters.
+//! Where a map figure's legend goes: the place that covers the least of what matters, or
+//! below the plot when every place inside would cover a path, the start or the goal.
 
 use plotters::prelude::SeriesLabelPosition;
 use plotters::style::IntoFont;
@@ -8,31 +9,51 @@ use super::layout::{overlap_area, Layout};
 use super::style::*;
 use crate::fonts::FONT_FAMILY;
 
+/// A score at or above this covers a path point or segment (1,000 each) or the start or
+/// goal (500); below it, only obstacle area (at most 100).
+pub(crate) const COVERS_SOMETHING: f64 = 500.0;
+
+/// The width and height in pixels of a legend line's text (guessed from the character
+/// count without the font).
+pub(crate) fn text_size(label: &str) -> (f64, f64) {
+    (FONT_FAMILY, LEGEND_FONT)
+        .into_font()
+        .box_size(label)
+        .map(|(w, h)| (f64::from(w), f64::from(h)))
+        .unwrap_or((
+            label.chars().count() as f64 * LEGEND_FONT * 0.6,
+            LEGEND_FONT,
+        ))
+}
+
 /// The legend position, among the four corners and four edge middles, that covers the
 /// fewest path segments, then start/goal, then obstacle area (ties: the first listed), for
 /// `paths` drawn over `map` with a legend line each (`labels`; empty paths get none).
+#[cfg(test)]
 pub(crate) fn choose_legend_position(
     map: &Map,
     paths: &[&[Point]],
     labels: &[String],
     layout: &Layout,
 ) -> SeriesLabelPosition {
+    best_legend_position(map, paths, labels, layout).0
+}
+
+/// [`choose_legend_position`] with the winning place's score (see [`COVERS_SOMETHING`]).
+pub(crate) fn best_legend_position(
+    map: &Map,
+    paths: &[&[Point]],
+    labels: &[String],
+    layout: &Layout,
+) -> (SeriesLabelPosition, f64) {
     use SeriesLabelPosition::*;
-    let font = (FONT_FAMILY, LEGEND_FONT).into_font();
     let mut text_w = 0.0f64;
     let mut line_h = LEGEND_FONT;
     for (points, label) in paths.iter().zip(labels) {
         if points.is_empty() {
             continue;
         }
-        // Without the font, guess from the character count.
-        let (tw, th) = font
-            .box_size(label)
-            .map(|(w, h)| (f64::from(w), f64::from(h)))
-            .unwrap_or((
-                label.chars().count() as f64 * LEGEND_FONT * 0.6,
-                LEGEND_FONT,
-            ));
+        let (tw, th) = text_size(label);
         text_w = text_w.max(tw);
         line_h = line_h.max(th);
     }
@@ -56,7 +77,7 @@ pub(crate) fn choose_legend_position(
         }
         for p in [map.start(), map.goal()] {
             if r.grown(map.goal_tolerance().max(marker)).contains_closed(p) {
-                s += 500.0;
+                s += COVERS_SOMETHING;
             }
         }
         let area = (r.width() * r.height()).max(f64::MIN_POSITIVE);
@@ -73,14 +94,63 @@ pub(crate) fn choose_legend_position(
         MiddleRight,
         MiddleLeft,
     ];
-    let mut best = (f64::INFINITY, UpperRight);
+    let mut best = (UpperRight, f64::INFINITY);
     for pos in candidates {
         let s = score(&layout.legend_rect(&pos, size));
-        if s < best.0 {
-            best = (s, pos);
+        if s < best.1 {
+            best = (pos, s);
         }
     }
-    best.1
+    best
+}
+
+/// One legend entry laid out below the plot: its top-left pixel in the image.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Slot {
+    pub x: f64,
+    pub y: f64,
+}
+
+/// Entries of `labels` laid out in rows below the plot, each row centred on the image and
+/// as full as fits in `width` pixels: the top-left pixel of each entry (relative to the
+/// strip's top) and the strip's height.
+pub(crate) fn rows_below(labels: &[String], width: f64) -> (Vec<Slot>, f64) {
+    let gap = 2.0 * f64::from(LEGEND_MARGIN);
+    let sizes: Vec<(f64, f64)> = labels
+        .iter()
+        .map(|l| {
+            let (w, h) = text_size(l);
+            (f64::from(LEGEND_SAMPLE_AREA) + w, h.max(LEGEND_FONT))
+        })
+        .collect();
+    let line_h = sizes.iter().map(|s| s.1).fold(LEGEND_FONT, f64::max) * 1.3;
+    let mut rows: Vec<Vec<usize>> = Vec::new();
+    let mut used = f64::INFINITY;
+    for (i, (w, _)) in sizes.iter().enumerate() {
+        if used + gap + w > width {
+            rows.push(Vec::new());
+            used = -gap;
+        }
+        used += gap + w;
+        if let Some(row) = rows.last_mut() {
+            row.push(i);
+        }
+    }
+    let mut slots = vec![Slot { x: 0.0, y: 0.0 }; labels.len()];
+    for (r, row) in rows.iter().enumerate() {
+        let total: f64 =
+            row.iter().map(|&i| sizes[i].0).sum::<f64>() + gap * row.len().saturating_sub(1) as f64;
+        let mut x = ((width - total) / 2.0).max(0.0);
+        for &i in row {
+            slots[i] = Slot {
+                x,
+                y: f64::from(LEGEND_MARGIN) + r as f64 * line_h,
+            };
+            x += sizes[i].0 + gap;
+        }
+    }
+    let height = rows.len() as f64 * line_h + 2.0 * f64::from(LEGEND_MARGIN);
+    (slots, height)
 }
 
 #[cfg(test)]

@@ -13,7 +13,7 @@ use plotters::style::{Color, IntoFont, RGBColor, ShapeStyle, TextStyle, BLACK, W
 use rlpath_map::{polyline_length, Map, Point, Rect};
 
 use super::layout::{clip, tick_label, Layout};
-use super::legend::choose_legend_position;
+use super::legend::{best_legend_position, rows_below, Slot, COVERS_SOMETHING};
 use super::movers::{draw_movers, draw_robot};
 use super::pipeline::{render_figure, Drawable, Format, RenderError};
 use super::style::*;
@@ -59,11 +59,7 @@ pub fn render_map_shaded(
 ) -> Result<(), RenderError> {
     Format::of(out)?;
     check_overlays(map, overlays)?;
-    render_figure(
-        &Figure::with_shading(map, overlays, shading),
-        IMAGE_SIZE,
-        out,
-    )
+    render_figure(&Figure::still(map, overlays, shading), IMAGE_SIZE, out)
 }
 
 /// One instant of an episode on a map figure: the movers at `time` and the robot at
@@ -105,7 +101,20 @@ pub(crate) struct Figure<'a> {
     /// Legend text of each overlay.
     labels: Vec<String>,
     layout: Layout,
-    legend: SeriesLabelPosition,
+    legend: Legend,
+    /// What the inside legend covers ([`COVERS_SOMETHING`] and above: a path, the start or
+    /// the goal).
+    legend_score: f64,
+}
+
+/// Where the legend is drawn.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) enum Legend {
+    /// Inside the plot, where plotters puts it.
+    Inside(SeriesLabelPosition),
+    /// In the strip below the plot, each entry (the shading's first, then each drawn path's)
+    /// at its slot relative to the strip's top-left corner.
+    Below(Vec<Slot>),
 }
 
 impl<'a> Figure<'a> {
@@ -157,7 +166,7 @@ impl<'a> Figure<'a> {
             paths.push(&centres);
             legend_labels.push(s.label.clone());
         }
-        let legend = choose_legend_position(map, &paths, &legend_labels, &layout);
+        let (legend, legend_score) = best_legend_position(map, &paths, &legend_labels, &layout);
         Self {
             map,
             overlays,
@@ -169,8 +178,97 @@ impl<'a> Figure<'a> {
             background: false,
             labels,
             layout,
-            legend,
+            legend: Legend::Inside(legend),
+            legend_score,
         }
+    }
+
+    /// The figure of a still image: [`Figure::with_shading`], with the legend moved below
+    /// the plot when every place inside would cover a path, the start or the goal (a
+    /// serpentine's path fills the world). Animations keep the legend inside, so that
+    /// their frames share one layout.
+    pub(crate) fn still(
+        map: &'a Map,
+        overlays: &'a [PathOverlay],
+        shading: Option<&'a Shading>,
+    ) -> Self {
+        let mut figure = Self::with_shading(map, overlays, shading);
+        if figure.legend_score >= COVERS_SOMETHING {
+            let entries = figure.entry_labels();
+            let width = f64::from(IMAGE_SIZE.0 - 2 * LEGEND_MARGIN);
+            let (slots, height) = rows_below(&entries, width);
+            figure.layout = Layout::with_strip(map.width(), map.height(), height.ceil() as u32);
+            figure.legend = Legend::Below(slots);
+        }
+        figure
+    }
+
+    /// The legend's lines in the order they are drawn below the plot.
+    fn entry_labels(&self) -> Vec<String> {
+        let shading = self.shading.map(|s| s.label.clone());
+        let paths = self
+            .overlays
+            .iter()
+            .zip(&self.labels)
+            .filter(|(o, _)| !o.points.is_empty())
+            .map(|(_, l)| l.clone());
+        shading.into_iter().chain(paths).collect()
+    }
+
+    /// Draws the legend in the strip below the plot, each entry at its slot.
+    fn draw_legend_below<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        slots: &[Slot],
+    ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+        let top = self.layout.strip_top();
+        let left = f64::from(LEGEND_MARGIN);
+        let text_style = TextStyle::from((FONT_FAMILY, LEGEND_FONT).into_font())
+            .pos(Pos::new(HPos::Left, VPos::Center));
+        let sample = LEGEND_SAMPLE as i32;
+        let mut slots = slots.iter();
+        let mut at = || {
+            slots.next().map(|s| {
+                let x = (left + s.x).round() as i32;
+                let y = (top + s.y + LEGEND_FONT * 0.65).round() as i32;
+                (x, y)
+            })
+        };
+        if let Some(s) = self.shading {
+            if let Some((x, y)) = at() {
+                let half = MARKER_RADIUS * 2;
+                let fill = s.color.mix(SHADING_ALPHA).filled();
+                root.draw(&Rectangle::new(
+                    [(x + 4, y - half), (x + sample - 4, y + half)],
+                    fill,
+                ))?;
+                root.draw_text(&s.label, &text_style, (x + LEGEND_SAMPLE_AREA as i32, y))?;
+            }
+        }
+        for (o, label) in self.overlays.iter().zip(&self.labels) {
+            if o.points.is_empty() {
+                continue;
+            }
+            let Some((x, y)) = at() else { break };
+            let line = o.color.stroke_width(PATH_WIDTH);
+            if o.dashed {
+                root.draw(&DashedPathElement::new(
+                    vec![(x, y), (x + sample, y)],
+                    7,
+                    4,
+                    line,
+                ))?;
+            } else {
+                root.draw(&PathElement::new(vec![(x, y), (x + sample, y)], line))?;
+            }
+            root.draw(&Circle::new(
+                (x + sample / 2, y),
+                MARKER_RADIUS,
+                o.color.filled(),
+            ))?;
+            root.draw_text(label, &text_style, (x + LEGEND_SAMPLE_AREA as i32, y))?;
+        }
+        Ok(())
     }
 
     fn draw<DB: DrawingBackend>(
@@ -323,16 +421,20 @@ impl<'a> Figure<'a> {
         }
 
         let shaded = self.shading.is_some() && !self.background;
-        if shaded || overlays.iter().any(|o| !o.points.is_empty()) {
-            chart
+        if !shaded && overlays.iter().all(|o| o.points.is_empty()) {
+            return Ok(());
+        }
+        match &self.legend {
+            Legend::Below(slots) => self.draw_legend_below(root, slots)?,
+            Legend::Inside(position) => chart
                 .configure_series_labels()
-                .position(self.legend.clone())
+                .position(position.clone())
                 .label_font((FONT_FAMILY, LEGEND_FONT))
                 .legend_area_size(LEGEND_SAMPLE_AREA)
                 .margin(LEGEND_MARGIN)
                 .background_style(WHITE.mix(0.9))
                 .border_style(BLACK)
-                .draw()?;
+                .draw()?,
         }
         Ok(())
     }
@@ -399,6 +501,75 @@ mod tests {
             pixel(&img, lay.pixel_of(Point::new(10.5, 5.5))),
             [255, 255, 255]
         );
+    }
+
+    #[test]
+    fn a_path_that_fills_the_world_puts_the_legend_below_the_plot() {
+        let map = map1();
+        let dir = tempfile::tempdir().unwrap();
+        // A serpentine through every row of the world: each place inside covers some of it.
+        let mut points = Vec::new();
+        for k in 0..20 {
+            let y = 0.5 + f64::from(k);
+            let (a, b) = if k % 2 == 0 { (0.5, 19.5) } else { (19.5, 0.5) };
+            points.push(Point::new(a, y));
+            points.push(Point::new(b, y));
+        }
+        let overlays = [
+            PathOverlay {
+                label: "serpentine".into(),
+                points,
+                color: RGBColor(0, 90, 200),
+                dashed: false,
+            },
+            PathOverlay {
+                label: "straight".into(),
+                points: vec![map.start(), map.goal()],
+                color: RGBColor(90, 90, 90),
+                dashed: true,
+            },
+        ];
+        let still = Figure::still(&map, &overlays, None);
+        let Legend::Below(slots) = &still.legend else {
+            panic!("legend inside: {:?}", still.legend);
+        };
+        assert_eq!(slots.len(), 2);
+        let lay = *still.layout();
+        assert!(lay.strip > 0 && lay.plot.1 < Layout::new(20.0, 20.0).plot.1);
+        // A short path leaves a corner free: the legend stays inside, the layout as before.
+        let short = [PathOverlay {
+            points: vec![map.start(), map.goal()],
+            ..overlays[1].clone()
+        }];
+        let inside = Figure::still(&map, &short, None);
+        assert!(matches!(inside.legend, Legend::Inside(_)));
+        assert_eq!(*inside.layout(), Layout::new(20.0, 20.0));
+
+        let out = dir.path().join("below.png");
+        render_map(&map, &overlays, &out).unwrap();
+        let img = decode(&out);
+        assert_eq!((img.0, img.1), IMAGE_SIZE);
+        // The first entry's line sample is drawn in its colour in the strip.
+        let top = lay.strip_top();
+        let sample = |i: usize| {
+            let s = slots[i];
+            let x = (f64::from(LEGEND_MARGIN) + s.x) as i32 + LEGEND_SAMPLE as i32 / 4;
+            let y = (top + s.y + LEGEND_FONT * 0.65).round() as i32;
+            pixel(&img, (x, y))
+        };
+        let [r, g, b] = sample(0);
+        assert!(
+            b > 150 && r < 60 && g < 140,
+            "legend sample {:?}",
+            [r, g, b]
+        );
+        // The plot's paths stay where the layout puts them.
+        let [r, g, b] = pixel(&img, lay.pixel_of(Point::new(10.0, 0.5)));
+        assert!(b > 150 && r < 60, "path pixel {:?}", [r, g, b]);
+        let svg = dir.path().join("below.svg");
+        render_map(&map, &overlays, &svg).unwrap();
+        let text = std::fs::read_to_string(&svg).unwrap();
+        assert!(text.contains("serpentine, length") && text.contains("straight, length"));
     }
 
     #[test]
