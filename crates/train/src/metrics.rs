@@ -121,6 +121,19 @@ pub fn smoothed_path(
     (success && map.movers().is_empty()).then(|| rlpath_map::shortcut_path(map, waypoints))
 }
 
+/// A smoothed path longer than this many times the exact optimum goes round some
+/// obstacle on another side than the shortest path does: smoothing pulls a path taut
+/// within its way round each obstacle (on the held-out maps of `bench/hard/` such paths
+/// came to at most 1.007 x at the median and 1.129 x at most), so what is left is the
+/// way itself.
+pub const ANOTHER_WAY: f64 = 1.15;
+
+/// Whether a successful path whose smoothed form is `smoothed` long took another way
+/// round than the shortest path, of length `optimal` (see [`ANOTHER_WAY`]).
+pub fn takes_another_way(smoothed: f64, optimal: f64) -> bool {
+    optimal > 0.0 && smoothed > ANOTHER_WAY * optimal
+}
+
 /// The exact shortest length to the goal *region* of a map whose shortest path to the
 /// goal itself is `optimal`: `optimal - tolerance` when the region is free (see
 /// [`crate::Summary::optimal_to_goal_region`]), else `optimal`.
@@ -135,6 +148,14 @@ pub fn optimal_to_region(map: &rlpath_map::Map, optimal: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn another_way_round_is_a_taut_path_well_above_the_optimum() {
+        assert!(!takes_another_way(21.5, 21.5));
+        assert!(!takes_another_way(23.0, 21.5));
+        assert!(takes_another_way(33.1, 22.7));
+        assert!(!takes_another_way(1.0, 0.0));
+    }
 
     #[test]
     fn spl_on_hand_made_cases() {

@@ -103,11 +103,19 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             r.path_length, optimal.length
         );
         if let Some(cut) = &shortcut {
+            let cut = polyline_length(cut);
             println!(
-                "  shortcut     {:.3} (the path after shortcut smoothing: a post-processing, \
-                 not what the policy drove)",
-                polyline_length(cut)
+                "  shortcut     {cut:.3} (the path after shortcut smoothing: a post-processing, \
+                 not what the policy drove)"
             );
+            let figure = if args.plot.is_some() {
+                "the plot"
+            } else {
+                "--plot"
+            };
+            if let Some(note) = super::train::another_way_note(cut, optimal.length, figure) {
+                println!("  another way  {note}");
+            }
         }
         println!("  waypoints    {}", r.waypoints.len());
         for (i, p) in r.waypoints.iter().enumerate() {

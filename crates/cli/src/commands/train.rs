@@ -284,8 +284,26 @@ pub fn print_summary(s: &Summary, dir: &std::path::Path) {
              cuts where the map allows, a post-processing)",
             cut / s.optimal_path_length
         );
+        if let Some(note) = another_way_note(cut, s.optimal_path_length, "path.png") {
+            println!("  another way round  {note}");
+        }
     }
     print_best(s, dir);
+}
+
+/// What to tell the user when a successful path, even after shortcut smoothing (`cut`
+/// long), is far above the exact optimum `optimal`: it took another way round
+/// ([`rlpath_train::metrics::takes_another_way`]), which no smoothing changes. `figure`
+/// names where both paths are drawn.
+pub fn another_way_note(cut: f64, optimal: f64, figure: &str) -> Option<String> {
+    rlpath_train::metrics::takes_another_way(cut, optimal).then(|| {
+        format!(
+            "even pulled taut the path is {:.2} x the shortest: it passes some obstacle on \
+             the other side ({figure} shows both). More updates an episode (--set \
+             train.n_train=100), more episodes or another seed may find the shorter way",
+            cut / optimal
+        )
+    })
 }
 
 /// The best evaluated policy's line, when the run has one.
@@ -301,4 +319,21 @@ fn print_best(s: &Summary, dir: &std::path::Path) {
          (best.safetensors; `rlpath eval {} --best`)",
         dir.display()
     );
+}
+
+#[cfg(test)]
+mod tests {
+    use super::another_way_note;
+
+    #[test]
+    fn a_taut_path_far_above_the_optimum_gets_the_note() {
+        // shapes-3 seed 2 of bench/hard/: 33.1 taut against 22.71.
+        let note = another_way_note(33.1, 22.71, "path.png").unwrap();
+        assert!(
+            note.starts_with("even pulled taut the path is 1.46 x"),
+            "{note}"
+        );
+        assert!(note.contains("path.png") && note.contains("train.n_train=100"));
+        assert_eq!(another_way_note(22.9, 22.71, "path.png"), None);
+    }
 }

@@ -1,8 +1,11 @@
 //! Where a map figure's legend goes: the place that covers the least of what matters, or
 //! below the plot when every place inside would cover a path, the start or the goal.
 
-use plotters::prelude::SeriesLabelPosition;
-use plotters::style::IntoFont;
+use plotters::coord::Shift;
+use plotters::element::{Circle, DashedPathElement, PathElement, Rectangle};
+use plotters::prelude::{DrawingArea, DrawingAreaErrorKind, DrawingBackend, SeriesLabelPosition};
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+use plotters::style::{Color, IntoFont, RGBColor, TextStyle};
 use rlpath_map::{segment_hits_open_rect, Map, Point, Rect};
 
 use super::layout::{overlap_area, Layout};
@@ -102,6 +105,66 @@ pub(crate) fn best_legend_position(
         }
     }
     best
+}
+
+/// How a legend entry shows what it names.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Sample {
+    /// A path: a line (dashed or not) with a marker in its middle.
+    Line { dashed: bool },
+    /// Shaded cells: a filled box.
+    Fill,
+}
+
+/// One line of a legend drawn below the plot.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct Entry {
+    pub label: String,
+    pub color: RGBColor,
+    pub sample: Sample,
+}
+
+/// Draws `entries` in the strip below the plot of `layout`, each at its slot.
+pub(crate) fn draw_legend_below<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    layout: &Layout,
+    entries: &[Entry],
+    slots: &[Slot],
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let top = layout.strip_top();
+    let left = f64::from(LEGEND_MARGIN);
+    let text_style = TextStyle::from((FONT_FAMILY, LEGEND_FONT).into_font())
+        .pos(Pos::new(HPos::Left, VPos::Center));
+    let sample = LEGEND_SAMPLE as i32;
+    for (e, s) in entries.iter().zip(slots) {
+        let x = (left + s.x).round() as i32;
+        let y = (top + s.y + LEGEND_FONT * 0.65).round() as i32;
+        match e.sample {
+            Sample::Fill => {
+                let half = MARKER_RADIUS * 2;
+                root.draw(&Rectangle::new(
+                    [(x + 4, y - half), (x + sample - 4, y + half)],
+                    e.color.mix(SHADING_ALPHA).filled(),
+                ))?;
+            }
+            Sample::Line { dashed } => {
+                let line = e.color.stroke_width(PATH_WIDTH);
+                let ends = vec![(x, y), (x + sample, y)];
+                if dashed {
+                    root.draw(&DashedPathElement::new(ends, 7, 4, line))?;
+                } else {
+                    root.draw(&PathElement::new(ends, line))?;
+                }
+                root.draw(&Circle::new(
+                    (x + sample / 2, y),
+                    MARKER_RADIUS,
+                    e.color.filled(),
+                ))?;
+            }
+        }
+        root.draw_text(&e.label, &text_style, (x + LEGEND_SAMPLE_AREA as i32, y))?;
+    }
+    Ok(())
 }
 
 /// One legend entry laid out below the plot: its top-left pixel in the image.

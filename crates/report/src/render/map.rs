@@ -13,7 +13,9 @@ use plotters::style::{Color, IntoFont, RGBColor, ShapeStyle, TextStyle, BLACK, W
 use rlpath_map::{polyline_length, Map, Point, Rect};
 
 use super::layout::{clip, tick_label, Layout};
-use super::legend::{best_legend_position, rows_below, Slot, COVERS_SOMETHING};
+use super::legend::{
+    best_legend_position, draw_legend_below, rows_below, Entry, Sample, Slot, COVERS_SOMETHING,
+};
 use super::movers::{draw_movers, draw_robot};
 use super::pipeline::{render_figure, Drawable, Format, RenderError};
 use super::style::*;
@@ -194,81 +196,34 @@ impl<'a> Figure<'a> {
     ) -> Self {
         let mut figure = Self::with_shading(map, overlays, shading);
         if figure.legend_score >= COVERS_SOMETHING {
-            let entries = figure.entry_labels();
+            let labels: Vec<String> = figure.entries().into_iter().map(|e| e.label).collect();
             let width = f64::from(IMAGE_SIZE.0 - 2 * LEGEND_MARGIN);
-            let (slots, height) = rows_below(&entries, width);
+            let (slots, height) = rows_below(&labels, width);
             figure.layout = Layout::with_strip(map.width(), map.height(), height.ceil() as u32);
             figure.legend = Legend::Below(slots);
         }
         figure
     }
 
-    /// The legend's lines in the order they are drawn below the plot.
-    fn entry_labels(&self) -> Vec<String> {
-        let shading = self.shading.map(|s| s.label.clone());
+    /// The legend's lines in the order they are drawn below the plot: the shading's, then
+    /// each drawn path's.
+    fn entries(&self) -> Vec<Entry> {
+        let shading = self.shading.map(|s| Entry {
+            label: s.label.clone(),
+            color: s.color,
+            sample: Sample::Fill,
+        });
         let paths = self
             .overlays
             .iter()
             .zip(&self.labels)
             .filter(|(o, _)| !o.points.is_empty())
-            .map(|(_, l)| l.clone());
+            .map(|(o, l)| Entry {
+                label: l.clone(),
+                color: o.color,
+                sample: Sample::Line { dashed: o.dashed },
+            });
         shading.into_iter().chain(paths).collect()
-    }
-
-    /// Draws the legend in the strip below the plot, each entry at its slot.
-    fn draw_legend_below<DB: DrawingBackend>(
-        &self,
-        root: &DrawingArea<DB, Shift>,
-        slots: &[Slot],
-    ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
-        let top = self.layout.strip_top();
-        let left = f64::from(LEGEND_MARGIN);
-        let text_style = TextStyle::from((FONT_FAMILY, LEGEND_FONT).into_font())
-            .pos(Pos::new(HPos::Left, VPos::Center));
-        let sample = LEGEND_SAMPLE as i32;
-        let mut slots = slots.iter();
-        let mut at = || {
-            slots.next().map(|s| {
-                let x = (left + s.x).round() as i32;
-                let y = (top + s.y + LEGEND_FONT * 0.65).round() as i32;
-                (x, y)
-            })
-        };
-        if let Some(s) = self.shading {
-            if let Some((x, y)) = at() {
-                let half = MARKER_RADIUS * 2;
-                let fill = s.color.mix(SHADING_ALPHA).filled();
-                root.draw(&Rectangle::new(
-                    [(x + 4, y - half), (x + sample - 4, y + half)],
-                    fill,
-                ))?;
-                root.draw_text(&s.label, &text_style, (x + LEGEND_SAMPLE_AREA as i32, y))?;
-            }
-        }
-        for (o, label) in self.overlays.iter().zip(&self.labels) {
-            if o.points.is_empty() {
-                continue;
-            }
-            let Some((x, y)) = at() else { break };
-            let line = o.color.stroke_width(PATH_WIDTH);
-            if o.dashed {
-                root.draw(&DashedPathElement::new(
-                    vec![(x, y), (x + sample, y)],
-                    7,
-                    4,
-                    line,
-                ))?;
-            } else {
-                root.draw(&PathElement::new(vec![(x, y), (x + sample, y)], line))?;
-            }
-            root.draw(&Circle::new(
-                (x + sample / 2, y),
-                MARKER_RADIUS,
-                o.color.filled(),
-            ))?;
-            root.draw_text(label, &text_style, (x + LEGEND_SAMPLE_AREA as i32, y))?;
-        }
-        Ok(())
     }
 
     fn draw<DB: DrawingBackend>(
@@ -425,7 +380,7 @@ impl<'a> Figure<'a> {
             return Ok(());
         }
         match &self.legend {
-            Legend::Below(slots) => self.draw_legend_below(root, slots)?,
+            Legend::Below(slots) => draw_legend_below(root, &self.layout, &self.entries(), slots)?,
             Legend::Inside(position) => chart
                 .configure_series_labels()
                 .position(position.clone())
