@@ -12,7 +12,6 @@ use rlpath_map::{Map, Point};
 use super::map::{check_overlays, Figure, Instant, PathOverlay};
 use super::movers::{MOVER_COLOR, ROBOT_COLOR};
 use super::pipeline::{draw_rgb, draw_svg, write_atomically, RenderError};
-use super::style::IMAGE_SIZE;
 use crate::fonts::register_fonts;
 
 /// Seconds each step is shown.
@@ -69,7 +68,8 @@ pub fn render_animation(
     write_atomically(out, &bytes)
 }
 
-/// One frame as RGB bytes (`IMAGE_SIZE`, row-major, 3 bytes a pixel): `map` with the
+/// One frame as RGB bytes (row-major, 3 bytes a pixel; at most 800 x 800, cut to the
+/// world's shape, and the size returned beside them): `map` with the
 /// episode `trajectory` so far (positions at times 0..=T) drawn as a path labelled
 /// `label`, the robot at its last position and the movers where they are at time T
 /// (what `render_mode="rgb_array"` of the Python environment returns).
@@ -97,12 +97,13 @@ pub fn render_frame_rgb(
         time: (trajectory.len() - 1) as f64,
         robot: Some(robot),
     });
-    Ok((draw_rgb(&figure, IMAGE_SIZE)?, IMAGE_SIZE))
+    let size = figure.layout().image;
+    Ok((draw_rgb(&figure, size)?, size))
 }
 
 /// One frame a step: the path up to it, the robot and the movers where they are.
 fn gif_bytes(map: &Map, overlay: &PathOverlay, out: &Path) -> Result<Vec<u8>, RenderError> {
-    let (w, h) = IMAGE_SIZE;
+    let (w, h) = Figure::new(map, &[]).layout().image;
     let encode_err = |e: gif::EncodingError| RenderError::Draw {
         path: out.to_path_buf(),
         message: format!("GIF encoding: {e}"),
@@ -125,7 +126,7 @@ fn gif_bytes(map: &Map, overlay: &PathOverlay, out: &Path) -> Result<Vec<u8>, Re
                 time: k as f64,
                 robot: Some(overlay.points[k]),
             });
-            let rgb = draw_rgb(&figure, IMAGE_SIZE).map_err(|message| RenderError::Draw {
+            let rgb = draw_rgb(&figure, (w, h)).map_err(|message| RenderError::Draw {
                 path: out.to_path_buf(),
                 message,
             })?;
@@ -146,7 +147,7 @@ fn gif_bytes(map: &Map, overlay: &PathOverlay, out: &Path) -> Result<Vec<u8>, Re
 fn svg_text(map: &Map, overlay: &PathOverlay) -> Result<String, String> {
     let background = Figure::new(map, &[]).background();
     let layout = *background.layout();
-    let mut svg = draw_svg(&background, IMAGE_SIZE)?;
+    let mut svg = draw_svg(&background, layout.image)?;
     let end = svg
         .rfind("</svg>")
         .ok_or_else(|| "the SVG backend wrote no closing tag".to_string())?;
@@ -284,7 +285,9 @@ mod tests {
         let mut d = opts
             .read_info(std::fs::File::open(&out).expect("written"))
             .expect("a GIF");
-        assert_eq!((d.width(), d.height()), (800, 800));
+        let image = Figure::new(&crossing(), &[]).layout().image;
+        assert_eq!((u32::from(d.width()), u32::from(d.height())), image);
+        assert_eq!(image.1, 800);
         let mut delays = Vec::new();
         while let Some(f) = d.read_next_frame().expect("a frame") {
             delays.push(f.delay);

@@ -36,6 +36,10 @@ pub(crate) struct Layout {
     pub world: (f64, f64),
     /// Pixels kept free under the x axis's labels, for a legend below the plot.
     pub strip: u32,
+    /// The image's size in pixels: at most [`IMAGE_SIZE`], cut to the plot's shape (a
+    /// world twice as wide as high gets an image about half as high), but never below
+    /// [`MIN_IMAGE_SIZE`].
+    pub image: (u32, u32),
 }
 
 impl Layout {
@@ -73,6 +77,13 @@ impl Layout {
         let px = |len: f64, avail: u32| ((len * scale).round() as u32).clamp(1, avail);
         let plot = (px(width, avail_w), px(height, avail_h));
         let (slack_w, slack_h) = (avail_w - plot.0, avail_h - plot.1);
+        // The image loses the slack it does not need to stay at its least size.
+        let image = (
+            (IMAGE_SIZE.0 - slack_w).max(MIN_IMAGE_SIZE.0),
+            (IMAGE_SIZE.1 - slack_h).max(MIN_IMAGE_SIZE.1),
+        );
+        let slack_w = image.0 - (IMAGE_SIZE.0 - slack_w);
+        let slack_h = image.1 - (IMAGE_SIZE.1 - slack_h);
         Self {
             margins: Margins {
                 left: m.left + slack_w / 2,
@@ -84,6 +95,7 @@ impl Layout {
             scale,
             world: (width, height),
             strip,
+            image,
         }
     }
 
@@ -193,8 +205,15 @@ mod tests {
             (5.0, 17.0, 2000),
         ] {
             let lay = Layout::with_strip(w, h, strip);
-            let mut rgb = vec![0u8; (IMAGE_SIZE.0 * IMAGE_SIZE.1 * 3) as usize];
-            let root = BitMapBackend::with_buffer(&mut rgb, IMAGE_SIZE).into_drawing_area();
+            let (iw, ih) = lay.image;
+            assert!(
+                iw <= IMAGE_SIZE.0 && ih <= IMAGE_SIZE.1,
+                "{w} x {h}: {:?}",
+                lay.image
+            );
+            assert!(iw >= MIN_IMAGE_SIZE.0 && ih >= MIN_IMAGE_SIZE.1);
+            let mut rgb = vec![0u8; (iw * ih * 3) as usize];
+            let root = BitMapBackend::with_buffer(&mut rgb, lay.image).into_drawing_area();
             let (_, body) = root.split_vertically(TITLE_HEIGHT);
             let chart = lay
                 .chart_builder(&body)
@@ -205,7 +224,7 @@ mod tests {
             // The strip lies below the plot and its labels, inside the image.
             assert!(lay.strip <= strip);
             let bottom = lay.strip_top() + f64::from(lay.strip);
-            assert!(bottom <= f64::from(IMAGE_SIZE.1), "{w} x {h}: {bottom}");
+            assert!(bottom <= f64::from(ih), "{w} x {h}: {bottom}");
             let (xr, yr) = area.get_pixel_range();
             assert_eq!((xr.start, yr.start), lay.plot_origin());
             // Equal aspect: one world unit is the same number of pixels both ways.

@@ -43,7 +43,8 @@ pub struct Shading {
     pub color: RGBColor,
 }
 
-/// Renders `map` with `overlays` on top to `out`: PNG (800 x 800 px) or SVG, chosen by
+/// Renders `map` with `overlays` on top to `out`: PNG (at most 800 x 800 px, cut to the
+/// world's shape) or SVG, chosen by
 /// the extension of `out` (case-insensitive). The file appears atomically or not at all;
 /// an existing file at `out` is replaced. Movers are drawn where they are at step 0,
 /// over their courses.
@@ -61,7 +62,8 @@ pub fn render_map_shaded(
 ) -> Result<(), RenderError> {
     Format::of(out)?;
     check_overlays(map, overlays)?;
-    render_figure(&Figure::still(map, overlays, shading), IMAGE_SIZE, out)
+    let figure = Figure::still(map, overlays, shading);
+    render_figure(&figure, figure.layout().image, out)
 }
 
 /// One instant of an episode on a map figure: the movers at `time` and the robot at
@@ -197,10 +199,20 @@ impl<'a> Figure<'a> {
         let mut figure = Self::with_shading(map, overlays, shading);
         if figure.legend_score >= COVERS_SOMETHING {
             let labels: Vec<String> = figure.entries().into_iter().map(|e| e.label).collect();
-            let width = f64::from(IMAGE_SIZE.0 - 2 * LEGEND_MARGIN);
-            let (slots, height) = rows_below(&labels, width);
-            figure.layout = Layout::with_strip(map.width(), map.height(), height.ceil() as u32);
-            figure.legend = Legend::Below(slots);
+            // The rows depend on the image's width, which the strip's height can narrow
+            // (a tall world's plot shrinks with it): lay out again until they agree.
+            let mut image_width = IMAGE_SIZE.0;
+            let mut below = rows_below(&labels, f64::from(image_width - 2 * LEGEND_MARGIN));
+            for _ in 0..3 {
+                let strip = below.1.ceil() as u32;
+                figure.layout = Layout::with_strip(map.width(), map.height(), strip);
+                if figure.layout.image.0 == image_width {
+                    break;
+                }
+                image_width = figure.layout.image.0;
+                below = rows_below(&labels, f64::from(image_width - 2 * LEGEND_MARGIN));
+            }
+            figure.legend = Legend::Below(below.0);
         }
         figure
     }
@@ -240,7 +252,7 @@ impl<'a> Figure<'a> {
         title_area.draw_text(
             map.name(),
             &title_style,
-            ((IMAGE_SIZE.0 / 2) as i32, (TITLE_HEIGHT / 2) as i32),
+            ((lay.image.0 / 2) as i32, (TITLE_HEIGHT / 2) as i32),
         )?;
 
         let mut chart = lay
@@ -438,8 +450,11 @@ mod tests {
         };
         render_map(&map, &[path], &out).unwrap();
         let img = decode(&out);
-        assert_eq!((img.0, img.1), IMAGE_SIZE);
         let lay = Layout::new(map.width(), map.height());
+        assert_eq!((img.0, img.1), lay.image);
+        // A square world: the image's full height, and no wider than the plot needs.
+        assert_eq!(lay.image.1, IMAGE_SIZE.1);
+        assert!(lay.image.0 < IMAGE_SIZE.0 && lay.image.0 > IMAGE_SIZE.0 * 9 / 10);
         for o in map.obstacles() {
             let c = o.centre();
             assert_eq!(pixel(&img, lay.pixel_of(c)), [0, 0, 0], "obstacle at {c:?}");
@@ -503,7 +518,7 @@ mod tests {
         let out = dir.path().join("below.png");
         render_map(&map, &overlays, &out).unwrap();
         let img = decode(&out);
-        assert_eq!((img.0, img.1), IMAGE_SIZE);
+        assert_eq!((img.0, img.1), lay.image);
         // The first entry's line sample is drawn in its colour in the strip.
         let top = lay.strip_top();
         let sample = |i: usize| {

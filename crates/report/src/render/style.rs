@@ -3,7 +3,10 @@
 
 use plotters::style::RGBColor;
 
+/// The largest image; a map figure's is cut to its world's shape ([`super::layout::Layout`]).
 pub(crate) const IMAGE_SIZE: (u32, u32) = (800, 800);
+/// The least image, room enough for the title and a legend.
+pub(crate) const MIN_IMAGE_SIZE: (u32, u32) = (480, 320);
 pub(crate) const TITLE_HEIGHT: u32 = 46;
 pub(crate) const TITLE_FONT: f64 = 26.0;
 pub(crate) const AXIS_DESC_FONT: f64 = 22.0;
