@@ -161,7 +161,7 @@ impl Diagnosis {
                  the same)"
             ));
         }
-        if self.training_reached == 0 && config.train.curriculum.is_none() {
+        if self.training_reached == 0 && config.train.start_curriculum().is_none() {
             hints.push(
                 "train.curriculum = { along = \"path\" }: episodes start near the goal on the \
                  shortest path and move out as the policy succeeds"

@@ -275,7 +275,8 @@ mod tests {
             // Its hash is that of a configuration without the key.
             let legacy = c
                 .to_toml()
-                .replacen(crate::config::NO_POLICY_AVERAGE, "\n", 1);
+                .replacen(crate::config::NO_POLICY_AVERAGE, "\n", 1)
+                .replacen(crate::config::NO_PATH_STARTS, "\n", 1);
             assert_eq!(c.hash(), rlpath_core::fnv1a64_hex(legacy.as_bytes()));
         }
     }

@@ -73,7 +73,24 @@ impl Default for CurriculumConfig {
     }
 }
 
+/// A radius beyond any map's paths: a curriculum that starts there draws from the whole
+/// path at once ([`CurriculumConfig::whole_path`]).
+pub const WHOLE_PATH: f64 = 1e9;
+
 impl CurriculumConfig {
+    /// Starts on the whole exact shortest path from the first episode on (the
+    /// `train.path_start_fraction` of training episodes, each within `jitter` of a point
+    /// drawn uniformly by length along the path): `along = "path"` with a radius that
+    /// already covers it, so it never moves.
+    pub fn whole_path(fraction: f64) -> Self {
+        Self {
+            fraction,
+            start_radius: WHOLE_PATH,
+            along: Along::Path,
+            ..Self::default()
+        }
+    }
+
     /// Checks every field; the error names the first bad one.
     pub fn validate(&self) -> Result<(), FieldError> {
         let in_unit = |v: f64| v.is_finite() && (0.0..=1.0).contains(&v);

@@ -87,6 +87,15 @@ pub struct TrainConfig {
     pub goal_start_fraction: f64,
     /// How far from the goal (world units) the `goal_start_fraction` episodes start.
     pub goal_start_radius: f64,
+    /// Fraction of training episodes that start on the exact shortest path from the map's
+    /// start to its goal: at a point drawn uniformly by length along it, moved by up to
+    /// 0.25 to a free position (0 is the paper's protocol). Drawn before the other starts,
+    /// which share the rest in their own proportions. The policy then gathers experience
+    /// along the whole shortest way, narrow passages included, which a uniform start
+    /// rarely lands in. Runs on one map only; not with `curriculum` (both choose starts
+    /// the same way: this is a curriculum along the path that starts out covering it all,
+    /// [`CurriculumConfig::whole_path`]).
+    pub path_start_fraction: f64,
     /// Colour of the exploration noise: its power spectrum falls as `1/f^noise_beta`.
     /// 0 is white noise, independent at every step (the paper's and every SAC's); 1 is pink
     /// noise (Eberhard et al., ICLR 2023), 2 red: correlated from step to step, so
@@ -123,6 +132,7 @@ impl Default for TrainConfig {
             random_goal_fraction: 0.0,
             goal_start_fraction: 0.1,
             goal_start_radius: 3.0,
+            path_start_fraction: 0.0,
             noise_beta: 0.0,
             shaping: Some(Shaping::default()),
             curriculum: None,
@@ -131,6 +141,15 @@ impl Default for TrainConfig {
 }
 
 impl TrainConfig {
+    /// The curriculum of training starts the run draws from: `curriculum`, or the one
+    /// `path_start_fraction` stands for.
+    pub fn start_curriculum(&self) -> Option<CurriculumConfig> {
+        self.curriculum.clone().or_else(|| {
+            (self.path_start_fraction > 0.0)
+                .then(|| CurriculumConfig::whole_path(self.path_start_fraction))
+        })
+    }
+
     /// Where training episodes start and what goal they head for.
     pub fn starts(&self) -> StartGoalDistribution {
         StartGoalDistribution {
@@ -232,6 +251,9 @@ pub struct RunConfig {
 /// The line `config.toml` holds for `sac.policy_average = 1` (no average), which
 /// [`RunConfig::hash`] leaves out, as configurations from before the key had none.
 pub(crate) const NO_POLICY_AVERAGE: &str = "\npolicy_average = 1.0\n";
+/// `train.path_start_fraction` off, as every configuration before the key: left out of the
+/// hash.
+pub(crate) const NO_PATH_STARTS: &str = "\npath_start_fraction = 0.0\n";
 
 impl RunConfig {
     /// rlpath's defaults for `algo`.
@@ -269,7 +291,8 @@ impl RunConfig {
         // those hashes stay theirs.
         let text = text
             .replacen(&off, "\n", 1)
-            .replacen(NO_POLICY_AVERAGE, "\n", 1);
+            .replacen(NO_POLICY_AVERAGE, "\n", 1)
+            .replacen(NO_PATH_STARTS, "\n", 1);
         fnv1a64_hex(text.as_bytes())
     }
 

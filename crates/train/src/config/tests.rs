@@ -365,6 +365,51 @@ fn shaping_and_curriculum_are_checked_and_named_in_full() {
 }
 
 #[test]
+fn path_starts_are_checked_and_kept_out_of_the_hash_when_off() {
+    let set = |s: &[&str]| her_sac(None, s);
+    let c = set(&["train.path_start_fraction=0.2"]).unwrap();
+    let cur = c.train.start_curriculum().unwrap();
+    assert_eq!((cur.fraction, cur.along), (0.2, rlpath_worlds::Along::Path));
+    assert!(cur.start_radius >= 1e9);
+    assert_eq!(RunConfig::from_toml(&c.to_toml(), None).unwrap(), c);
+    assert_ne!(c.hash(), set(&[]).unwrap().hash());
+    // Off (the default here), the written key leaves the hash as it was before the key.
+    let off = set(&[]).unwrap();
+    assert_eq!(off.train.start_curriculum(), None);
+    let text = off.to_toml();
+    assert!(text.contains(crate::config::NO_PATH_STARTS), "{text}");
+    for (sets, key, word) in [
+        (
+            &["train.path_start_fraction=1.5"][..],
+            "train.path_start_fraction",
+            "[0, 1]",
+        ),
+        (
+            &["train.path_start_fraction=-0.1"][..],
+            "train.path_start_fraction",
+            "[0, 1]",
+        ),
+        (
+            &["train.path_start_fraction=0.2", "train.curriculum={}"][..],
+            "train.path_start_fraction",
+            "curriculum",
+        ),
+        (
+            &[
+                "train.path_start_fraction=0.2",
+                "maps={ family = \"sparse\" }",
+            ][..],
+            "train.path_start_fraction",
+            "one map",
+        ),
+    ] {
+        let e = set(sets).unwrap_err();
+        assert_eq!(e.key.as_deref(), Some(key), "{sets:?}: {e}");
+        assert!(e.to_string().contains(word), "{sets:?}: {e}");
+    }
+}
+
+#[test]
 fn shaping_is_on_by_default_and_none_turns_it_off_in_files_and_sets() {
     let resolve = |file: Option<&Path>, sets: &[&str]| her_sac(file, sets).unwrap();
     let on = Some(rlpath_worlds::Shaping::default());
@@ -399,13 +444,13 @@ fn shaping_is_on_by_default_and_none_turns_it_off_in_files_and_sets() {
     assert_eq!(paper.train.shaping, None);
     let text = paper.to_toml();
     assert!(text.contains("\nshaping = \"none\"\n"), "{text}");
-    let bare = text.replacen("\nshaping = \"none\"\n", "\n", 1).replacen(
-        crate::config::NO_POLICY_AVERAGE,
-        "\n",
-        1,
-    );
+    let bare = text
+        .replacen("\nshaping = \"none\"\n", "\n", 1)
+        .replacen(crate::config::NO_POLICY_AVERAGE, "\n", 1)
+        .replacen(crate::config::NO_PATH_STARTS, "\n", 1);
     assert_eq!(paper.hash(), rlpath_core::fnv1a64_hex(bare.as_bytes()));
-    // (`sac.policy_average = 1.0`, written since, is left out the same way.)
+    // (`sac.policy_average = 1.0` and `train.path_start_fraction = 0.0`, written since,
+    // are left out the same way.)
     assert_eq!(paper.hash(), "2ca1c5d40a9f80db");
     // Anything else is named.
     let e =
@@ -498,7 +543,8 @@ fn the_policy_average_is_checked_and_left_out_of_the_hash_when_off() {
     assert_eq!(RunConfig::from_toml(&off.to_toml(), None).unwrap(), off);
     let legacy = off
         .to_toml()
-        .replacen(crate::config::NO_POLICY_AVERAGE, "\n", 1);
+        .replacen(crate::config::NO_POLICY_AVERAGE, "\n", 1)
+        .replacen(crate::config::NO_PATH_STARTS, "\n", 1);
     assert_eq!(off.hash(), rlpath_core::fnv1a64_hex(legacy.as_bytes()));
     assert_ne!(on.hash(), off.hash());
 }

@@ -53,6 +53,19 @@ impl TrainConfig {
                 .validate()
                 .map_err(|e| FieldError::new(format!("curriculum.{}", e.field), e.reason))?;
         }
+        if !(0.0..=1.0).contains(&self.path_start_fraction) {
+            return Err(FieldError::new(
+                "path_start_fraction",
+                format!("must be in [0, 1], found {}", self.path_start_fraction),
+            ));
+        }
+        if self.path_start_fraction > 0.0 && self.curriculum.is_some() {
+            return Err(FieldError::new(
+                "path_start_fraction",
+                "and curriculum both choose where training episodes start: set one of them \
+                 (path_start_fraction = 0 turns it off)",
+            ));
+        }
         Ok(())
     }
 }
@@ -87,6 +100,13 @@ impl RunConfig {
                     "train.curriculum",
                     "is for a run on one map (its starts move out from that map's goal); \
                      a run over [maps] draws its own starts",
+                ));
+            }
+            if self.train.path_start_fraction > 0.0 {
+                return Err(ConfigError::invalid(
+                    "train.path_start_fraction",
+                    "is for a run on one map (its starts lie on that map's shortest path); \
+                     a run over [maps] draws its own starts (set it to 0)",
                 ));
             }
         }

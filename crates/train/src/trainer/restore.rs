@@ -66,8 +66,9 @@ impl<'t> Session<'t> {
             env.reward_fn(),
             env.observation_builder().clone(),
         )?;
+        let curriculum = cfg.train.start_curriculum();
         let field = (trainer.worlds.is_none()
-            && (cfg.train.shaping.is_some() || cfg.train.curriculum.is_some()))
+            && (cfg.train.shaping.is_some() || curriculum.is_some()))
         .then(|| GoalDistance::new(&trainer.map, trainer.map.goal()));
         let mut session = Session {
             config: cfg,
@@ -76,7 +77,7 @@ impl<'t> Session<'t> {
             optimal: trainer.optimal_path_length,
             worlds: trainer.worlds.clone(),
             starts: cfg.train.starts(),
-            curriculum: cfg.train.curriculum.clone().map(|c| {
+            curriculum: curriculum.map(|c| {
                 let path = field
                     .as_ref()
                     .and_then(|f| f.path_from(trainer.map.start()));

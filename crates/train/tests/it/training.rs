@@ -477,6 +477,42 @@ fn curriculum_starts_reach_the_goal_round_a_wall_before_any_learning() {
     }
 }
 
+#[test]
+fn path_starts_are_a_curriculum_that_covers_the_whole_path_from_the_first_episode() {
+    // The wall map above: starts drawn along all of the shortest path, the near end
+    // included, reach the goal far more often than the map's start does; the episodes are
+    // exactly those of a curriculum along the path whose radius already spans it.
+    let map = open_map(
+        10.0,
+        [8.0, 1.5],
+        vec![ObstacleSpec {
+            min: [4.0, 0.0],
+            max: [5.0, 7.0],
+        }],
+    );
+    let from_start = reached(&episodes_before_learning(&map, 3, &[]));
+    let eps = episodes_before_learning(&map, 3, &["train.path_start_fraction=1.0"]);
+    let along = reached(&eps);
+    assert!(
+        along >= 10 && along >= 3 * from_start.max(1),
+        "path starts reached the goal in {along} of 100 episodes, the map's start in {from_start}"
+    );
+    // Spread over the path: the episodes that start far out take longer than those near
+    // the goal.
+    let steps: Vec<u32> = eps.iter().filter(|e| e.reached).map(|e| e.steps).collect();
+    let (lo, hi) = (steps.iter().min(), steps.iter().max());
+    assert!(
+        matches!((lo, hi), (Some(lo), Some(hi)) if hi >= &(lo + 5)),
+        "{steps:?}"
+    );
+    let whole = episodes_before_learning(
+        &map,
+        3,
+        &["train.curriculum={ fraction = 1.0, along = \"path\", start_radius = 1e9 }"],
+    );
+    assert_eq!(whole, eps);
+}
+
 /// rlpath's defaults learn a detour round two walls that alternate from the borders (the
 /// straight line crosses both; the shortest path is twice as long), within 150 episodes
 /// (they solve it at episode 140 and 110 on seeds 0 and 1; BENCHMARKS.md, "The defaults
