@@ -113,7 +113,9 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             } else {
                 "--plot"
             };
-            if let Some(note) = super::train::another_way_note(cut, optimal.length, figure) {
+            let passage = map.narrowest_passage(&optimal.waypoints);
+            if let Some(note) = super::train::another_way_note(cut, optimal.length, figure, passage)
+            {
                 println!("  another way  {note}");
             }
         }
