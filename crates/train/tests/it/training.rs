@@ -443,20 +443,25 @@ fn goal_starts_reach_the_goal_before_any_learning_and_are_validated() {
     }
 }
 
-#[test]
-fn curriculum_starts_reach_the_goal_round_a_wall_before_any_learning() {
-    // A wall between the map's start and its goal: from the start, an untrained policy
-    // does not get round it in 30 steps; curriculum episodes start on the last stretch of
-    // the shortest path and often reach the goal. Shaping changes no episode (only the
-    // replayed rewards).
-    let map = open_map(
+/// A wall between the map's start and its goal, open at the top.
+fn wall_map() -> Arc<Map> {
+    open_map(
         10.0,
         [8.0, 1.5],
         vec![ObstacleSpec {
             min: [4.0, 0.0],
             max: [5.0, 7.0],
         }],
-    );
+    )
+}
+
+#[test]
+fn curriculum_starts_reach_the_goal_round_a_wall_before_any_learning() {
+    // A wall between the map's start and its goal: from the start, an untrained policy
+    // does not get round it in 30 steps; curriculum episodes start on the last stretch of
+    // the shortest path and often reach the goal. Shaping changes no episode (only the
+    // replayed rewards).
+    let map = wall_map();
     let from_start = reached(&episodes_before_learning(&map, 3, &[]));
     for along in ["path", "ball"] {
         let curriculum = format!(
@@ -482,14 +487,7 @@ fn path_starts_are_a_curriculum_that_covers_the_whole_path_from_the_first_episod
     // The wall map above: starts drawn along all of the shortest path, the near end
     // included, reach the goal far more often than the map's start does; the episodes are
     // exactly those of a curriculum along the path whose radius already spans it.
-    let map = open_map(
-        10.0,
-        [8.0, 1.5],
-        vec![ObstacleSpec {
-            min: [4.0, 0.0],
-            max: [5.0, 7.0],
-        }],
-    );
+    let map = wall_map();
     let from_start = reached(&episodes_before_learning(&map, 3, &[]));
     let eps = episodes_before_learning(&map, 3, &["train.path_start_fraction=1.0"]);
     let along = reached(&eps);
