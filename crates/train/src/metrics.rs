@@ -134,6 +134,38 @@ pub fn takes_another_way(smoothed: f64, optimal: f64) -> bool {
     optimal > 0.0 && smoothed > ANOTHER_WAY * optimal
 }
 
+/// A successful path that went round another way than the shortest path
+/// (`summary.json`'s `another_way`; [`another_way`]).
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AnotherWay {
+    /// The smoothed path's length over the exact optimum to the goal (above
+    /// [`ANOTHER_WAY`]).
+    pub smoothed_over_optimal: f64,
+    /// The narrowest passage of the exact shortest path from the map's start, the likely
+    /// reason ([`rlpath_map::Map::narrowest_passage`]; none when the path has no bend
+    /// between obstacles).
+    pub narrowest_passage: Option<crate::diagnosis::Passage>,
+}
+
+/// [`AnotherWay`] of a path from `map`'s start whose smoothed form is `smoothed` long, the
+/// exact optimum to the goal being `optimal`; `None` when it kept the shortest path's way.
+pub fn another_way(map: &rlpath_map::Map, smoothed: f64, optimal: f64) -> Option<AnotherWay> {
+    takes_another_way(smoothed, optimal).then(|| {
+        let field = rlpath_worlds::GoalDistance::new(map, map.goal());
+        AnotherWay {
+            smoothed_over_optimal: smoothed / optimal,
+            narrowest_passage: field
+                .path_from(map.start())
+                .and_then(|path| map.narrowest_passage(&path))
+                .map(|(at, width)| crate::diagnosis::Passage {
+                    at: at.to_array(),
+                    width,
+                }),
+        }
+    })
+}
+
 /// The exact shortest length to the goal *region* of a map whose shortest path to the
 /// goal itself is `optimal`: `optimal - tolerance` when the region is free (see
 /// [`crate::Summary::optimal_to_goal_region`]), else `optimal`.
@@ -148,6 +180,34 @@ pub fn optimal_to_region(map: &rlpath_map::Map, optimal: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn another_way_names_the_shortest_paths_narrow_gap() {
+        use rlpath_map::{Map, MapSpec, ObstacleSpec};
+        // A wall with a gap 0.5 free for the robot's centre along the top border.
+        let map = Map::new(MapSpec {
+            name: "gap".into(),
+            width: 10.0,
+            height: 10.0,
+            robot_radius: 0.25,
+            start: [1.0, 8.0],
+            goal: [9.0, 8.0],
+            goal_tolerance: 0.5,
+            obstacles: vec![ObstacleSpec {
+                min: [4.0, 0.0],
+                max: [5.0, 9.0],
+            }],
+            movers: Vec::new(),
+        })
+        .unwrap();
+        let optimal = rlpath_worlds::GoalDistance::new(&map, map.goal()).distance(map.start());
+        assert_eq!(another_way(&map, 1.05 * optimal, optimal), None);
+        let way = another_way(&map, 1.5 * optimal, optimal).unwrap();
+        assert!((way.smoothed_over_optimal - 1.5).abs() < 1e-12);
+        let gap = way.narrowest_passage.unwrap();
+        assert!((gap.width - 0.5).abs() < 0.05, "{gap:?}");
+        assert!((gap.at[1] - 9.25).abs() < 0.05, "{gap:?}");
+    }
 
     #[test]
     fn another_way_round_is_a_taut_path_well_above_the_optimum() {

@@ -130,6 +130,12 @@ pub struct Summary {
     /// map with movers (the cuts are tested against the static map only).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub final_shortcut_length: Option<f64>,
+    /// One map: the smoothed final path is more than
+    /// [`crate::metrics::ANOTHER_WAY`] times the exact optimum, so it went round some
+    /// obstacle on another side than the shortest path (with the shortest path's
+    /// narrowest gap, the likely reason).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub another_way: Option<crate::metrics::AnotherWay>,
     /// The discount the learner used: its `gamma`, with `"auto"` resolved on the run's map
     /// (absent from summaries written before the option existed).
     #[serde(default, skip_serializing_if = "Option::is_none")]

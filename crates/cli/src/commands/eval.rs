@@ -52,6 +52,9 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let r = saved_run_rollout(&saved, optimal.length)?;
     // The post-processed path, as `summary.json`'s `final_shortcut_length` has it.
     let shortcut = smoothed_path(&map, r.success(), &r.waypoints);
+    let another_way = shortcut.as_deref().and_then(|cut| {
+        rlpath_train::metrics::another_way(&map, polyline_length(cut), optimal.length)
+    });
     if let Some(out) = &args.plot {
         let mut paths = vec![(PathKind::Learned(saved.algo.name()), r.waypoints.clone())];
         if let Some(cut) = &shortcut {
@@ -79,6 +82,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             "shortcut_length": shortcut.as_deref().map(polyline_length),
             "waypoints": waypoints_json(&r.waypoints),
             "shortcut_waypoints": shortcut.as_deref().map(waypoints_json),
+            "another_way": another_way,
             "plot": args.plot.as_ref().map(|p| p.display().to_string()),
             "animation": args.animate.as_ref().map(|p| p.display().to_string()),
         }));
@@ -113,10 +117,11 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             } else {
                 "--plot"
             };
-            let passage = map.narrowest_passage(&optimal.waypoints);
-            if let Some(note) = super::train::another_way_note(cut, optimal.length, figure, passage)
-            {
-                println!("  another way  {note}");
+            if let Some(way) = &another_way {
+                println!(
+                    "  another way  {}",
+                    super::train::another_way_note(way, figure)
+                );
             }
         }
         println!("  waypoints    {}", r.waypoints.len());

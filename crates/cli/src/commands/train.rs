@@ -5,8 +5,8 @@ use std::process::ExitCode;
 
 use anyhow::Context;
 use rlpath_experiment::{Resumed, SingleRun, Trained};
-use rlpath_map::Point;
 use rlpath_report::curves::draw_run_figures;
+use rlpath_train::metrics::AnotherWay;
 use rlpath_train::{Algo, RunConfig, StopWhen, Summary, TrainError};
 use serde_json::json;
 
@@ -199,8 +199,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         v["run_dir"] = json!(rundir.path().display().to_string());
         print_json(&v);
     } else {
-        let passage = map.narrowest_passage(&optimal.waypoints);
-        print_summary(&outcome.summary, rundir.path(), passage);
+        print_summary(&outcome.summary, rundir.path());
         println!("  path plot          {}", plot.display());
         println!("  learning curves    {}", curves_png.display());
     }
@@ -222,7 +221,7 @@ fn opt(v: Option<usize>) -> String {
 }
 
 /// The human summary of a run.
-pub fn print_summary(s: &Summary, dir: &std::path::Path, passage: Option<(Point, f64)>) {
+pub fn print_summary(s: &Summary, dir: &std::path::Path) {
     println!(
         "{} on {} (seed {}): {}",
         s.algo,
@@ -286,43 +285,35 @@ pub fn print_summary(s: &Summary, dir: &std::path::Path, passage: Option<(Point,
              cuts where the map allows, a post-processing)",
             cut / s.optimal_path_length
         );
-        if let Some(note) = another_way_note(cut, s.optimal_path_length, "path.png", passage) {
-            println!("  another way round  {note}");
+        if let Some(way) = &s.another_way {
+            println!("  another way round  {}", another_way_note(way, "path.png"));
         }
     }
     print_best(s, dir);
 }
 
-/// What to tell the user when a successful path, even after shortcut smoothing (`cut`
-/// long), is far above the exact optimum `optimal`: it took another way round
-/// ([`rlpath_train::metrics::takes_another_way`]), which no smoothing changes. `figure`
-/// names where both paths are drawn; `passage` is the narrowest passage of the shortest
-/// path ([`rlpath_map::Map::narrowest_passage`]), the likely reason.
-pub fn another_way_note(
-    cut: f64,
-    optimal: f64,
-    figure: &str,
-    passage: Option<(Point, f64)>,
-) -> Option<String> {
-    rlpath_train::metrics::takes_another_way(cut, optimal).then(|| {
-        let narrow =
-            passage
-                .filter(|&(_, w)| w < NARROW_PASSAGE)
-                .map_or(String::new(), |(at, w)| {
-                    format!(
-                        "; the shortest path goes through a gap {w:.2} wide (free for the robot's \
-                     centre) at ({:.2}, {:.2}), which a policy that keeps a margin from the \
-                     walls goes round",
-                        at.x, at.y
-                    )
-                });
-        format!(
-            "even pulled taut the path is {:.2} x the shortest: it passes some obstacle on \
-             the other side ({figure} shows both){narrow}. More updates an episode (--set \
-             train.n_train=100), more episodes or another seed may find the shorter way",
-            cut / optimal
-        )
-    })
+/// What to tell the user when a successful path went round another way than the
+/// shortest path ([`AnotherWay`]: even after shortcut smoothing far above the exact
+/// optimum), which no smoothing changes. `figure` names where both paths are drawn; the
+/// shortest path's narrowest gap is named when it is narrower than a unit.
+pub fn another_way_note(way: &AnotherWay, figure: &str) -> String {
+    let narrow = way
+        .narrowest_passage
+        .filter(|p| p.width < NARROW_PASSAGE)
+        .map_or(String::new(), |p| {
+            format!(
+                "; the shortest path goes through a gap {:.2} wide (free for the robot's \
+                 centre) at ({:.2}, {:.2}), which a policy that keeps a margin from the walls \
+                 goes round",
+                p.width, p.at[0], p.at[1]
+            )
+        });
+    format!(
+        "even pulled taut the path is {:.2} x the shortest: it passes some obstacle on the \
+         other side ({figure} shows both){narrow}. More updates an episode (--set \
+         train.n_train=100), more episodes or another seed may find the shorter way",
+        way.smoothed_over_optimal
+    )
 }
 
 /// A passage narrower than this (world units free for the robot's centre) is named as the
@@ -347,29 +338,36 @@ fn print_best(s: &Summary, dir: &std::path::Path) {
 #[cfg(test)]
 mod tests {
     use super::another_way_note;
-    use rlpath_map::Point;
+    use rlpath_train::diagnosis::Passage;
+    use rlpath_train::metrics::AnotherWay;
 
     #[test]
-    fn a_taut_path_far_above_the_optimum_gets_the_note() {
+    fn the_note_names_a_narrow_gap_of_the_shortest_path() {
         // shapes-3 seed 2 of bench/hard/: 33.1 taut against 22.71.
-        let note = another_way_note(33.1, 22.71, "path.png", None).unwrap();
+        let way = AnotherWay {
+            smoothed_over_optimal: 33.1 / 22.71,
+            narrowest_passage: None,
+        };
+        let note = another_way_note(&way, "path.png");
         assert!(
             note.starts_with("even pulled taut the path is 1.46 x"),
             "{note}"
         );
         assert!(note.contains("path.png") && note.contains("train.n_train=100"));
         assert!(!note.contains("gap"), "{note}");
-        assert_eq!(another_way_note(22.9, 22.71, "path.png", None), None);
-        // The shortest path's narrow gap is named; a wide one is not the reason.
-        let gap = Some((Point::new(10.25, 29.5), 0.5));
-        let note = another_way_note(33.1, 22.71, "path.png", gap).unwrap();
+        // A narrow gap is named; a wide one is not the reason.
+        let gap = |width| AnotherWay {
+            narrowest_passage: Some(Passage {
+                at: [10.25, 29.5],
+                width,
+            }),
+            ..way.clone()
+        };
+        let note = another_way_note(&gap(0.5), "path.png");
         assert!(
             note.contains("a gap 0.50 wide") && note.contains("(10.25, 29.50)"),
             "{note}"
         );
-        let wide = Some((Point::new(10.25, 29.5), 2.5));
-        assert!(!another_way_note(33.1, 22.71, "p", wide)
-            .unwrap()
-            .contains("gap"));
+        assert!(!another_way_note(&gap(2.5), "p").contains("gap"));
     }
 }

@@ -6,7 +6,7 @@ use super::{Session, Trainer};
 use crate::diagnosis::{Diagnosis, GreedyEpisode};
 use crate::error::TrainError;
 use crate::eval::Rollout;
-use crate::metrics::{convergence, smoothed_path, solved_at, FINAL_EPISODES};
+use crate::metrics::{another_way, convergence, smoothed_path, solved_at, FINAL_EPISODES};
 use crate::records::Summary;
 
 impl Session<'_> {
@@ -66,6 +66,9 @@ impl Session<'_> {
             final_success_rate: many.then_some(last.record.success_rate),
             final_spl: Some(last.record.spl),
             final_shortcut_length: shortcut.as_deref().map(polyline_length),
+            another_way: shortcut
+                .as_deref()
+                .and_then(|cut| another_way(self.map, polyline_length(cut), optimal)),
             discount: Some(self.buffer.discount()),
             step_limit: (!many).then(|| self.eval_env.step_limit()),
             diagnosis: (!many && !last.record.success).then(|| {
