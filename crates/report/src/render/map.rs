@@ -197,8 +197,9 @@ impl<'a> Figure<'a> {
         shading: Option<&'a Shading>,
     ) -> Self {
         let mut figure = Self::with_shading(map, overlays, shading);
-        if figure.legend_score >= COVERS_SOMETHING {
-            let labels: Vec<String> = figure.entries().into_iter().map(|e| e.label).collect();
+        let labels: Vec<String> = figure.entries().into_iter().map(|e| e.label).collect();
+        // (No entries: no legend, wherever it would have gone.)
+        if figure.legend_score >= COVERS_SOMETHING && !labels.is_empty() {
             // The rows depend on the image's width, which the strip's height can narrow
             // (a tall world's plot shrinks with it): lay out again until they agree.
             let mut image_width = IMAGE_SIZE.0;
@@ -514,6 +515,11 @@ mod tests {
         let inside = Figure::still(&map, &short, None);
         assert!(matches!(inside.legend, Legend::Inside(_)));
         assert_eq!(*inside.layout(), Layout::new(20.0, 20.0));
+        // No paths, no legend: the plain layout too.
+        assert_eq!(
+            *Figure::still(&map, &[], None).layout(),
+            Layout::new(20.0, 20.0)
+        );
 
         let out = dir.path().join("below.png");
         render_map(&map, &overlays, &out).unwrap();
