@@ -1,5 +1,5 @@
-//! The look of map figures: sizes in pixels (fixed, so that one world unit is the same
-//! number of pixels in x and in y), font sizes and colours.
+//! The look of map figures: sizes in pixels (the largest and least image, the title, the
+//! label areas, markers and lines), font sizes and colours.
 
 use plotters::style::RGBColor;
 
