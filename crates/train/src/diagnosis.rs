@@ -28,6 +28,20 @@ pub struct Passage {
     pub width: f64,
 }
 
+impl Passage {
+    /// The narrowest passage of the exact shortest path from `map`'s start to the goal of
+    /// `field` ([`Map::narrowest_passage`]; `None` for a path without such a bend).
+    pub fn of_shortest_path(map: &Map, field: &GoalDistance<'_>) -> Option<Self> {
+        field
+            .path_from(map.start())
+            .and_then(|path| map.narrowest_passage(&path))
+            .map(|(at, width)| Self {
+                at: at.to_array(),
+                width,
+            })
+    }
+}
+
 /// Why the final greedy episode on one map failed (`summary.json`'s `diagnosis`). See the
 /// [module docs](self).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -96,13 +110,7 @@ impl Diagnosis {
         let episodes = training;
         let recent = &episodes[episodes.len().saturating_sub(RECENT_EPISODES)..];
         let optimal = field.distance(map.start());
-        let narrowest_passage = field
-            .path_from(map.start())
-            .and_then(|path| map.narrowest_passage(&path))
-            .map(|(at, width)| Passage {
-                at: at.to_array(),
-                width,
-            });
+        let narrowest_passage = Passage::of_shortest_path(map, &field);
         let mut d = Self {
             end: end.to_array(),
             remaining,

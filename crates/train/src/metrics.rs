@@ -155,13 +155,7 @@ pub fn another_way(map: &rlpath_map::Map, smoothed: f64, optimal: f64) -> Option
         let field = rlpath_worlds::GoalDistance::new(map, map.goal());
         AnotherWay {
             smoothed_over_optimal: smoothed / optimal,
-            narrowest_passage: field
-                .path_from(map.start())
-                .and_then(|path| map.narrowest_passage(&path))
-                .map(|(at, width)| crate::diagnosis::Passage {
-                    at: at.to_array(),
-                    width,
-                }),
+            narrowest_passage: crate::diagnosis::Passage::of_shortest_path(map, &field),
         }
     })
 }

@@ -31,18 +31,8 @@ pub(crate) fn text_size(label: &str) -> (f64, f64) {
 
 /// The legend position, among the four corners and four edge middles, that covers the
 /// fewest path segments, then start/goal, then obstacle area (ties: the first listed), for
-/// `paths` drawn over `map` with a legend line each (`labels`; empty paths get none).
-#[cfg(test)]
-pub(crate) fn choose_legend_position(
-    map: &Map,
-    paths: &[&[Point]],
-    labels: &[String],
-    layout: &Layout,
-) -> SeriesLabelPosition {
-    best_legend_position(map, paths, labels, layout).0
-}
-
-/// [`choose_legend_position`] with the winning place's score (see [`COVERS_SOMETHING`]).
+/// `paths` drawn over `map` with a legend line each (`labels`; empty paths get none), with
+/// its score (see [`COVERS_SOMETHING`]).
 pub(crate) fn best_legend_position(
     map: &Map,
     paths: &[&[Point]],
@@ -107,6 +97,15 @@ pub(crate) fn best_legend_position(
     best
 }
 
+/// A legend line sample's dashes and gaps, in pixels (inside the plot and below it).
+pub(crate) const SAMPLE_DASH: (u32, u32) = (7, 4);
+
+/// The corners of a shading's legend sample (a filled box) whose line starts at `(x, y)`.
+pub(crate) fn fill_sample(x: i32, y: i32) -> [(i32, i32); 2] {
+    let half = MARKER_RADIUS * 2;
+    [(x + 4, y - half), (x + LEGEND_SAMPLE as i32 - 4, y + half)]
+}
+
 /// How a legend entry shows what it names.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) enum Sample {
@@ -141,9 +140,8 @@ pub(crate) fn draw_legend_below<DB: DrawingBackend>(
         let y = (top + s.y + LEGEND_FONT * 0.65).round() as i32;
         match e.sample {
             Sample::Fill => {
-                let half = MARKER_RADIUS * 2;
                 root.draw(&Rectangle::new(
-                    [(x + 4, y - half), (x + sample - 4, y + half)],
+                    fill_sample(x, y),
                     e.color.mix(SHADING_ALPHA).filled(),
                 ))?;
             }
@@ -151,7 +149,8 @@ pub(crate) fn draw_legend_below<DB: DrawingBackend>(
                 let line = e.color.stroke_width(PATH_WIDTH);
                 let ends = vec![(x, y), (x + sample, y)];
                 if dashed {
-                    root.draw(&DashedPathElement::new(ends, 7, 4, line))?;
+                    let (dash, gap) = SAMPLE_DASH;
+                    root.draw(&DashedPathElement::new(ends, dash, gap, line))?;
                 } else {
                     root.draw(&PathElement::new(ends, line))?;
                 }
@@ -232,7 +231,7 @@ mod tests {
         // A path hugging the top edge: the legend must go below.
         let path = [Point::new(0.5, 19.5), Point::new(19.5, 19.5)];
         let labels = vec!["along the top, length 19.00".to_string()];
-        let pos = choose_legend_position(&map, &[&path[..]], &labels, &lay);
+        let (pos, _) = best_legend_position(&map, &[&path[..]], &labels, &lay);
         assert!(
             !matches!(
                 pos,

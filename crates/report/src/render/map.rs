@@ -14,7 +14,8 @@ use rlpath_map::{polyline_length, Map, Point, Rect};
 
 use super::layout::{clip, tick_label, Layout};
 use super::legend::{
-    best_legend_position, draw_legend_below, rows_below, Entry, Sample, Slot, COVERS_SOMETHING,
+    best_legend_position, draw_legend_below, fill_sample, rows_below, Entry, Sample, Slot,
+    COVERS_SOMETHING, SAMPLE_DASH,
 };
 use super::movers::{draw_movers, draw_robot};
 use super::pipeline::{render_figure, Drawable, Format, RenderError};
@@ -106,9 +107,6 @@ pub(crate) struct Figure<'a> {
     labels: Vec<String>,
     layout: Layout,
     legend: Legend,
-    /// What the inside legend covers ([`COVERS_SOMETHING`] and above: a path, the start or
-    /// the goal).
-    legend_score: f64,
 }
 
 /// Where the legend is drawn.
@@ -147,6 +145,16 @@ impl<'a> Figure<'a> {
         overlays: &'a [PathOverlay],
         shading: Option<&'a Shading>,
     ) -> Self {
+        Self::with_legend_score(map, overlays, shading).0
+    }
+
+    /// [`Figure::with_shading`], and what its legend inside the plot covers
+    /// ([`COVERS_SOMETHING`] and above: a path, the start or the goal).
+    fn with_legend_score(
+        map: &'a Map,
+        overlays: &'a [PathOverlay],
+        shading: Option<&'a Shading>,
+    ) -> (Self, f64) {
         let shading = shading.filter(|s| !s.cells.is_empty());
         let layout = Layout::new(map.width(), map.height());
         let labels: Vec<String> = overlays
@@ -171,7 +179,7 @@ impl<'a> Figure<'a> {
             legend_labels.push(s.label.clone());
         }
         let (legend, legend_score) = best_legend_position(map, &paths, &legend_labels, &layout);
-        Self {
+        let figure = Self {
             map,
             overlays,
             shading,
@@ -183,8 +191,8 @@ impl<'a> Figure<'a> {
             labels,
             layout,
             legend: Legend::Inside(legend),
-            legend_score,
-        }
+        };
+        (figure, legend_score)
     }
 
     /// The figure of a still image: [`Figure::with_shading`], with the legend moved below
@@ -196,10 +204,10 @@ impl<'a> Figure<'a> {
         overlays: &'a [PathOverlay],
         shading: Option<&'a Shading>,
     ) -> Self {
-        let mut figure = Self::with_shading(map, overlays, shading);
+        let (mut figure, legend_score) = Self::with_legend_score(map, overlays, shading);
         let labels: Vec<String> = figure.entries().into_iter().map(|e| e.label).collect();
         // (No entries: no legend, wherever it would have gone.)
-        if figure.legend_score >= COVERS_SOMETHING && !labels.is_empty() {
+        if legend_score >= COVERS_SOMETHING && !labels.is_empty() {
             // The rows depend on the image's width, which the strip's height can narrow
             // (a tall world's plot shrinks with it): lay out again until they agree.
             let mut image_width = IMAGE_SIZE.0;
@@ -293,13 +301,8 @@ impl<'a> Figure<'a> {
                     .filter_map(|r| clip(r, w, h))
                     .map(|r| Rectangle::new([(r.min.x, r.min.y), (r.max.x, r.max.y)], fill)),
             )?;
-            let half = MARKER_RADIUS * 2;
-            anno.label(s.label.as_str()).legend(move |(x, y)| {
-                Rectangle::new(
-                    [(x + 4, y - half), (x + LEGEND_SAMPLE as i32 - 4, y + half)],
-                    fill,
-                )
-            });
+            anno.label(s.label.as_str())
+                .legend(move |(x, y)| Rectangle::new(fill_sample(x, y), fill));
         }
         chart.draw_series(
             map.obstacles()
@@ -354,9 +357,10 @@ impl<'a> Figure<'a> {
             let sample = LEGEND_SAMPLE as i32;
             anno.label(label.as_str());
             if o.dashed {
+                let (dash, gap) = SAMPLE_DASH;
                 anno.legend(move |(x, y)| {
                     EmptyElement::at((x, y))
-                        + DashedPathElement::new(vec![(0, 0), (sample, 0)], 7, 4, line)
+                        + DashedPathElement::new(vec![(0, 0), (sample, 0)], dash, gap, line)
                         + Circle::new((sample / 2, 0), MARKER_RADIUS, color.filled())
                 });
             } else {
