@@ -211,10 +211,60 @@ impl StoredEpisode {
         self.collided[t]
     }
 
+    /// Asks the processor for the cache lines of this episode's own fields (its vectors'
+    /// places and lengths), ahead of reading them.
+    #[inline]
+    pub(crate) fn prefetch_header(&self) {
+        let p = (self as *const Self).cast::<u8>();
+        prefetch(p);
+        prefetch(p.wrapping_add(std::mem::size_of::<Self>() - 1));
+    }
+
+    /// Asks for what step `t` (`0..T`) reads: `o_t`, `ag_t`, `a_t`, `collided_t` and,
+    /// with shaping, `phi_t`.
+    #[inline]
+    pub(crate) fn prefetch_step(&self, t: usize, observation_dim: usize, act_dim: usize) {
+        self.prefetch_observation(t, observation_dim);
+        self.prefetch_achieved(t);
+        prefetch(self.actions.as_ptr().wrapping_add(t * act_dim));
+        prefetch(self.collided.as_ptr().wrapping_add(t));
+        if !self.potentials.is_empty() {
+            prefetch(self.potentials.as_ptr().wrapping_add(t));
+        }
+    }
+
+    /// Asks for `o_t`.
+    #[inline]
+    pub(crate) fn prefetch_observation(&self, t: usize, observation_dim: usize) {
+        let o = self.observations.as_ptr().wrapping_add(t * observation_dim);
+        prefetch(o);
+        prefetch(o.wrapping_add(observation_dim.saturating_sub(1)));
+    }
+
+    /// Asks for `ag_t`.
+    #[inline]
+    pub(crate) fn prefetch_achieved(&self, t: usize) {
+        prefetch(self.achieved.as_ptr().wrapping_add(t));
+    }
+
     /// Step `t` ended the episode by a mover striking the robot.
     pub fn struck(&self, t: usize) -> bool {
         self.struck && t + 1 == self.collided.len()
     }
+}
+
+/// A hint that the cache line holding `p` will be read soon. It reads nothing and cannot
+/// fault, whatever `p` is (a place past a vector's end included).
+#[inline(always)]
+fn prefetch<T>(p: *const T) {
+    #[cfg(target_arch = "x86_64")]
+    // SAFETY: a prefetch is only a hint; it does not access memory in the language's
+    // sense and never faults.
+    unsafe {
+        std::arch::x86_64::_mm_prefetch::<{ std::arch::x86_64::_MM_HINT_T0 }>(p.cast());
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = p;
 }
 
 fn check_finite_f64(what: &'static str, values: &[f64]) -> Result<(), Error> {

@@ -55,6 +55,23 @@ pub struct HerSample {
     pub terminated: bool,
 }
 
+/// Rows of a batch whose random choices are made before their data is read (see
+/// `HerBuffer::sample_into`).
+const CHUNK: usize = 32;
+
+/// The random choices of one sampled row.
+#[derive(Clone, Copy, Debug, Default)]
+struct Pick {
+    /// Stored episode index and step of the transition.
+    e: usize,
+    t: usize,
+    /// The relabelled goal's stored episode and achieved-goal index; `None` for the
+    /// episode's desired goal.
+    goal: Option<(usize, usize)>,
+    /// The symmetry's image (`Dihedral::from_index`; 0 without the symmetry).
+    image: u8,
+}
+
 /// Hindsight experience replay buffer of whole episodes.
 #[derive(Clone, Debug)]
 pub struct HerBuffer {
@@ -280,15 +297,11 @@ impl HerBuffer {
         batch: &mut Batch,
         mut sink: impl FnMut(HerSample),
     ) -> Result<(), Error> {
-        let (od, ad) = (self.observation_dim(), self.act_dim());
-        let obs_dim = od + self.goals.goal_dim();
-        batch.check_shape(obs_dim, ad)?;
+        let obs_dim = self.obs_dim();
+        batch.check_shape(obs_dim, self.act_dim())?;
         if self.store.num_transitions() == 0 {
             return Err(Error::new(ErrorKind::EmptyBuffer));
         }
-        let k = self.config.k;
-        let n = self.config.n_step.max(1) as usize;
-        let gamma = if n == 1 { 1.0 } else { self.gamma };
         if self.priorities.is_some() {
             batch.weight.resize(batch.size, 1.0);
             batch.index.resize(batch.size, 0);
@@ -296,78 +309,27 @@ impl HerBuffer {
             batch.weight.clear();
             batch.index.clear();
         }
-        for i in 0..batch.size {
-            let picked = match &self.priorities {
-                None => self.store.sample_transition(rng),
-                Some(p) => p.draw(rng).and_then(|(index, w)| {
-                    batch.index[i] = index;
-                    batch.weight[i] = w as f32;
-                    self.store.locate(index)
-                }),
-            };
-            let Some((e, t)) = picked else {
-                return Err(Error::new(ErrorKind::EmptyBuffer));
-            };
-            let ep = self.store.get(e);
-            let relabel = k > 0 && rng.random_range(0..=k) != 0;
-            let (goal, goal_source) = if relabel {
-                self.relabel(rng, ep, t)
-            } else {
-                (ep.desired_goal(), GoalSource::Desired)
-            };
-            // Up to n rewards for `goal`, stopping where it is reached or the episode ends;
-            // with n = 1 exactly `reward(ag_{t+1}, goal, collided_t)`.
-            let steps = ep.num_steps();
-            let (mut reward, mut discount, mut m, mut terminated) = (0.0, 1.0, 0, false);
-            while m < n && t + m < steps {
-                let achieved = ep.achieved(t + m + 1);
-                let shaping = ep.shaping(t + m, self.gamma);
-                let struck = ep.struck(t + m);
-                let r = if struck {
-                    self.reward.r_collision
-                } else {
-                    self.reward.reward(achieved, goal, ep.collided(t + m))
-                };
-                reward += discount * (r + shaping);
-                m += 1;
-                if struck || self.reward.reached(achieved, goal) {
-                    terminated = true;
-                    break;
-                }
-                discount *= gamma;
+        // In chunks: first every random choice of the chunk's rows, in the order one row
+        // after another would make them (so the batch is the same as drawing and reading
+        // row by row), then the reads, whose scattered cache misses then overlap instead
+        // of waiting on each other (`prefetch`).
+        let mut picks = [Pick::default(); CHUNK];
+        let mut first = 0;
+        while first < batch.size {
+            let rows = (batch.size - first).min(CHUNK);
+            for (r, pick) in picks[..rows].iter_mut().enumerate() {
+                *pick = self.pick(rng, batch, first + r)?;
             }
-
-            let row = i * obs_dim..(i + 1) * obs_dim;
-            let obs = &mut batch.obs[row.clone()];
-            obs[..od].copy_from_slice(ep.observation(t, od));
-            self.goals.write_goal(ep.achieved(t), goal, &mut obs[od..]);
-            let next_obs = &mut batch.next_obs[row];
-            next_obs[..od].copy_from_slice(ep.observation(t + m, od));
-            self.goals
-                .write_goal(ep.achieved(t + m), goal, &mut next_obs[od..]);
-            batch.action[i * ad..(i + 1) * ad].copy_from_slice(ep.action(t, ad));
-            if self.config.symmetry == Symmetry::Dihedral {
-                // One image for the whole transition: both inputs and the action.
-                let g = Dihedral::from_index(rng.random_range(0..8u8));
-                let row = i * obs_dim..(i + 1) * obs_dim;
-                self.goals.transform(g, &mut batch.obs[row.clone()]);
-                self.goals.transform(g, &mut batch.next_obs[row]);
-                let a = &mut batch.action[i * ad..(i + 1) * ad];
-                let [x, y] = g.vector([a[0], a[1]]);
-                a[0] = x;
-                a[1] = y;
+            for pick in &picks[..rows] {
+                self.store.get(pick.e).prefetch_header();
             }
-            batch.reward[i] = reward as f32;
-            batch.terminated[i] = if terminated { 1.0 } else { 0.0 };
-            batch.horizon[i] = m as f32;
-            sink(HerSample {
-                episode_id: ep.id(),
-                step: t,
-                goal,
-                goal_source,
-                reward,
-                terminated,
-            });
+            for pick in &picks[..rows] {
+                self.prefetch_row(pick);
+            }
+            for (r, pick) in picks[..rows].iter().enumerate() {
+                sink(self.write_row(pick, first + r, batch));
+            }
+            first += rows;
         }
         // Importance weights relative to the batch's largest.
         let max = batch.weight.iter().copied().fold(0.0f32, f32::max);
@@ -379,31 +341,145 @@ impl HerBuffer {
         Ok(())
     }
 
-    /// A substitute goal for step `t` of `ep`, chosen by the strategy.
+    /// The random choices of row `i`: its transition (and, with priorities, its place and
+    /// weight, written to the batch), its goal and its image under the symmetry.
     #[inline]
-    fn relabel<R: Rng + ?Sized>(
+    fn pick<R: Rng + ?Sized>(
         &self,
         rng: &mut R,
-        ep: &StoredEpisode,
-        t: usize,
-    ) -> (Point, GoalSource) {
-        let steps = ep.num_steps();
-        let (source, index) = match self.config.strategy {
-            GoalStrategy::Future => (ep, rng.random_range(t + 1..=steps)),
-            GoalStrategy::Final => (ep, steps),
-            GoalStrategy::Episode => (ep, rng.random_range(1..=steps)),
-            GoalStrategy::Random => match self.store.sample_transition(rng) {
-                Some((e2, t2)) => (self.store.get(e2), t2 + 1),
-                // Unreachable: the store holds at least the transition being relabelled.
-                None => (ep, steps),
-            },
+        batch: &mut Batch,
+        i: usize,
+    ) -> Result<Pick, Error> {
+        let picked = match &self.priorities {
+            None => self.store.sample_transition(rng),
+            Some(p) => p.draw(rng).and_then(|(index, w)| {
+                batch.index[i] = index;
+                batch.weight[i] = w as f32;
+                self.store.locate(index)
+            }),
         };
-        (
-            source.achieved(index),
-            GoalSource::Achieved {
-                episode_id: source.id(),
-                index,
+        let Some((e, t)) = picked else {
+            return Err(Error::new(ErrorKind::EmptyBuffer));
+        };
+        let k = self.config.k;
+        let relabel = k > 0 && rng.random_range(0..=k) != 0;
+        let goal = if relabel {
+            self.relabel(rng, e, t)
+        } else {
+            None
+        };
+        let image = if self.config.symmetry == Symmetry::Dihedral {
+            rng.random_range(0..8u8)
+        } else {
+            0
+        };
+        Ok(Pick { e, t, goal, image })
+    }
+
+    /// Asks for the cache lines row `pick` will read (its episode's header is asked for
+    /// first, see `sample_into`).
+    #[inline]
+    fn prefetch_row(&self, pick: &Pick) {
+        let (od, ad) = (self.observation_dim(), self.act_dim());
+        let ep = self.store.get(pick.e);
+        let next = (pick.t + 1).min(ep.num_steps());
+        ep.prefetch_step(pick.t, od, ad);
+        ep.prefetch_observation(next, od);
+        ep.prefetch_achieved(next);
+        if let Some((g, index)) = pick.goal {
+            self.store.get(g).prefetch_achieved(index);
+        }
+    }
+
+    /// Writes row `i` of `batch` as `pick` chose it, and describes it.
+    fn write_row(&self, pick: &Pick, i: usize, batch: &mut Batch) -> HerSample {
+        let (od, ad) = (self.observation_dim(), self.act_dim());
+        let obs_dim = od + self.goals.goal_dim();
+        let n = self.config.n_step.max(1) as usize;
+        let gamma = if n == 1 { 1.0 } else { self.gamma };
+        let (e, t) = (pick.e, pick.t);
+        let ep = self.store.get(e);
+        let (goal, goal_source) = match pick.goal {
+            None => (ep.desired_goal(), GoalSource::Desired),
+            Some((g, index)) => {
+                let source = self.store.get(g);
+                (
+                    source.achieved(index),
+                    GoalSource::Achieved {
+                        episode_id: source.id(),
+                        index,
+                    },
+                )
+            }
+        };
+        // Up to n rewards for `goal`, stopping where it is reached or the episode ends;
+        // with n = 1 exactly `reward(ag_{t+1}, goal, collided_t)`.
+        let steps = ep.num_steps();
+        let (mut reward, mut discount, mut m, mut terminated) = (0.0, 1.0, 0, false);
+        while m < n && t + m < steps {
+            let achieved = ep.achieved(t + m + 1);
+            let shaping = ep.shaping(t + m, self.gamma);
+            let struck = ep.struck(t + m);
+            let r = if struck {
+                self.reward.r_collision
+            } else {
+                self.reward.reward(achieved, goal, ep.collided(t + m))
+            };
+            reward += discount * (r + shaping);
+            m += 1;
+            if struck || self.reward.reached(achieved, goal) {
+                terminated = true;
+                break;
+            }
+            discount *= gamma;
+        }
+
+        let row = i * obs_dim..(i + 1) * obs_dim;
+        let obs = &mut batch.obs[row.clone()];
+        obs[..od].copy_from_slice(ep.observation(t, od));
+        self.goals.write_goal(ep.achieved(t), goal, &mut obs[od..]);
+        let next_obs = &mut batch.next_obs[row.clone()];
+        next_obs[..od].copy_from_slice(ep.observation(t + m, od));
+        self.goals
+            .write_goal(ep.achieved(t + m), goal, &mut next_obs[od..]);
+        batch.action[i * ad..(i + 1) * ad].copy_from_slice(ep.action(t, ad));
+        if self.config.symmetry == Symmetry::Dihedral {
+            // One image for the whole transition: both inputs and the action.
+            let g = Dihedral::from_index(pick.image);
+            self.goals.transform(g, &mut batch.obs[row.clone()]);
+            self.goals.transform(g, &mut batch.next_obs[row]);
+            let a = &mut batch.action[i * ad..(i + 1) * ad];
+            let [x, y] = g.vector([a[0], a[1]]);
+            a[0] = x;
+            a[1] = y;
+        }
+        batch.reward[i] = reward as f32;
+        batch.terminated[i] = if terminated { 1.0 } else { 0.0 };
+        batch.horizon[i] = m as f32;
+        HerSample {
+            episode_id: ep.id(),
+            step: t,
+            goal,
+            goal_source,
+            reward,
+            terminated,
+        }
+    }
+
+    /// A substitute goal for step `t` of stored episode `e`, chosen by the strategy: the
+    /// stored episode and the index of the achieved goal.
+    #[inline]
+    fn relabel<R: Rng + ?Sized>(&self, rng: &mut R, e: usize, t: usize) -> Option<(usize, usize)> {
+        let steps = self.store.steps_of(e);
+        Some(match self.config.strategy {
+            GoalStrategy::Future => (e, rng.random_range(t + 1..=steps)),
+            GoalStrategy::Final => (e, steps),
+            GoalStrategy::Episode => (e, rng.random_range(1..=steps)),
+            GoalStrategy::Random => match self.store.sample_transition(rng) {
+                Some((e2, t2)) => (e2, t2 + 1),
+                // Unreachable: the store holds at least the transition being relabelled.
+                None => (e, steps),
             },
-        )
+        })
     }
 }

@@ -213,6 +213,16 @@ impl EpisodeStore {
         Some((e, (offset - self.starts[e]) as usize))
     }
 
+    /// Steps of the stored episode at `index` (its `num_steps`, read from the offsets
+    /// without touching the episode).
+    #[inline]
+    pub(crate) fn steps_of(&self, index: usize) -> usize {
+        let next = self.starts.get(index + 1).copied().unwrap_or(self.end);
+        let steps = (next - self.starts[index]) as usize;
+        debug_assert_eq!(steps, self.episodes[index].num_steps());
+        steps
+    }
+
     /// The stored episode at `index` (for indices from [`Self::sample_transition`]).
     #[inline]
     pub(crate) fn get(&self, index: usize) -> &StoredEpisode {

@@ -2,11 +2,12 @@
 //! errors, and saving / restoring a buffer.
 
 use crate::common::{goals, her, line_episode, ACT_DIM, REWARD};
+use crate::her_symmetry::{ego, RAYS};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rlpath_replay::{
     Batch, Capacity, EpisodeStore, ErrorKind, GoalSource, GoalStrategy, HerBuffer, HerConfig,
-    HerSample,
+    HerSample, Symmetry,
 };
 
 /// `n` samples' descriptions.
@@ -312,4 +313,101 @@ fn regression_restored_store_with_next_id_at_u64_max_refuses_the_next_push() {
         .expect_err("no id left");
     assert!(e.to_string().contains("no episode id is left"), "{e}");
     assert_eq!(restored.num_episodes(), before, "nothing changed");
+}
+
+/// What one row of a batch must be when its draws are made one row after another: the
+/// transition, the relabelling coin, the strategy's index and (with the symmetry) the
+/// image, in that order. The sampler draws a chunk of rows before reading any of them;
+/// this pins that it makes exactly these draws, so a batch stays what it was.
+fn row_by_row(buf: &HerBuffer, rng: &mut ChaCha8Rng, rows: usize) -> Vec<(u64, usize, GoalSource)> {
+    use rand::Rng;
+    let store = buf.store();
+    let (k, strategy) = (buf.config().k, buf.config().strategy);
+    let dihedral = buf.config().symmetry == Symmetry::Dihedral;
+    (0..rows)
+        .map(|_| {
+            let (e, t) = store.sample_transition(rng).expect("filled");
+            let ep = store.episode(e).expect("stored");
+            let steps = ep.num_steps();
+            let source = if k > 0 && rng.random_range(0..=k) != 0 {
+                let (g, index) = match strategy {
+                    GoalStrategy::Future => (e, rng.random_range(t + 1..=steps)),
+                    GoalStrategy::Final => (e, steps),
+                    GoalStrategy::Episode => (e, rng.random_range(1..=steps)),
+                    GoalStrategy::Random => {
+                        let (e2, t2) = store.sample_transition(rng).expect("filled");
+                        (e2, t2 + 1)
+                    }
+                };
+                GoalSource::Achieved {
+                    episode_id: store.episode(g).expect("stored").id(),
+                    index,
+                }
+            } else {
+                GoalSource::Desired
+            };
+            if dihedral {
+                let _image: u8 = rng.random_range(0..8u8);
+            }
+            (ep.id(), t, source)
+        })
+        .collect()
+}
+
+#[test]
+fn a_batch_makes_the_draws_of_one_row_after_another() {
+    for strategy in [
+        GoalStrategy::Future,
+        GoalStrategy::Final,
+        GoalStrategy::Episode,
+        GoalStrategy::Random,
+    ] {
+        for (k, symmetry) in [
+            (0, Symmetry::None),
+            (4, Symmetry::None),
+            (2, Symmetry::Dihedral),
+        ] {
+            // The symmetry needs the `ego` observation (readings and the last action).
+            let (dim, builder) = match symmetry {
+                Symmetry::Dihedral => (RAYS + 2, ego()),
+                Symmetry::None => (2, goals()),
+            };
+            let mut buf = HerBuffer::new(
+                HerConfig {
+                    strategy,
+                    k,
+                    capacity: Capacity::Episodes(100),
+                    symmetry,
+                    ..HerConfig::default()
+                },
+                0.98,
+                dim,
+                ACT_DIM,
+                REWARD,
+                builder,
+            )
+            .expect("buffer");
+            for (id, steps) in [5, 17, 1, 40, 9, 63, 2].into_iter().enumerate() {
+                buf.push_episode(line_episode(id as u64, steps, dim))
+                    .expect("push");
+            }
+            // 75 rows: two whole chunks and a part one; three batches in a row.
+            let (mut ra, mut rb) = (ChaCha8Rng::seed_from_u64(11), ChaCha8Rng::seed_from_u64(11));
+            let mut batch = Batch::new(75, buf.obs_dim(), buf.act_dim());
+            let mut info = Vec::new();
+            for round in 0..3 {
+                buf.sample_with_info(&mut ra, &mut batch, &mut info)
+                    .expect("sample");
+                let got: Vec<_> = info
+                    .iter()
+                    .map(|s| (s.episode_id, s.step, s.goal_source))
+                    .collect();
+                let want = row_by_row(&buf, &mut rb, 75);
+                assert_eq!(
+                    got, want,
+                    "{strategy:?}, k = {k}, {symmetry:?}, batch {round}"
+                );
+            }
+        }
+    }
 }

@@ -9,9 +9,9 @@ use rlpath_env::{Dihedral, ObservationBuilder, ObservationConfig};
 use rlpath_map::Point;
 use rlpath_replay::{Batch, Episode, HerBuffer, HerConfig, HerSample, Symmetry};
 
-const RAYS: usize = 8;
+pub(crate) const RAYS: usize = 8;
 
-fn ego() -> ObservationBuilder {
+pub(crate) fn ego() -> ObservationBuilder {
     let cfg = ObservationConfig::Ego {
         rays: RAYS as u32,
         max_range: 5.0,
