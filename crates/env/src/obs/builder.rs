@@ -246,15 +246,7 @@ impl ObservationBuilder {
             return;
         }
         let n = self.rays.len();
-        let mut old = [0.0f32; 360];
-        let mut permute = |part: &mut [f32]| {
-            let m = part.len();
-            let old = &mut old[..m];
-            old.copy_from_slice(part);
-            for (k, &v) in old.iter().enumerate() {
-                part[g.ray(k, m)] = v;
-            }
-        };
+        let permute = |part: &mut [f32]| g.permute(part);
         permute(&mut input[..n]);
         if let (Some(visits), Some(v)) = (self.visits(), self.config.visits()) {
             // Each ring on its own: its sectors turn as the readings do.

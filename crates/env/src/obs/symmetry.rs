@@ -66,6 +66,24 @@ impl Dihedral {
     }
 }
 
+impl Dihedral {
+    /// Re-indexes `part`, `n = part.len()` values for `n` evenly spaced directions (ray 0
+    /// along +x, counter-clockwise; `n` a multiple of 4), in place: the value at `k` goes to
+    /// [`Dihedral::ray`]`(k, n)`. The mirror `k -> (n - k) % n` keeps index 0 and reverses
+    /// the rest; a quarter turn rotates by `n / 4`. Only moves values, so their bits are
+    /// kept.
+    pub fn permute(self, part: &mut [f32]) {
+        let n = part.len();
+        if n == 0 {
+            return;
+        }
+        if self.mirror {
+            part[1..].reverse();
+        }
+        part.rotate_right(usize::from(self.quarter_turns % 4) * n / 4);
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -82,6 +100,21 @@ mod tests {
             }
         }
         assert_eq!(Dihedral::IDENTITY.inverse(), Dihedral::IDENTITY);
+    }
+
+    #[test]
+    fn permute_moves_each_value_where_ray_says() {
+        for n in [4usize, 8, 12, 32, 360] {
+            let values: Vec<f32> = (0..n).map(|k| k as f32 + 0.5).collect();
+            for i in 0..8 {
+                let g = Dihedral::from_index(i);
+                let mut got = values.clone();
+                g.permute(&mut got);
+                for (k, &v) in values.iter().enumerate() {
+                    assert_eq!(got[g.ray(k, n)], v, "g {i}, n {n}, ray {k}");
+                }
+            }
+        }
     }
 
     #[test]
