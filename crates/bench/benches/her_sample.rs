@@ -1,6 +1,9 @@
 //! HER sampling throughput: a batch of 256 with `future`, k = 4, from a buffer of 1000
 //! episodes of 100 steps (observation_dim 2, so inputs of 4), the paper's setting.
-//! Also the uniform `ReplayBuffer` with the same 100,000 transitions, for comparison.
+//! Also the uniform `ReplayBuffer` with the same 100,000 transitions, for comparison, and
+//! the navigator's setting (`configs/navigator.toml`): the `ego` observation with 32
+//! readings and 8 visit sectors (inputs of 43), prioritised replay (alpha 0.6, beta 0.4)
+//! and the square's symmetry, over the same number of transitions.
 //!
 //! Run: `cargo bench -p rlpath-bench --bench her_sample`. Criterion reports the
 //! throughput in elements (= sampled transitions) per second.
@@ -10,10 +13,11 @@ use std::hint::black_box;
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use rlpath_env::{ObservationBuilder, ObservationConfig, RewardFn};
+use rlpath_env::{ObservationBuilder, ObservationConfig, RewardFn, Visits};
 use rlpath_map::{parse_map, Point};
 use rlpath_replay::{
-    Batch, Capacity, Episode, GoalStrategy, HerBuffer, HerConfig, ReplayBuffer, Transition,
+    Batch, Capacity, Episode, GoalStrategy, HerBuffer, HerConfig, PriorityConfig, ReplayBuffer,
+    Symmetry, Transition,
 };
 
 const EPISODES: usize = 1000;
@@ -91,7 +95,68 @@ fn her_sample(c: &mut Criterion) {
             black_box(&batch);
         })
     });
+    let nav = navigator_buffer(&map, &mut rng);
+    let mut nav_batch = Batch::new(BATCH, nav.obs_dim(), nav.act_dim());
+    g.bench_function("navigator_batch256_1000x100", |b| {
+        b.iter(|| {
+            nav.sample(&mut rng, &mut nav_batch).expect("sample");
+            black_box(&nav_batch);
+        })
+    });
     g.finish();
+}
+
+/// The navigator's buffer: `ego` inputs (32 readings, 8 visit sectors), prioritised
+/// replay and the symmetry, filled with `EPISODES` random walks of `STEPS` steps whose
+/// observations are arbitrary numbers of the right length.
+fn navigator_buffer(map: &rlpath_map::Map, rng: &mut ChaCha8Rng) -> HerBuffer {
+    let ego = ObservationConfig::Ego {
+        rays: 32,
+        max_range: 5.0,
+        goal_range: 30.0,
+        last_action: false,
+        changes: false,
+        visits: Some(Visits {
+            sectors: 8,
+            range: 3.0,
+            far_range: None,
+        }),
+    };
+    let goals = ObservationBuilder::new(ego, map).expect("builder");
+    let dim = goals.dim();
+    let reward = RewardFn {
+        r_goal: 10.0,
+        r_collision: -10.0,
+        r_step: -1.0,
+        tolerance: map.goal_tolerance(),
+    };
+    let config = HerConfig {
+        strategy: GoalStrategy::Future,
+        k: 4,
+        capacity: Capacity::Episodes(20_000),
+        n_step: 1,
+        priority: Some(PriorityConfig::default()),
+        symmetry: Symmetry::Dihedral,
+    };
+    let mut buf = HerBuffer::new(config, 0.98, dim, 2, reward, goals).expect("buffer");
+    let obs = |rng: &mut ChaCha8Rng| -> Vec<f32> {
+        (0..dim).map(|_| rng.random_range(-1.0..=1.0)).collect()
+    };
+    for _ in 0..EPISODES {
+        let mut p = Point::new(1.0, 1.0);
+        let mut ep = Episode::new(Point::new(11.0, 17.0), &obs(rng), p);
+        for _ in 0..STEPS {
+            let a = [rng.random_range(-1.0..=1.0), rng.random_range(-1.0..=1.0)];
+            let q = Point::new(p.x + a[0], p.y + a[1]);
+            let collided = !(0.25..=19.75).contains(&q.x) || !(0.25..=19.75).contains(&q.y);
+            if !collided {
+                p = q;
+            }
+            ep.push_step(&[a[0] as f32, a[1] as f32], &obs(rng), p, collided);
+        }
+        buf.push_episode(ep).expect("push");
+    }
+    buf
 }
 
 criterion_group!(benches, her_sample);

@@ -233,12 +233,11 @@ impl StoredEpisode {
         }
     }
 
-    /// Asks for `o_t`.
+    /// Asks for `o_t`, every cache line of it.
     #[inline]
     pub(crate) fn prefetch_observation(&self, t: usize, observation_dim: usize) {
         let o = self.observations.as_ptr().wrapping_add(t * observation_dim);
-        prefetch(o);
-        prefetch(o.wrapping_add(observation_dim.saturating_sub(1)));
+        prefetch_span(o, observation_dim);
     }
 
     /// Asks for `ag_t`.
@@ -265,6 +264,20 @@ fn prefetch<T>(p: *const T) {
     }
     #[cfg(not(target_arch = "x86_64"))]
     let _ = p;
+}
+
+/// [`prefetch`] of every cache line of the `len` values from `p`.
+#[inline(always)]
+fn prefetch_span<T>(p: *const T, len: usize) {
+    const LINE: usize = 64;
+    let step = (LINE / std::mem::size_of::<T>().max(1)).max(1);
+    let mut i = 0;
+    while i < len {
+        prefetch(p.wrapping_add(i));
+        i += step;
+    }
+    // The last value's line, when the span starts part-way into a line.
+    prefetch(p.wrapping_add(len.saturating_sub(1)));
 }
 
 fn check_finite_f64(what: &'static str, values: &[f64]) -> Result<(), Error> {
