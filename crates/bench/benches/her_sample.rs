@@ -3,7 +3,8 @@
 //! Also the uniform `ReplayBuffer` with the same 100,000 transitions, for comparison, and
 //! the navigator's setting (`configs/navigator.toml`): the `ego` observation with 32
 //! readings and 8 visit sectors (inputs of 43), prioritised replay (alpha 0.6, beta 0.4)
-//! and the square's symmetry, over the same number of transitions.
+//! and the square's symmetry, over the same number of transitions and over five times as
+//! many (about what the navigator's buffer holds late in its training).
 //!
 //! Run: `cargo bench -p rlpath-bench --bench her_sample`. Criterion reports the
 //! throughput in elements (= sampled transitions) per second.
@@ -95,11 +96,19 @@ fn her_sample(c: &mut Criterion) {
             black_box(&batch);
         })
     });
-    let nav = navigator_buffer(&map, &mut rng);
+    let nav = navigator_buffer(&map, &mut rng, EPISODES);
     let mut nav_batch = Batch::new(BATCH, nav.obs_dim(), nav.act_dim());
     g.bench_function("navigator_batch256_1000x100", |b| {
         b.iter(|| {
             nav.sample(&mut rng, &mut nav_batch).expect("sample");
+            black_box(&nav_batch);
+        })
+    });
+    drop(nav);
+    let big = navigator_buffer(&map, &mut rng, 5 * EPISODES);
+    g.bench_function("navigator_batch256_5000x100", |b| {
+        b.iter(|| {
+            big.sample(&mut rng, &mut nav_batch).expect("sample");
             black_box(&nav_batch);
         })
     });
@@ -109,7 +118,7 @@ fn her_sample(c: &mut Criterion) {
 /// The navigator's buffer: `ego` inputs (32 readings, 8 visit sectors), prioritised
 /// replay and the symmetry, filled with `EPISODES` random walks of `STEPS` steps whose
 /// observations are arbitrary numbers of the right length.
-fn navigator_buffer(map: &rlpath_map::Map, rng: &mut ChaCha8Rng) -> HerBuffer {
+fn navigator_buffer(map: &rlpath_map::Map, rng: &mut ChaCha8Rng, episodes: usize) -> HerBuffer {
     let ego = ObservationConfig::Ego {
         rays: 32,
         max_range: 5.0,
@@ -142,7 +151,7 @@ fn navigator_buffer(map: &rlpath_map::Map, rng: &mut ChaCha8Rng) -> HerBuffer {
     let obs = |rng: &mut ChaCha8Rng| -> Vec<f32> {
         (0..dim).map(|_| rng.random_range(-1.0..=1.0)).collect()
     };
-    for _ in 0..EPISODES {
+    for _ in 0..episodes {
         let mut p = Point::new(1.0, 1.0);
         let mut ep = Episode::new(Point::new(11.0, 17.0), &obs(rng), p);
         for _ in 0..STEPS {
