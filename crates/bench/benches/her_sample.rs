@@ -25,10 +25,15 @@ const EPISODES: usize = 1000;
 const STEPS: usize = 100;
 const BATCH: usize = 256;
 
-fn random_episode(rng: &mut ChaCha8Rng) -> Episode {
+/// A random walk of `STEPS` steps from `(1, 1)` in a 20 x 20 world (a move out of it is
+/// blocked), with the observation `obs` makes of each position.
+fn random_walk(
+    rng: &mut ChaCha8Rng,
+    mut obs: impl FnMut(&mut ChaCha8Rng, Point) -> Vec<f32>,
+) -> Episode {
     let mut p = Point::new(1.0, 1.0);
-    let obs = |p: Point| [(p.x / 10.0 - 1.0) as f32, (p.y / 10.0 - 1.0) as f32];
-    let mut ep = Episode::new(Point::new(11.0, 17.0), &obs(p), p);
+    let first = obs(rng, p);
+    let mut ep = Episode::new(Point::new(11.0, 17.0), &first, p);
     for _ in 0..STEPS {
         let a = [rng.random_range(-1.0..=1.0), rng.random_range(-1.0..=1.0)];
         let q = Point::new(p.x + a[0], p.y + a[1]);
@@ -36,20 +41,33 @@ fn random_episode(rng: &mut ChaCha8Rng) -> Episode {
         if !collided {
             p = q;
         }
-        ep.push_step(&[a[0] as f32, a[1] as f32], &obs(p), p, collided);
+        let o = obs(rng, p);
+        ep.push_step(&[a[0] as f32, a[1] as f32], &o, p, collided);
     }
     ep
+}
+
+/// The paper's observation of a walk: the position scaled to [-1, 1].
+fn random_episode(rng: &mut ChaCha8Rng) -> Episode {
+    random_walk(rng, |_, p| {
+        vec![(p.x / 10.0 - 1.0) as f32, (p.y / 10.0 - 1.0) as f32]
+    })
+}
+
+/// The paper's rewards, with the map's goal tolerance.
+fn paper_reward(map: &rlpath_map::Map) -> RewardFn {
+    RewardFn {
+        r_goal: 10.0,
+        r_collision: -10.0,
+        r_step: -1.0,
+        tolerance: map.goal_tolerance(),
+    }
 }
 
 fn her_sample(c: &mut Criterion) {
     let map = parse_map(include_str!("../../../maps/map1.toml"), None).expect("map1");
     let goals = ObservationBuilder::new(ObservationConfig::Position, &map).expect("builder");
-    let reward = RewardFn {
-        r_goal: 10.0,
-        r_collision: -10.0,
-        r_step: -1.0,
-        tolerance: map.goal_tolerance(),
-    };
+    let reward = paper_reward(&map);
     let config = HerConfig {
         strategy: GoalStrategy::Future,
         k: 4,
@@ -116,7 +134,7 @@ fn her_sample(c: &mut Criterion) {
 }
 
 /// The navigator's buffer: `ego` inputs (32 readings, 8 visit sectors), prioritised
-/// replay and the symmetry, filled with `EPISODES` random walks of `STEPS` steps whose
+/// replay and the symmetry, filled with `episodes` random walks of `STEPS` steps whose
 /// observations are arbitrary numbers of the right length.
 fn navigator_buffer(map: &rlpath_map::Map, rng: &mut ChaCha8Rng, episodes: usize) -> HerBuffer {
     let ego = ObservationConfig::Ego {
@@ -133,12 +151,7 @@ fn navigator_buffer(map: &rlpath_map::Map, rng: &mut ChaCha8Rng, episodes: usize
     };
     let goals = ObservationBuilder::new(ego, map).expect("builder");
     let dim = goals.dim();
-    let reward = RewardFn {
-        r_goal: 10.0,
-        r_collision: -10.0,
-        r_step: -1.0,
-        tolerance: map.goal_tolerance(),
-    };
+    let reward = paper_reward(map);
     let config = HerConfig {
         strategy: GoalStrategy::Future,
         k: 4,
@@ -148,21 +161,10 @@ fn navigator_buffer(map: &rlpath_map::Map, rng: &mut ChaCha8Rng, episodes: usize
         symmetry: Symmetry::Dihedral,
     };
     let mut buf = HerBuffer::new(config, 0.98, dim, 2, reward, goals).expect("buffer");
-    let obs = |rng: &mut ChaCha8Rng| -> Vec<f32> {
-        (0..dim).map(|_| rng.random_range(-1.0..=1.0)).collect()
-    };
     for _ in 0..episodes {
-        let mut p = Point::new(1.0, 1.0);
-        let mut ep = Episode::new(Point::new(11.0, 17.0), &obs(rng), p);
-        for _ in 0..STEPS {
-            let a = [rng.random_range(-1.0..=1.0), rng.random_range(-1.0..=1.0)];
-            let q = Point::new(p.x + a[0], p.y + a[1]);
-            let collided = !(0.25..=19.75).contains(&q.x) || !(0.25..=19.75).contains(&q.y);
-            if !collided {
-                p = q;
-            }
-            ep.push_step(&[a[0] as f32, a[1] as f32], &obs(rng), p, collided);
-        }
+        let ep = random_walk(rng, |rng, _| {
+            (0..dim).map(|_| rng.random_range(-1.0..=1.0)).collect()
+        });
         buf.push_episode(ep).expect("push");
     }
     buf
