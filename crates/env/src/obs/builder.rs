@@ -246,16 +246,15 @@ impl ObservationBuilder {
             return;
         }
         let n = self.rays.len();
-        let permute = |part: &mut [f32]| g.permute(part);
-        permute(&mut input[..n]);
+        g.permute(&mut input[..n]);
         if let (Some(visits), Some(v)) = (self.visits(), self.config.visits()) {
             // Each ring on its own: its sectors turn as the readings do.
             for ring in input[visits].chunks_mut(v.sectors as usize) {
-                permute(ring);
+                g.permute(ring);
             }
         }
         if let Some(changes) = self.changes() {
-            permute(&mut input[changes]);
+            g.permute(&mut input[changes]);
         }
         let mut turn = |at: usize| {
             let [x, y] = g.vector([input[at], input[at + 1]]);
